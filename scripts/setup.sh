@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Set the toolkit up on a Debian machine with Python >= 3.11:
+#   - the Debian packages it uses, where missing (graphviz for `dot`,
+#     texlive-latex-base for `pdflatex`, python3-venv for a virtual environment);
+#   - a virtual environment .venv/ with the toolkit and its test tools.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+need=()
+command -v dot >/dev/null || need+=(graphviz)
+command -v pdflatex >/dev/null || need+=(texlive-latex-base)
+python3 -c 'import ensurepip, venv' 2>/dev/null || need+=(python3-venv)
+if [ ${#need[@]} -gt 0 ]; then
+    sudo=""; [ "$(id -u)" = 0 ] || sudo="sudo"
+    echo "setup: installing ${need[*]}" >&2
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+fi
+
+[ -x .venv/bin/python ] || python3 -m venv --system-site-packages .venv
+.venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)

@@ -1,0 +1,1 @@
+"""Jinja2 templates shipped with the toolkit (installed as ``synthesis.templates``)."""
