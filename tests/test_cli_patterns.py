@@ -4,6 +4,7 @@ import json
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -109,8 +110,9 @@ def test_bad_input_is_one_line_and_status_2(capsys, argv, words):
 
 
 def test_console_script_and_module():
-    for cmd in (["synthesis"], [sys.executable, "-m", "synthesis"]):
+    script = str(Path(sys.executable).parent / "synthesis")  # installed beside the interpreter
+    for cmd in ([script], [sys.executable, "-m", "synthesis"]):
         done = subprocess.run(cmd + ["enumerate", "--dof", "2", "--count"], capture_output=True, text=True)
         assert done.returncode == 0 and "4 admissible patterns" in done.stdout
-    done = subprocess.run(["synthesis", "enumerate", "--help"], capture_output=True, text=True)
+    done = subprocess.run([script, "enumerate", "--help"], capture_output=True, text=True)
     assert done.returncode == 0 and "--format" in done.stdout
