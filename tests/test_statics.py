@@ -70,3 +70,19 @@ def test_null_vector_of_random_rational_matrices(rows):
         out = normalize_signs(A)
         assert all(m > 0 for m in out.null_vector)
         assert out.structure_matrix * out.null_vector == sympy.zeros(A.rows, 1)
+
+
+def test_drive_bounds_are_eq_19():
+    from synthesis.sizing import drive_bounds
+
+    A = normalize_signs(EQ16).structure_matrix
+    bounds = {(b.drive, b.other): list(b.weights) for b in drive_bounds(A)}
+    # Eq. 19 read as xi_j >= w . tau on each facet
+    assert bounds == {
+        (1, 2): [R(25, 1024), 0],                # tau1 <= 40.96 xi1
+        (1, 3): [0, R(25, 128)],                 # tau2 <= 5.12 xi1
+        (2, 1): [-R(25, 1024), 0],               # -40.96 xi2 <= tau1
+        (2, 3): [-R(25, 1024), R(25, 128)],      # -40.96 xi2 <= tau1 - 8 tau2
+        (3, 1): [0, -R(1, 24)],                  # -24 xi3 <= tau2
+        (3, 2): [R(1, 192), -R(8, 192)],         # tau1 - 8 tau2 <= 192 xi3
+    }
