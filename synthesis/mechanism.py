@@ -1,0 +1,190 @@
+"""The mechanism graph of a gear-coupled arm (DESIGN.md §3, Freudenstein–Buchsbaum / Tsai).
+
+Vertices are rigid bodies: the ground ``L0``, the arm links ``L1`` … ``Ln``
+and gear bodies (``G``: a line's gear on a joint axis, ``I``: an idler, ``M``:
+a motor shaft with its pinion).  Edges of a :class:`networkx.MultiGraph`:
+
+turning pair (thin edge), key ``"pair"``
+    attributes ``parent``, ``child`` (the child turns relative to the parent,
+    positive about the axis) and ``axis`` (a label: ``"1"`` … ``"n"`` for the
+    joint axes, a body's name for an axis of its own);
+gear mesh (thick edge), key ``"mesh:<p>-<q>"``
+    attributes ``p``, ``q`` (the driving and the driven body), ``wheel_p``,
+    ``wheel_q`` (tooth symbols such as ``"N3"``), ``carrier`` (the body that
+    holds both axes), ``kind`` (``external``, ``internal`` or ``bevel``),
+    ``sign`` (``-1``, ``+1``, and for a bevel mesh the sign of the axis
+    convention), ``line`` (the drive whose transmission line it belongs to)
+    and ``segment`` (the arm link m that carries the line's step from axis m
+    to axis m+1, 0 for a motor reduction).
+
+A body's wheels are the tooth symbols on its meshes: a simple idler has one
+wheel in two meshes, a compound gear several.  Actuators are driven turning
+pairs, kept in drive order on :class:`Mechanism`; input φ_j is the child's
+rotation relative to the parent across that pair.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import networkx as nx
+
+from .io import InputError
+
+__all__ = ["Mechanism", "MESH_SIGNS", "link", "validate", "wheels"]
+
+#: The sign of ω_{q/c} = ±(N_p/N_q)·ω_{p/c} for each mesh kind.  A bevel
+#: mesh's sign depends on the axis directions: −1 when both axes point toward
+#: the pitch-cone apex, +1 when one of them points away.
+MESH_SIGNS = {"external": (-1,), "internal": (1,), "bevel": (-1, 1)}
+
+
+def link(i: int) -> str:
+    """The name of arm link i (``L0`` is the ground).
+
+    >>> link(0), link(2)
+    ('L0', 'L2')
+    """
+    return f"L{i}"
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """A gear-coupled arm: its graph and its actuators.
+
+    Parameters
+    ----------
+    dof : int
+        The number of arm joints n.
+    graph : networkx.MultiGraph
+        Bodies and their turning pairs and meshes (see the module notes).
+    actuators : tuple of (str, str)
+        For drive j (1-based, in order) the driven turning pair
+        ``(parent, child)``.
+
+    Examples
+    --------
+    >>> from synthesis.construction import basic_mechanism
+    >>> from synthesis.patterns import pattern_from_name
+    >>> m = basic_mechanism(pattern_from_name("g2s-2"))
+    >>> m.actuators
+    (('L0', 'G1.1'), ('L0', 'L1'), ('L1', 'L2'))
+    >>> [mesh["wheel_p"] + "->" + mesh["wheel_q"] for mesh in m.meshes()]
+    ['N1->N2']
+    """
+
+    dof: int
+    graph: nx.MultiGraph
+    actuators: tuple[tuple[str, str], ...]
+
+    @property
+    def drives(self) -> int:
+        """The number of drives k."""
+        return len(self.actuators)
+
+    def bodies(self) -> list[str]:
+        """The bodies: links first (ground up), then gear bodies by name."""
+        links = [link(i) for i in range(self.dof + 1)]
+        return links + sorted(b for b in self.graph if b not in links)
+
+    def turning_pairs(self) -> list[dict]:
+        """The thin edges' attributes, by (parent, child) name."""
+        pairs = [d for _, _, k, d in self.graph.edges(keys=True, data=True) if k == "pair"]
+        return sorted(pairs, key=lambda d: (_body_key(d["child"]), d["parent"]))
+
+    def meshes(self) -> list[dict]:
+        """The thick edges' attributes, line by line, from the motor outward."""
+        found = [d for _, _, k, d in self.graph.edges(keys=True, data=True) if k != "pair"]
+        return sorted(found, key=lambda d: d["order"])
+
+    def pair_of(self, body: str) -> dict:
+        """The turning pair by which ``body`` is held on its parent."""
+        for d in self.turning_pairs():
+            if d["child"] == body:
+                return d
+        raise InputError(f"body {body} has no turning pair")
+
+
+def _body_key(name: str):
+    return (name[0] != "L", name)
+
+
+def wheels(mechanism: Mechanism) -> dict[str, str]:
+    """Each tooth symbol and the body that carries the wheel, in symbol order.
+
+    >>> from synthesis.construction import transmission_line
+    >>> wheels(transmission_line((1, 2)))
+    {'N1': 'G1.1', 'N2': 'L2'}
+    """
+    found = {}
+    for d in mechanism.meshes():
+        found.setdefault(d["wheel_p"], d["p"])
+        found.setdefault(d["wheel_q"], d["q"])
+    return dict(sorted(found.items(), key=lambda item: int(item[0][1:])))
+
+
+def _tree_path(mechanism: Mechanism, a: str, b: str) -> list[dict]:
+    tree = nx.Graph()
+    for d in mechanism.turning_pairs():
+        tree.add_edge(d["parent"], d["child"], pair=d)
+    nodes = nx.shortest_path(tree, a, b)
+    return [tree.edges[u, v]["pair"] for u, v in zip(nodes, nodes[1:])]
+
+
+def validate(mechanism: Mechanism) -> Mechanism:
+    """Check the rules of DESIGN.md §3; return the mechanism unchanged.
+
+    Checked: the arm joints ``(L(i-1), Li)`` on axes 1..n; the turning pairs
+    form a spanning tree (every body held, no closed loop of pairs); every
+    mesh has a known kind and sign and the coaxial rule of its fundamental
+    circuit (the pair path from each geared body to the carrier lies on one
+    axis); every actuator is a turning pair; DOF = pairs − meshes = n.  That
+    every input is determined by the joint angles is checked where the
+    circuit equations are solved (:func:`synthesis.kinematics.input_relations`).
+
+    Raises
+    ------
+    InputError
+        Naming the first broken rule.
+
+    Examples
+    --------
+    >>> from synthesis.construction import basic_mechanism
+    >>> from synthesis.patterns import pattern_from_name
+    >>> validate(basic_mechanism(pattern_from_name("g2se-6"))).drives
+    4
+    """
+    g, n = mechanism.graph, mechanism.dof
+    pairs = mechanism.turning_pairs()
+    for i in range(1, n + 1):
+        if not any(d["parent"] == link(i - 1) and d["child"] == link(i) and d["axis"] == str(i) for d in pairs):
+            raise InputError(f"arm joint {i} (turning pair {link(i - 1)}-{link(i)} on axis {i}) is missing")
+    tree = nx.Graph((d["parent"], d["child"]) for d in pairs)
+    tree.add_nodes_from(g)
+    if not nx.is_connected(tree):
+        loose = sorted(set(g) - nx.node_connected_component(tree, link(0)))
+        raise InputError(f"bodies not held by turning pairs to the ground: {', '.join(loose)}")
+    if tree.number_of_edges() != len(pairs) or not nx.is_tree(tree):
+        raise InputError("the turning pairs close a loop: each body must be held by exactly one pair")
+    for d in mechanism.meshes():
+        _check_mesh(mechanism, d)
+    for j, (parent, child) in enumerate(mechanism.actuators, start=1):
+        if not g.has_edge(parent, child, "pair"):
+            raise InputError(f"actuator {j} is on {parent}-{child}, which is not a turning pair")
+    dof = len(pairs) - len(mechanism.meshes())
+    if dof != n:
+        raise InputError(f"the mechanism has {dof} degrees of freedom (pairs - meshes), not {n}")
+    return mechanism
+
+
+def _check_mesh(mechanism: Mechanism, d: dict) -> None:
+    name = f"mesh {d['wheel_p']}-{d['wheel_q']} ({d['p']}-{d['q']})"
+    if d["sign"] not in MESH_SIGNS.get(d["kind"], ()):
+        raise InputError(f"{name}: a {d['kind']} mesh cannot have sign {d['sign']:+d}")
+    for body in (d["p"], d["q"]):
+        axes = {pair["axis"] for pair in _tree_path(mechanism, body, d["carrier"])}
+        if len(axes) != 1:
+            raise InputError(
+                f"{name}: the pairs from {body} to the carrier {d['carrier']} lie on axes "
+                f"{', '.join(sorted(axes))}, not on one axis (coaxial rule)"
+            )

@@ -1,0 +1,285 @@
+"""The mechanism spec: a TOML file a designer writes (read with :mod:`tomllib`).
+
+::
+
+    name = "experimental arm"     # optional
+    pattern = "g2s-2"             # a catalog name, or: columns = [[1, 2], [1, 1], [2, 2]]
+    module = 1.5                  # optional: the gear module (mm), exact
+    offsets = [60]                # optional: a_m, axis m to axis m+1, m = 1..n-1
+
+    [[line]]                      # optional, one table per derived line
+    drive = 1                     # the column / drive number j
+    meshes = ["external"]         # optional: the kind of each step s..e-1:
+                                  #   external, internal, bevel (sign -1), bevel+ (sign +1)
+    idlers = [{ link = 1, kind = "compound" }]   # simple or compound, in order
+    reductions = 2                # input reduction stages at the motor
+
+    [teeth]                       # tooth numbers by symbol (the rule of
+    N1 = 15                       # synthesis.construction)
+
+    [requirements]                # passed through for sizing, unchecked
+    [arm]                         # passed through for dynamics, unchecked
+
+The lines are built in the order: basic line, mesh kinds, idlers,
+reductions.  With ``module`` and ``offsets`` every line step on parallel
+axes (external and internal meshes) must fit its link: its centre distances
+m(N_p ± N_q)/2 and the offset a_m must close a polygon (one mesh: equal; a
+chain of idlers: no side longer than the others together).
+
+Every key is checked: an unknown key or table, a bad value, an unknown
+pattern or wheel raises :class:`~synthesis.io.InputError` naming the key and
+the file.
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import sympy
+
+from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
+from .io import InputError
+from .kinematics import structure_matrix, substitute_teeth
+from .mechanism import Mechanism, wheels
+from .patterns import Pattern, check_pattern, pattern_from_name
+
+__all__ = ["MechanismSpec", "load_spec", "spec_from_text", "centre_distance"]
+
+_TOP = {"name", "pattern", "columns", "module", "offsets", "line", "teeth", "requirements", "arm"}
+_LINE = {"drive", "meshes", "idlers", "reductions"}
+_TYPE_NAMES = {int: "an integer", str: "a string", list: "a list", dict: "a table"}
+_KINDS = {"external": ("external", -1), "internal": ("internal", 1), "bevel": ("bevel", -1), "bevel+": ("bevel", 1)}
+
+
+@dataclass(frozen=True)
+class MechanismSpec:
+    """A designer's mechanism: pattern, derived train, tooth numbers, and more.
+
+    Attributes
+    ----------
+    source : str
+        The file (or ``"<string>"``) it was read from.
+    name : str
+    pattern : Pattern
+    mechanism : Mechanism
+        The derived mechanism, its wheels numbered by the tooth-symbol rule.
+    teeth : dict of str to int
+        The tooth numbers given, by symbol (``{"N1": 15, ...}``).
+    module : sympy.Rational or None
+    offsets : tuple of sympy.Rational, or None
+    requirements, arm : dict
+        The ``[requirements]`` and ``[arm]`` tables, as read, for later stages.
+
+    Examples
+    --------
+    >>> spec = spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16')
+    >>> spec.numeric_structure_matrix()
+    Matrix([
+    [   1, 1, 0],
+    [-1/4, 0, 1]])
+    """
+
+    source: str
+    name: str
+    pattern: Pattern
+    mechanism: Mechanism
+    teeth: dict
+    module: sympy.Rational | None = None
+    offsets: tuple | None = None
+    requirements: dict = field(default_factory=dict)
+    arm: dict = field(default_factory=dict)
+
+    def structure_matrix(self) -> sympy.ImmutableMatrix:
+        """A(N), symbolic in the tooth numbers (Eq. 15)."""
+        return structure_matrix(self.mechanism)
+
+    def numeric_structure_matrix(self) -> sympy.ImmutableMatrix:
+        """A with the tooth numbers put in, exact (Eq. 16); InputError when some are missing."""
+        try:
+            return substitute_teeth(self.structure_matrix(), self.teeth)
+        except InputError as err:
+            raise InputError(f"{self.source}: {err}") from None
+
+
+def load_spec(path) -> MechanismSpec:
+    """Read a mechanism spec file.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import synthesis
+    >>> examples = Path(synthesis.__file__).parents[1] / "examples"
+    >>> load_spec(examples / "experimental-arm.toml").numeric_structure_matrix()
+    Matrix([
+    [1024/25, 1024/25,   0],
+    [ 128/25,       0, -24]])
+    """
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"cannot read spec {path}: {getattr(err, 'strerror', None) or err}") from None
+    return spec_from_text(text, str(path))
+
+
+def spec_from_text(text: str, source: str = "<string>") -> MechanismSpec:
+    """Read a mechanism spec from TOML text (see the module notes).
+
+    Examples
+    --------
+    >>> spec_from_text('pattern = "g2s-2"\\ncolour = "red"')
+    Traceback (most recent call last):
+    ...
+    synthesis.io.InputError: <string>: unknown key 'colour' (allowed: arm, columns, line, module, name, offsets, pattern, requirements, teeth)
+    """
+    try:
+        data = tomllib.loads(text, parse_float=sympy.Rational)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"{source}: malformed TOML: {err}") from None
+    _known(data, _TOP, source, "")
+    pattern = _pattern(data, source)
+    mechanism = basic_mechanism(pattern)
+    lines = _get(data, "line", list, source, [])
+    for i, line in enumerate(lines, start=1):
+        mechanism = _derive(mechanism, pattern, line, source, f"line[{i}]")
+    teeth = _teeth(data, mechanism, source)
+    module = _positive(data, "module", source) if "module" in data else None
+    offsets = _offsets(data, pattern, source)
+    spec = MechanismSpec(
+        source, _get(data, "name", str, source, ""), pattern, mechanism, teeth, module, offsets,
+        _get(data, "requirements", dict, source, {}), _get(data, "arm", dict, source, {}),
+    )
+    if module is not None and offsets is not None:
+        _check_fit(spec)
+    return spec
+
+
+def _known(table: dict, allowed: set, source: str, where: str) -> None:
+    for key in table:
+        if key not in allowed:
+            raise InputError(f"{source}: unknown key {where}{key!r} (allowed: {', '.join(sorted(allowed))})")
+
+
+def _get(table: dict, key: str, kind: type, source: str, default, where: str = ""):
+    value = table.get(key, default)
+    if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
+        raise InputError(f"{source}: {where}{key} must be {_TYPE_NAMES[kind]}, got {value!r}")
+    return value
+
+
+def _positive(table: dict, key: str, source: str) -> sympy.Rational:
+    value = table[key]
+    if isinstance(value, bool) or not isinstance(value, (int, sympy.Rational)) or value <= 0:
+        raise InputError(f"{source}: {key} must be a positive number, got {value!r}")
+    return sympy.Rational(value)
+
+
+def _pattern(data: dict, source: str) -> Pattern:
+    if ("pattern" in data) == ("columns" in data):
+        raise InputError(f"{source}: give exactly one of 'pattern' (a name) and 'columns'")
+    if "pattern" in data:
+        try:
+            return pattern_from_name(_get(data, "pattern", str, source, ""))
+        except InputError as err:
+            raise InputError(f"{source}: pattern: {err}") from None
+    columns = _get(data, "columns", list, source, [])
+    if not columns or not all(
+        isinstance(c, list) and len(c) == 2 and all(isinstance(x, int) and not isinstance(x, bool) for x in c)
+        for c in columns
+    ):
+        raise InputError(f"{source}: columns must be a list of [s, e] pairs of integers")
+    n = max(e for _, e in columns)
+    if any(not 1 <= s <= e for s, e in columns):
+        raise InputError(f"{source}: columns: each [s, e] needs 1 <= s <= e")
+    result = check_pattern([[int(s <= i <= e) for s, e in columns] for i in range(1, n + 1)])
+    if not result.admissible:
+        raise InputError(f"{source}: columns are not admissible: {result.rule} fails: {result.reason}")
+    if list(result.pattern.columns) != [tuple(c) for c in columns]:
+        raise InputError(
+            f"{source}: columns are not in canonical order; write them as "
+            f"{[list(c) for c in result.pattern.columns]} (pattern {result.pattern.name})"
+        )
+    return result.pattern
+
+
+def _derive(mechanism: Mechanism, pattern: Pattern, line, source: str, where: str) -> Mechanism:
+    if not isinstance(line, dict):
+        raise InputError(f"{source}: {where} must be a table")
+    _known(line, _LINE, source, f"{where}.")
+    drive = _get(line, "drive", int, source, None, f"{where}.")
+    if not 1 <= drive <= pattern.drives:
+        raise InputError(f"{source}: {where}.drive {drive} is not one of the drives 1..{pattern.drives}")
+    s, e = pattern.columns[drive - 1]
+    kinds = _get(line, "meshes", list, source, [], f"{where}.")
+    if kinds and len(kinds) != e - s:
+        raise InputError(f"{source}: {where}.meshes needs {e - s} entries (steps on links {s}..{e - 1}), got {len(kinds)}")
+    try:
+        for segment, kind in zip(range(s, e), kinds):
+            if kind not in _KINDS:
+                raise InputError(f"{where}.meshes: unknown kind {kind!r} (use {', '.join(_KINDS)})")
+            mechanism = set_mesh_kind(mechanism, drive, segment, *_KINDS[kind])
+        for idler in _get(line, "idlers", list, source, [], f"{where}."):
+            if not isinstance(idler, dict) or set(idler) - {"link", "kind"} or "link" not in idler:
+                raise InputError(f"{where}.idlers: each idler is a table {{ link = m, kind = \"simple\" }}")
+            if not s <= idler["link"] < e:
+                raise InputError(f"{where}.idlers: line {drive} [{s}, {e}] has steps on links {s}..{e - 1}, not {idler['link']}")
+            mechanism = add_idler(mechanism, drive, idler["link"], idler.get("kind", "simple"))
+        reductions = _get(line, "reductions", int, source, 0, f"{where}.")
+        if reductions < 0:
+            raise InputError(f"{where}.reductions must be >= 0, got {reductions}")
+        for _ in range(reductions):
+            mechanism = add_reduction(mechanism, drive)
+    except InputError as err:
+        raise InputError(f"{source}: {err}") from None
+    return mechanism
+
+
+def _teeth(data: dict, mechanism: Mechanism, source: str) -> dict:
+    teeth = _get(data, "teeth", dict, source, {})
+    known = wheels(mechanism)
+    for key, value in teeth.items():
+        if key not in known:
+            raise InputError(f"{source}: teeth.{key}: no such wheel (this mechanism has N1..N{len(known)})")
+        if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+            raise InputError(f"{source}: teeth.{key} must be a positive integer, got {value!r}")
+    return dict(sorted(teeth.items(), key=lambda kv: int(kv[0][1:])))
+
+
+def _offsets(data: dict, pattern: Pattern, source: str) -> tuple | None:
+    if "offsets" not in data:
+        return None
+    values = _get(data, "offsets", list, source, [])
+    if len(values) != pattern.dof - 1:
+        raise InputError(f"{source}: offsets needs {pattern.dof - 1} entries (a_1..a_{pattern.dof - 1}), got {len(values)}")
+    return tuple(_positive({"offsets": v}, "offsets", source) for v in values)
+
+
+def centre_distance(module, n_p: int, n_q: int, kind: str):
+    """The centre distance of a parallel-axis mesh: m(N_p + N_q)/2, internal m|N_q − N_p|/2.
+
+    >>> centre_distance(sympy.Rational(3, 2), 64, 16, "external")
+    60
+    """
+    return sympy.Rational(module) * (n_p + n_q if kind == "external" else abs(n_q - n_p)) / 2
+
+
+def _check_fit(spec: MechanismSpec) -> None:
+    meshes = spec.mechanism.meshes()
+    for drive, (s, e) in enumerate(spec.pattern.columns, start=1):
+        for m in range(s, e):
+            step = [d for d in meshes if d["line"] == drive and d["segment"] == m]
+            if any(d["kind"] == "bevel" for d in step):
+                continue
+            missing = [w for d in step for w in (d["wheel_p"], d["wheel_q"]) if w not in spec.teeth]
+            if missing:
+                raise InputError(f"{spec.source}: the offset check of line {drive} on link {m} needs teeth {', '.join(missing)}")
+            sides = [centre_distance(spec.module, spec.teeth[d["wheel_p"]], spec.teeth[d["wheel_q"]], d["kind"]) for d in step]
+            offset = spec.offsets[m - 1]
+            if 2 * max(sides + [offset]) > sum(sides) + offset:
+                raise InputError(
+                    f"{spec.source}: line {drive} does not fit link {m}: centre distances "
+                    f"{' + '.join(map(str, sides))} cannot span the offset a_{m} = {offset}"
+                    + (" (one mesh: they must be equal)" if len(sides) == 1 else "")
+                )
