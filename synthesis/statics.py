@@ -1,8 +1,19 @@
 """Statics of a redundantly driven arm: τ = A ξ (Eq. 5, Sec. 2 and 4).
 
-This module holds the null space of the structure matrix and the sign
-normalisation of DESIGN.md §4 (Eq. 16 → Eq. 17).  Everything is exact when
-A is rational or symbolic.
+This module holds the null space of the structure matrix, the sign
+normalisation of DESIGN.md §4 (Eq. 16 → Eq. 17), the pseudo-inverse, the
+general solution ξ = A⁺τ + λμ (Eq. 11) with its orthogonality (Eq. 12), the
+unidirectional-controllability test and the bias that keeps every drive at
+or above a preload.  Everything is exact when A is rational or symbolic;
+a float entry is read as the decimal it prints as (40.96 → 1024/25).
+
+For k > n + 1 drives the homogeneous part has k − n dimensions and the bias
+is a linear programme (:func:`solve_torques`): the least total drive torque
+with every drive at or above the preload and under its limit.  It is solved
+by HiGHS in floats, and the optimal vertex is then recomputed exactly from
+the constraints HiGHS reports as active; the exact point is checked against
+every constraint, so what is returned is exact and feasible (optimal up to
+HiGHS's tolerance).
 """
 
 from __future__ import annotations
@@ -14,15 +25,41 @@ import sympy
 
 from .io import InputError
 
-__all__ = ["null_vector", "Normalized", "normalize_signs"]
+__all__ = [
+    "null_vector",
+    "null_space",
+    "Normalized",
+    "normalize_signs",
+    "pseudo_inverse",
+    "Controllability",
+    "unidirectional_controllability",
+    "Bias",
+    "least_bias",
+    "TorqueSolution",
+    "solve_torques",
+]
+
+
+def _exact(x):
+    return sympy.Rational(str(x)) if isinstance(x, sympy.Float) else x
 
 
 def _as_matrix(A) -> sympy.ImmutableMatrix:
-    A = sympy.ImmutableMatrix(A)
+    A = sympy.ImmutableMatrix(A).applyfunc(_exact)
     n, k = A.shape
     if k <= n:
         raise InputError(f"a structure matrix with {n} joints needs at least {n + 1} drives (columns), got {k}")
+    if not A.free_symbols and A.rank() < n:
+        raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
     return A
+
+
+def _column(v, length: int, what: str) -> sympy.ImmutableMatrix:
+    """A column of ``length`` exact entries, or InputError naming ``what``."""
+    v = sympy.ImmutableMatrix(v).applyfunc(_exact)
+    if v.shape not in ((length, 1), (1, length)):
+        raise InputError(f"{what} needs {length} entries, got {len(v)}")
+    return v.reshape(length, 1)
 
 
 def null_vector(A) -> sympy.ImmutableMatrix:
@@ -131,3 +168,283 @@ def normalize_signs(A, mu=None) -> Normalized:
     return Normalized(
         sympy.ImmutableMatrix(A * signs), sympy.ImmutableMatrix(signs * mu), tuple(flipped)
     )
+
+
+def null_space(A) -> sympy.ImmutableMatrix:
+    """A basis of the null space of A as the columns of a k × (k − n) matrix.
+
+    For k = n + 1 it is the single column :func:`null_vector`; for k > n + 1
+    the exact basis of :meth:`sympy.Matrix.nullspace`, each column scaled to
+    a primitive integer vector when A is rational.
+
+    Examples
+    --------
+    >>> null_space([[1, 1, 0, 0], [0, 1, 1, 1]]).T
+    Matrix([
+    [1, -1, 1, 0],
+    [1, -1, 0, 1]])
+    """
+    A = _as_matrix(A)
+    n, k = A.shape
+    if k == n + 1:
+        return null_vector(A)
+    basis = A.nullspace(simplify=True)
+    if len(basis) != k - n:
+        raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
+    scaled = []
+    for v in basis:
+        if all(x.is_rational for x in v):
+            v = v * math.lcm(*[sympy.Rational(x).q for x in v])
+            v = v / math.gcd(*[int(x) for x in v])
+        scaled.append(v)
+    return sympy.ImmutableMatrix.hstack(*scaled)
+
+
+def pseudo_inverse(A) -> sympy.ImmutableMatrix:
+    """The Moore–Penrose pseudo-inverse A⁺ = Aᵀ(AAᵀ)⁻¹ of a full-rank A (Eq. 11).
+
+    Examples
+    --------
+    >>> pseudo_inverse([[1, 1, 0], [0, 1, 1]])
+    Matrix([
+    [ 2/3, -1/3],
+    [ 1/3,  1/3],
+    [-1/3,  2/3]])
+    """
+    A = _as_matrix(A)
+    return sympy.ImmutableMatrix((A.T * (A * A.T).inv()).applyfunc(sympy.simplify))
+
+
+@dataclass(frozen=True)
+class Controllability:
+    """Whether the drives can all be kept unidirectional by a bias.
+
+    Attributes
+    ----------
+    controllable : bool
+        True when the null space holds a vector with no zero entry.
+    dead_drives : tuple of int
+        The 1-based drives that are zero on every null vector: no bias can
+        load them, so their meshes can unload (empty when controllable).
+    """
+
+    controllable: bool
+    dead_drives: tuple[int, ...]
+
+
+def unidirectional_controllability(A) -> Controllability:
+    """Test whether some null vector of A is free of zeros (rule R2, Sec. 3).
+
+    Entry j of every null vector vanishes exactly when row j of a null-space
+    basis is zero; otherwise a generic combination of the basis avoids every
+    zero, and redefining motor senses makes it positive.
+
+    Examples
+    --------
+    >>> unidirectional_controllability([[1, 1, 1], [1, 1, 2]])
+    Controllability(controllable=False, dead_drives=(3,))
+    >>> unidirectional_controllability([[1, -1, 0], [1, 0, -2]]).controllable
+    True
+    """
+    A = _as_matrix(A)
+    n, k = A.shape
+    if k == n + 1:
+        basis = sympy.ImmutableMatrix(
+            [(-1) ** j * A[:, [c for c in range(k) if c != j]].det() for j in range(k)]
+        )
+        if all(sympy.simplify(x) == 0 for x in basis):
+            raise InputError(f"the structure matrix has rank below {n}: its null space is more than a line")
+    else:
+        basis = null_space(A)
+    dead = tuple(j + 1 for j in range(k) if all(sympy.simplify(x) == 0 for x in basis[j, :]))
+    return Controllability(not dead, dead)
+
+
+def _require_controllable(A) -> None:
+    result = unidirectional_controllability(A)
+    if not result.controllable:
+        drives = ", ".join(map(str, result.dead_drives))
+        raise InputError(
+            f"not unidirectionally controllable: every null vector is zero on drive {drives}, "
+            "so no bias keeps its mesh loaded"
+        )
+
+
+@dataclass(frozen=True)
+class Bias:
+    """The bias λ of Eq. 11 for k = n + 1 drives and a required τ.
+
+    Attributes
+    ----------
+    least : sympy.Expr
+        max_j (ξ_min − (A⁺τ)_j)/μ_j: the least λ keeping every ξ_j ≥ ξ_min.
+    greatest : sympy.Expr or None
+        min_j (ξ̂_j − (A⁺τ)_j)/μ_j: the greatest λ keeping every ξ_j ≤ ξ̂_j
+        (None without limits).
+    binding : int
+        The 1-based drive that sits exactly at the preload at λ = least.
+    feasible : bool
+        least ≤ greatest (True without limits).
+    """
+
+    least: sympy.Expr
+    greatest: sympy.Expr | None
+    binding: int
+    feasible: bool
+
+
+def least_bias(A, torque, preload=0, limits=None, mu=None) -> Bias:
+    """The least bias λ that keeps every drive at or above a preload (DESIGN.md §4).
+
+    With ξ = A⁺τ + λμ and μ > 0, ξ_j ≥ ξ_min for all j exactly when
+    λ ≥ max_j (ξ_min − (A⁺τ)_j)/μ_j, and ξ_j ≤ ξ̂_j when
+    λ ≤ min_j (ξ̂_j − (A⁺τ)_j)/μ_j.
+
+    Parameters
+    ----------
+    A : matrix-like, n × (n+1), sign-normalised (μ > 0, Eq. 17)
+    torque : sequence of n numbers, the required τ
+    preload : number or sequence of k numbers, ξ_min
+    limits : sequence of k numbers, optional, ξ̂
+    mu : the null vector, :func:`null_vector` by default
+
+    Examples
+    --------
+    Eq. 17's arm holding τ = (100, 50) with every drive at 1 or more:
+
+    >>> from sympy import Rational as R
+    >>> A = [[R(1024, 25), -R(1024, 25), 0], [R(128, 25), 0, -24]]
+    >>> b = least_bias(A, [100, 50], preload=1)
+    >>> b.least, b.binding
+    (512221/2945536, 3)
+    >>> solve_torques(A, [100, 50], preload=1).drive_torques.T
+    Matrix([[925/64, 3075/256, 1]])
+    """
+    A = _as_matrix(A)
+    n, k = A.shape
+    mu = null_vector(A) if mu is None else _column(mu, k, "the null vector")
+    for j, m in enumerate(mu, start=1):
+        if not m.is_positive:
+            raise InputError(f"null vector entry {j} is {m}, not positive: normalise the motor senses first (Eq. 17)")
+    p = pseudo_inverse(A) * _column(torque, n, "the torque")
+    lows = _broadcast(preload, k, "the preload") - p
+    candidates = [sympy.simplify(lows[j] / mu[j]) for j in range(k)]
+    least = max(candidates)
+    binding = candidates.index(least) + 1
+    greatest = None
+    if limits is not None:
+        highs = _broadcast(limits, k, "the limits") - p
+        greatest = min(sympy.simplify(highs[j] / mu[j]) for j in range(k))
+    return Bias(least, greatest, binding, greatest is None or bool(least <= greatest))
+
+
+def _broadcast(value, k: int, what: str) -> sympy.ImmutableMatrix:
+    if isinstance(value, (list, tuple, sympy.MatrixBase)):
+        return _column(value, k, what)
+    return sympy.ImmutableMatrix([_exact(sympy.sympify(value))] * k)
+
+
+@dataclass(frozen=True)
+class TorqueSolution:
+    """Drive torques for a required joint torque, ξ = A⁺τ + N y (Eq. 11).
+
+    Attributes
+    ----------
+    drive_torques : sympy.ImmutableMatrix
+        ξ (k × 1), every entry at or above the preload (and under the
+        limits when given).
+    particular : sympy.ImmutableMatrix
+        A⁺τ, orthogonal to the null space (Eq. 12).
+    homogeneous : sympy.ImmutableMatrix
+        ξ − A⁺τ, in the null space: it changes no joint torque.
+    bias : tuple of sympy.Expr
+        The null-space coordinates y of the homogeneous part (λ for k = n+1).
+    """
+
+    drive_torques: sympy.ImmutableMatrix
+    particular: sympy.ImmutableMatrix
+    homogeneous: sympy.ImmutableMatrix
+    bias: tuple
+
+
+def solve_torques(A, torque, preload=0, limits=None) -> TorqueSolution | None:
+    """Drive torques producing τ with every drive at or above the preload (Eq. 11).
+
+    For k = n + 1 the bias is :func:`least_bias`; for k > n + 1 it is the
+    linear programme "least total drive torque Σξ_j subject to Aξ = τ,
+    ξ ≥ ξ_min, ξ ≤ ξ̂", solved by HiGHS and made exact (module docstring).
+    A must be sign-normalised for k = n + 1 (μ > 0); for k > n + 1 the
+    motor senses are taken as given.
+
+    Returns
+    -------
+    TorqueSolution, or None when no ξ within the limits produces τ.
+
+    Raises
+    ------
+    InputError
+        When a drive is zero on every null vector (not unidirectionally
+        controllable), or a length is wrong.
+
+    Examples
+    --------
+    >>> s = solve_torques([[1, -1, 0, 0], [0, 1, -1, -1]], [1, 0], preload=1)
+    >>> s.drive_torques.T, s.bias
+    (Matrix([[3, 2, 1, 1]]), (6/5, 6/5))
+    """
+    A = _as_matrix(A)
+    n, k = A.shape
+    _require_controllable(A)
+    tau = _column(torque, n, "the torque")
+    p = pseudo_inverse(A) * tau
+    if k == n + 1:
+        mu = null_vector(A)
+        bias = least_bias(A, tau, preload, limits, mu)
+        if not bias.feasible:
+            return None
+        return TorqueSolution(sympy.ImmutableMatrix(p + bias.least * mu), p, bias.least * mu, (bias.least,))
+    low = _broadcast(preload, k, "the preload")
+    high = None if limits is None else _broadcast(limits, k, "the limits")
+    xi = _exact_lp(A, tau, low, high)
+    if xi is None:
+        return None
+    N = null_space(A)
+    y = (N.T * N).inv() * N.T * (xi - p)
+    return TorqueSolution(xi, p, sympy.ImmutableMatrix(xi - p), tuple(y))
+
+
+def _exact_lp(A, tau, low, high):
+    """The exact vertex of min Σξ, Aξ = τ, low ≤ ξ ≤ high, or None if infeasible."""
+    from scipy.optimize import linprog
+
+    n, k = A.shape
+    f = lambda M: [[float(x) for x in M.row(i)] for i in range(M.rows)]  # noqa: E731
+    bounds = [(float(low[j]), None if high is None else float(high[j])) for j in range(k)]
+    res = linprog([1.0] * k, A_eq=f(A), b_eq=[float(x) for x in tau], bounds=bounds, method="highs")
+    if res.status == 2:
+        return None
+    if res.status != 0:
+        raise InputError(f"the linear programme for the bias failed: {res.message}")
+    fixed = {}
+    for j, x in enumerate(res.x):
+        scale = 1e-7 * max(1.0, abs(x))
+        if abs(x - float(low[j])) <= scale:
+            fixed[j] = low[j]
+        elif high is not None and abs(x - float(high[j])) <= scale:
+            fixed[j] = high[j]
+    xi = _vertex(A, tau, fixed)
+    if xi is None or any(xi[j] < low[j] or (high is not None and xi[j] > high[j]) for j in range(k)):
+        raise InputError("the linear programme's vertex could not be made exact")
+    return xi
+
+
+def _vertex(A, tau, fixed):
+    """The unique ξ with Aξ = τ and ξ_j = fixed[j], or None if not unique."""
+    k = A.cols
+    rows = [list(A.row(i)) for i in range(A.rows)] + [[1 if c == j else 0 for c in range(k)] for j in fixed]
+    M = sympy.Matrix(rows)
+    rhs = sympy.Matrix(list(tau) + list(fixed.values()))
+    if M.rank() < k:
+        return None
+    sol, params = M.gauss_jordan_solve(rhs)
+    return sympy.ImmutableMatrix(sol) if not params else None

@@ -1,0 +1,362 @@
+"""The available joint-torque domain D̂ = {Aξ : 0 ≤ ξ ≤ ξ̂} (Sec. 5, Eq. 18–25).
+
+D̂ is a zonotope.  Every set S of n − 1 columns of A that spans a hyperplane
+gives a normal c (c·A_s = 0 for s in S, the cofactors of Eq. 22) and a pair
+of facets (DESIGN.md §5):
+
+    Σ_j min(0, c·A_j) ξ̂_j  ≤  c·τ  ≤  Σ_j max(0, c·A_j) ξ̂_j.
+
+For k = n + 1 there are n(n+1)/2 such hyperplanes, n(n+1) facets (Eq. 23),
+and each bound holds a single limit ξ̂_j.  Choices where DESIGN.md is silent:
+
+* a rational normal is scaled to a primitive integer vector whose first
+  non-zero entry is positive; parallel hyperplanes from different sets S are
+  one inequality;
+* inequalities are ordered by the drives left out of S, lexicographically
+  (for Eq. 17 that is τ₁, τ₂, τ₁ − 8τ₂, the order of Eq. 19);
+* without limits the bounds are symbolic in ``xi1 .. xik`` (positive
+  symbols); a symbolic A gives bounds with ``Min``/``Max`` and no vertices
+  (their signs are unknown) — :func:`closed_form` is the readable form;
+* ``both_senses=True`` gives {Aξ : −ξ̂ ≤ ξ ≤ ξ̂}, the domain of drives that
+  may push either way (the fail-safe analysis of Sec. 7);
+* vertices are listed counter-clockwise from the one with the least angle
+  for n = 2, otherwise in the binary order of the corner ξ they come from.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import sympy
+from sympy.polys.matrices import DomainMatrix
+
+from .io import InputError, exact_str
+from .statics import _as_matrix, _broadcast
+from .templating import render
+
+__all__ = [
+    "limit_symbols",
+    "Inequality",
+    "TorqueDomain",
+    "hyperplanes",
+    "torque_domain",
+    "BoundaryPlane",
+    "closed_form",
+]
+
+
+def limit_symbols(k: int) -> tuple[sympy.Symbol, ...]:
+    """The symbols ξ̂₁ … ξ̂ₖ of the drive limits, named ``xi1 .. xik``.
+
+    >>> limit_symbols(3)
+    (xi1, xi2, xi3)
+    """
+    return sympy.symbols(f"xi1:{k + 1}", positive=True)
+
+
+def _primitive(c: list) -> list:
+    """Scale a normal: primitive integer when rational; first non-zero positive."""
+    if all(x.is_rational for x in c):
+        q = [sympy.Rational(x) for x in c]
+        c = [x * math.lcm(*[y.q for y in q]) for x in q]
+        g = math.gcd(*[int(x) for x in c])
+        c = [sympy.Integer(x / g) for x in c]
+    else:
+        c = [sympy.factor(x) for x in c]
+    first = next(x for x in c if x != 0)
+    if first.is_negative or (first.is_negative is None and first.could_extract_minus_sign()):
+        c = [-x for x in c]
+    return c
+
+
+def _cofactor_normal(A_S: sympy.Matrix) -> list:
+    """c with c·a = det[A_S | a] for every column a (Eq. 22's cofactors)."""
+    n = A_S.rows
+    if n == 1:
+        return [sympy.Integer(1)]
+    return [(-1) ** r * A_S[[q for q in range(n) if q != r], :].det(method="berkowitz") for r in range(n)]
+
+
+def hyperplanes(A) -> list[tuple[sympy.ImmutableMatrix, tuple[int, ...]]]:
+    """The distinct facet normals of D̂ with the drives whose columns span each.
+
+    Parameters
+    ----------
+    A : matrix-like, n × k
+
+    Returns
+    -------
+    list of (normal, spanning)
+        ``normal`` an n × 1 matrix (see the module notes for its scaling),
+        ``spanning`` the 1-based drives j with c·A_j = 0.
+
+    Examples
+    --------
+    >>> [(list(c), s) for c, s in hyperplanes([[40, -40, 0], [5, 0, -24]])]
+    [([1, 0], (3,)), ([0, 1], (2,)), ([1, -8], (1,))]
+    """
+    A = _as_matrix(A)
+    n, k = A.shape
+    seen, out = set(), []
+    subsets = sorted(itertools.combinations(range(k), n - 1), key=lambda S: [j for j in range(k) if j not in S])
+    for S in subsets:
+        c = _cofactor_normal(A[:, list(S)])
+        if all(sympy.expand(x) == 0 for x in c):
+            continue
+        c = _primitive(c)
+        key = tuple(sympy.expand(x) for x in c)
+        if key in seen:
+            continue
+        seen.add(key)
+        along = [sympy.expand(sum(c[r] * A[r, j] for r in range(n))) for j in range(k)]
+        out.append((sympy.ImmutableMatrix(c), tuple(j + 1 for j in range(k) if along[j] == 0)))
+    return out
+
+
+@dataclass(frozen=True)
+class Inequality:
+    """lower ≤ normalᵀ τ ≤ upper: one hyperplane of D̂ and its two facets.
+
+    Attributes
+    ----------
+    normal : sympy.ImmutableMatrix
+        c, n × 1.
+    lower, upper : sympy.Expr
+        The bounds, numbers or expressions in the limits.
+    spanning : tuple of int
+        The 1-based drives whose columns lie in the hyperplane (c·A_j = 0).
+    """
+
+    normal: sympy.ImmutableMatrix
+    lower: sympy.Expr
+    upper: sympy.Expr
+    spanning: tuple[int, ...]
+
+    def expression(self, torques=None) -> sympy.Expr:
+        """cᵀτ in the symbols ``tau1 .. taun`` (or the given ones)."""
+        tau = torques or sympy.symbols(f"tau1:{len(self.normal) + 1}")
+        return sum(c * t for c, t in zip(self.normal, tau))
+
+    def to_dict(self) -> dict:
+        """The JSON form: normal as integers or strings, bounds as exact strings."""
+        return {
+            "normal": [int(x) if x.is_Integer else exact_str(x) for x in self.normal],
+            "lower": _json_number(self.lower),
+            "upper": _json_number(self.upper),
+            "spanning": list(self.spanning),
+        }
+
+
+def _json_number(x):
+    return int(x) if x.is_Integer else exact_str(x)
+
+
+@dataclass(frozen=True)
+class TorqueDomain:
+    """The available joint-torque domain of a structure matrix.
+
+    Attributes
+    ----------
+    structure_matrix : sympy.ImmutableMatrix
+    limits : tuple
+        ξ̂, numbers or the symbols of :func:`limit_symbols`.
+    inequalities : tuple of Inequality
+    vertices : tuple of sympy.ImmutableMatrix
+        Empty when A is symbolic.
+    both_senses : bool
+        True for {Aξ : −ξ̂ ≤ ξ ≤ ξ̂}.
+    """
+
+    structure_matrix: sympy.ImmutableMatrix
+    limits: tuple
+    inequalities: tuple[Inequality, ...]
+    vertices: tuple[sympy.ImmutableMatrix, ...]
+    both_senses: bool = False
+
+    def contains(self, torque) -> bool:
+        """Whether τ satisfies every inequality (exactly; needs numeric limits).
+
+        >>> torque_domain([[1, -1, 0], [1, 0, -1]], [1, 1, 1]).contains([1, 1])
+        True
+        """
+        tau = list(torque)
+        return all(bool(q.lower <= q.expression(tau) <= q.upper) for q in self.inequalities)
+
+    def to_dict(self) -> dict:
+        """The JSON contract: inequalities and vertices, exact strings or numbers."""
+        return {
+            "inequalities": [q.to_dict() for q in self.inequalities],
+            "vertices": [[_json_number(x) for x in v] for v in self.vertices],
+        }
+
+    def text(self) -> str:
+        """One inequality a line, then the vertices."""
+        lines = [f"{sympy.sstr(q.lower)} <= {sympy.sstr(q.expression())} <= {sympy.sstr(q.upper)}" for q in self.inequalities]
+        if self.vertices:
+            lines.append(f"vertices ({len(self.vertices)}):")
+            lines += ["  (" + ", ".join(exact_str(x) for x in v) + ")" for v in self.vertices]
+        return "\n".join(lines) + "\n"
+
+    def latex(self) -> str:
+        """The inequalities as a LaTeX ``align*`` fragment (needs amsmath)."""
+        names = {x: rf"\hat{{\xi}}_{{{j}}}" for j, x in enumerate(limit_symbols(len(self.limits)), 1)}
+        rows = [
+            (
+                sympy.latex(q.lower, symbol_names=names),
+                sympy.latex(q.expression(_tau_symbols(len(q.normal)))),
+                sympy.latex(q.upper, symbol_names=names),
+            )
+            for q in self.inequalities
+        ]
+        return render("domain.tex", rows=rows, both_senses=self.both_senses)
+
+
+def _tau_symbols(n: int):
+    return sympy.symbols(f"tau_1:{n + 1}")
+
+
+def torque_domain(A, limits=None, both_senses: bool = False) -> TorqueDomain:
+    """The available joint-torque domain: its facets and vertices (Eq. 19, 23).
+
+    Parameters
+    ----------
+    A : matrix-like, n × k, k ≥ n + 1
+    limits : sequence of k non-negative numbers, optional
+        ξ̂; the symbols ``xi1 .. xik`` when omitted.
+    both_senses : bool
+        Drives in both senses, −ξ̂ ≤ ξ ≤ ξ̂ (Sec. 7), instead of 0 ≤ ξ ≤ ξ̂.
+
+    Raises
+    ------
+    InputError
+        k ≤ n, rank below n, a wrong number of limits or a negative one.
+
+    Examples
+    --------
+    Eq. 19 from Eq. 17's matrix:
+
+    >>> from sympy import Rational as R
+    >>> D = torque_domain([[R(1024, 25), -R(1024, 25), 0], [R(128, 25), 0, -24]])
+    >>> print(D.text(), end="")
+    -1024*xi2/25 <= tau1 <= 1024*xi1/25
+    -24*xi3 <= tau2 <= 128*xi1/25
+    -1024*xi2/25 <= tau1 - 8*tau2 <= 192*xi3
+    vertices (6):
+      (-1024*xi2/25, -24*xi3)
+      (0, -24*xi3)
+      (1024*xi1/25, 128*xi1/25 - 24*xi3)
+      (1024*xi1/25, 128*xi1/25)
+      (1024*xi1/25 - 1024*xi2/25, 128*xi1/25)
+      (-1024*xi2/25, 0)
+    """
+    A = _as_matrix(A)
+    n, k = A.shape
+    xi = limit_symbols(k) if limits is None else tuple(_broadcast(list(limits), k, "the limits"))
+    for j, x in enumerate(xi, start=1):
+        if x.is_negative:
+            raise InputError(f"limit {j} is negative ({x}); drive limits must be at least 0")
+    planes = hyperplanes(A)
+    inequalities = []
+    for c, spanning in planes:
+        d = [sympy.expand((c.T * A[:, j])[0]) for j in range(k)]
+        if both_senses:
+            half = sum(abs(d[j]) * xi[j] for j in range(k))
+            lower, upper = -half, half
+        else:
+            lower = sum(sympy.Min(0, d[j]) * xi[j] for j in range(k))
+            upper = sum(sympy.Max(0, d[j]) * xi[j] for j in range(k))
+        inequalities.append(Inequality(c, lower, upper, spanning))
+    vertices = () if A.free_symbols else _vertices(A, xi, planes, both_senses)
+    return TorqueDomain(A, xi, tuple(inequalities), vertices, both_senses)
+
+
+def _vertices(A, xi, planes, both_senses):
+    """Corner images Aξ (ξ_j ∈ {0 or −ξ̂_j, ξ̂_j}) on facets whose normals span Rⁿ."""
+    n, k = A.shape
+    signs = [[sympy.sign((c.T * A[:, j])[0]) for j in range(k)] for c, _ in planes]
+    out = []
+    for bits in itertools.product((0, 1), repeat=k):
+        tight = [
+            planes[p][0]
+            for p, s in enumerate(signs)
+            if all(s[j] == 0 or (s[j] > 0) == bool(bits[j]) for j in range(k))
+            or all(s[j] == 0 or (s[j] < 0) == bool(bits[j]) for j in range(k))
+        ]
+        if len(tight) < n or DomainMatrix.from_Matrix(sympy.Matrix.hstack(*tight)).rank() < n:
+            continue
+        low = [-x if both_senses else 0 for x in xi]
+        corner = sympy.Matrix([xi[j] if bits[j] else low[j] for j in range(k)])
+        out.append((bits, sympy.ImmutableMatrix((A * corner).applyfunc(sympy.expand))))
+    if n == 2:
+        probe = [sympy.Matrix(A * sympy.Matrix([1 if b else (-1 if both_senses else 0) for b in bits])) for bits, _ in out]
+        centre = sum(probe, sympy.zeros(2, 1)) / len(probe)
+        angles = [math.atan2(float(p[1] - centre[1]), float(p[0] - centre[0])) for p in probe]
+        out = [v for _, v in sorted(zip(angles, out), key=lambda t: t[0])]
+        return tuple(v for _, v in out)
+    return tuple(v for _, v in out)
+
+
+@dataclass(frozen=True)
+class BoundaryPlane:
+    """One boundary hyperplane of Eq. 23 for k = n + 1, in closed form.
+
+    With drives i and j left out, c·τ lies between the two values
+    (c·A_i) ξ̂_i and (c·A_j) ξ̂_j, whose coefficients are ± the maximal minors
+    |A without column j| and |A without column i| (Eq. 23–24): one is
+    positive and one negative when μ > 0.
+
+    Attributes
+    ----------
+    omitted : tuple of int
+        The 1-based pair (i, j), i < j.
+    normal : sympy.ImmutableMatrix
+        c_r = (−1)^(r+1) |A_ij without row r| (Eq. 22).
+    coefficients : tuple of sympy.Expr
+        (c·A_i, c·A_j).
+    """
+
+    omitted: tuple[int, int]
+    normal: sympy.ImmutableMatrix
+    coefficients: tuple[sympy.Expr, sympy.Expr]
+
+    def bounds(self, limits=None) -> tuple[sympy.Expr, sympy.Expr]:
+        """The two values c·A_i ξ̂_i and c·A_j ξ̂_j that c·τ lies between."""
+        xi = limits or limit_symbols(max(self.omitted))
+        i, j = self.omitted
+        return self.coefficients[0] * xi[i - 1], self.coefficients[1] * xi[j - 1]
+
+    def latex(self) -> str:
+        r"""``c^T \tau`` between the two bounds, as LaTeX."""
+        tau = _tau_symbols(len(self.normal))
+        i, j = self.omitted
+        lhs = sympy.latex(sum(c * t for c, t in zip(self.normal, tau)))
+        a, b = (sympy.latex(x) for x in self.coefficients)
+        return rf"{lhs} \in \left[\min, \max\right]\left({a}\,\hat\xi_{{{i}}},\ {b}\,\hat\xi_{{{j}}}\right)"
+
+
+def closed_form(A) -> tuple[BoundaryPlane, ...]:
+    """The n(n+1)/2 boundary hyperplanes of Eq. 22–24 for an n × (n+1) A.
+
+    Works for a symbolic A (entries a_ij or tooth ratios): every normal entry
+    and coefficient is a sub-matrix determinant, factored.
+
+    Examples
+    --------
+    >>> a = sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23"))
+    >>> p = closed_form(a)[0]
+    >>> p.omitted, list(p.normal), p.coefficients
+    ((1, 2), [a23, -a13], (a11*a23 - a13*a21, a12*a23 - a13*a22))
+    """
+    A = sympy.ImmutableMatrix(A)
+    n, k = A.shape
+    if k != n + 1:
+        raise InputError(f"the closed form of Eq. 23 needs k = n + 1 drives; this matrix has n = {n}, k = {k}")
+    out = []
+    for i, j in itertools.combinations(range(k), 2):
+        keep = [s for s in range(k) if s not in (i, j)]
+        c = [sympy.factor(x) for x in _cofactor_normal(A[:, keep])]
+        coeff = tuple(sympy.factor(sum(c[r] * A[r, s] for r in range(n))) for s in (i, j))
+        out.append(BoundaryPlane((i + 1, j + 1), sympy.ImmutableMatrix(c), coeff))
+    return tuple(out)
