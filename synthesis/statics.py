@@ -37,6 +37,7 @@ __all__ = [
     "least_bias",
     "TorqueSolution",
     "solve_torques",
+    "exact_linprog",
 ]
 
 
@@ -415,36 +416,87 @@ def solve_torques(A, torque, preload=0, limits=None) -> TorqueSolution | None:
 
 def _exact_lp(A, tau, low, high):
     """The exact vertex of min Σξ, Aξ = τ, low ≤ ξ ≤ high, or None if infeasible."""
+    k = A.cols
+    bounds = [(low[j], None if high is None else high[j]) for j in range(k)]
+    return exact_linprog([1] * k, eq=(A, tau), bounds=bounds)
+
+
+def exact_linprog(cost, ub=None, eq=None, bounds=None):
+    """Minimise costᵀx subject to G x ≤ h, E x = f and bounds, exactly.
+
+    HiGHS solves the programme in floats; the constraints active at its
+    (basic) optimum are then solved exactly, and the exact point is checked
+    against every constraint.  Should the active set not fix the point (a
+    degenerate optimum), the float point is rationalised and checked instead.
+
+    Parameters
+    ----------
+    cost : sequence of exact numbers, length m
+    ub, eq : pair (matrix, column), optional
+        G x ≤ h and E x = f.
+    bounds : list of (lower, upper) pairs, optional
+        None for an open side; x ≥ 0 by default.
+
+    Returns
+    -------
+    sympy.ImmutableMatrix or None
+        The exact optimum, or None when the programme is infeasible.
+
+    Examples
+    --------
+    >>> exact_linprog([1, 1], ub=([[-1, -2], [-3, -1]], [-2, -3])).T
+    Matrix([[4/5, 3/5]])
+    """
     from scipy.optimize import linprog
 
-    n, k = A.shape
-    f = lambda M: [[float(x) for x in M.row(i)] for i in range(M.rows)]  # noqa: E731
-    bounds = [(float(low[j]), None if high is None else float(high[j])) for j in range(k)]
-    res = linprog([1.0] * k, A_eq=f(A), b_eq=[float(x) for x in tau], bounds=bounds, method="highs")
+    m = len(cost)
+    bounds = bounds or [(0, None)] * m
+    G, h = (sympy.Matrix(ub[0]), sympy.Matrix(ub[1])) if ub else (sympy.zeros(0, m), sympy.zeros(0, 1))
+    E, f = (sympy.Matrix(eq[0]), sympy.Matrix(eq[1])) if eq else (sympy.zeros(0, m), sympy.zeros(0, 1))
+    fl = lambda M: [[float(x) for x in M.row(i)] for i in range(M.rows)] or None  # noqa: E731
+    res = linprog(
+        [float(c) for c in cost],
+        A_ub=fl(G), b_ub=[float(x) for x in h] or None,
+        A_eq=fl(E), b_eq=[float(x) for x in f] or None,
+        bounds=[(None if lo is None else float(lo), None if hi is None else float(hi)) for lo, hi in bounds],
+        method="highs",
+    )
     if res.status == 2:
         return None
     if res.status != 0:
-        raise InputError(f"the linear programme for the bias failed: {res.message}")
-    fixed = {}
-    for j, x in enumerate(res.x):
-        scale = 1e-7 * max(1.0, abs(x))
-        if abs(x - float(low[j])) <= scale:
-            fixed[j] = low[j]
-        elif high is not None and abs(x - float(high[j])) <= scale:
-            fixed[j] = high[j]
-    xi = _vertex(A, tau, fixed)
-    if xi is None or any(xi[j] < low[j] or (high is not None and xi[j] > high[j]) for j in range(k)):
-        raise InputError("the linear programme's vertex could not be made exact")
-    return xi
+        raise InputError(f"the linear programme failed: {res.message}")
+    x = res.x
+    close = lambda a, b: abs(a - float(b)) <= 1e-7 * max(1.0, abs(a), abs(float(b)))  # noqa: E731
+    rows = [E.row(i) for i in range(E.rows)]
+    rhs = list(f)
+    for i in range(G.rows):
+        if close(float(sum(float(G[i, j]) * x[j] for j in range(m))), h[i]):
+            rows.append(G.row(i))
+            rhs.append(h[i])
+    for j, (lo, hi) in enumerate(bounds):
+        for b in (lo, hi):
+            if b is not None and close(x[j], b):
+                rows.append(sympy.Matrix([[1 if c == j else 0 for c in range(m)]]))
+                rhs.append(b)
+    point = None
+    if rows:
+        M = sympy.Matrix.vstack(*rows)
+        if M.rank() == m:
+            try:
+                sol, params = M.gauss_jordan_solve(sympy.Matrix(rhs))
+                point = sympy.ImmutableMatrix(sol)
+            except ValueError:
+                point = None
+    if point is None or not _satisfies(point, G, h, E, f, bounds):
+        point = sympy.ImmutableMatrix([sympy.nsimplify(v, rational=True, tolerance=1e-9) for v in x])
+        if not _satisfies(point, G, h, E, f, bounds):
+            raise InputError("the linear programme's optimum could not be made exact")
+    return point
 
 
-def _vertex(A, tau, fixed):
-    """The unique ξ with Aξ = τ and ξ_j = fixed[j], or None if not unique."""
-    k = A.cols
-    rows = [list(A.row(i)) for i in range(A.rows)] + [[1 if c == j else 0 for c in range(k)] for j in fixed]
-    M = sympy.Matrix(rows)
-    rhs = sympy.Matrix(list(tau) + list(fixed.values()))
-    if M.rank() < k:
-        return None
-    sol, params = M.gauss_jordan_solve(rhs)
-    return sympy.ImmutableMatrix(sol) if not params else None
+def _satisfies(x, G, h, E, f, bounds) -> bool:
+    return (
+        all(v <= 0 for v in G * x - h)
+        and all(v == 0 for v in E * x - f)
+        and all((lo is None or x[j] >= lo) and (hi is None or x[j] <= hi) for j, (lo, hi) in enumerate(bounds))
+    )
