@@ -97,7 +97,7 @@ def hyperplanes(A) -> list[tuple[sympy.ImmutableMatrix, tuple[int, ...]]]:
     >>> [(list(c), s) for c, s in hyperplanes([[40, -40, 0], [5, 0, -24]])]
     [([1, 0], (3,)), ([0, 1], (2,)), ([1, -8], (1,))]
     """
-    A = _as_matrix(A)
+    A = _as_matrix(A, square=True)
     n, k = A.shape
     seen, out = set(), []
     subsets = sorted(itertools.combinations(range(k), n - 1), key=lambda S: [j for j in range(k) if j not in S])
@@ -251,7 +251,7 @@ def torque_domain(A, limits=None, both_senses: bool = False) -> TorqueDomain:
       (1024*xi1/25 - 1024*xi2/25, 128*xi1/25)
       (-1024*xi2/25, 0)
     """
-    A = _as_matrix(A)
+    A = _as_matrix(A, square=both_senses)
     n, k = A.shape
     xi = limit_symbols(k) if limits is None else tuple(_broadcast(list(limits), k, "the limits"))
     for j, x in enumerate(xi, start=1):

@@ -45,10 +45,11 @@ def _exact(x):
     return sympy.Rational(str(x)) if isinstance(x, sympy.Float) else x
 
 
-def _as_matrix(A) -> sympy.ImmutableMatrix:
+def _as_matrix(A, square: bool = False) -> sympy.ImmutableMatrix:
+    """A as an exact matrix with k ≥ n + 1 (k ≥ n when ``square``) and full rank."""
     A = sympy.ImmutableMatrix(A).applyfunc(_exact)
     n, k = A.shape
-    if k <= n:
+    if k < n or (k == n and not square):
         raise InputError(f"a structure matrix with {n} joints needs at least {n + 1} drives (columns), got {k}")
     if not A.free_symbols and A.rank() < n:
         raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")

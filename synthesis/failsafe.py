@@ -1,0 +1,95 @@
+"""Fail-safe analysis: the arm with one drive lost (Sec. 7).
+
+With drive j lost, the remaining n × (k − 1) matrix still has rank n when
+R2 holds for these numbers, so every joint torque is still reachable — but
+only when the remaining drives may push in both senses, so the torque domain
+becomes {A' ξ : −ξ̂ ≤ ξ ≤ ξ̂}.  Backlash control survives only when the
+remaining matrix still has a null vector free of zeros, which needs
+k − 1 ≥ n + 1, i.e. k ≥ n + 2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+
+from .domain import TorqueDomain, torque_domain
+from .statics import _as_matrix, unidirectional_controllability
+
+__all__ = ["LostDrive", "failsafe"]
+
+
+@dataclass(frozen=True)
+class LostDrive:
+    """What remains of the arm when one drive fails.
+
+    Attributes
+    ----------
+    drive : int
+        The 1-based drive lost.
+    drives : tuple of int
+        The remaining drives, in the original numbering.
+    remaining_matrix : sympy.ImmutableMatrix
+        A without column ``drive``.
+    every_torque_reachable : bool
+        The remaining matrix has rank n (with drives in both senses).
+    domain : TorqueDomain or None
+        The reachable joint torques with the remaining drives in both senses
+        (symbolic in the limits of the remaining drives, renumbered 1..k−1,
+        unless limits are given); None when the rank drops.
+    backlash_control : bool
+        A bias can still keep every remaining drive unidirectional.
+    """
+
+    drive: int
+    drives: tuple[int, ...]
+    remaining_matrix: sympy.ImmutableMatrix
+    every_torque_reachable: bool
+    domain: TorqueDomain | None
+    backlash_control: bool
+
+    def to_dict(self) -> dict:
+        return {
+            "drive": self.drive,
+            "remaining_drives": list(self.drives),
+            "every_torque_reachable": self.every_torque_reachable,
+            "backlash_control": self.backlash_control,
+            "domain": None if self.domain is None else self.domain.to_dict(),
+        }
+
+
+def failsafe(A, limits=None) -> tuple[LostDrive, ...]:
+    """For each drive in turn, the arm with that drive lost (Sec. 7).
+
+    Parameters
+    ----------
+    A : matrix-like, n × k
+    limits : sequence of k numbers, optional
+        ξ̂ of all k drives; the lost drive's entry is dropped.
+
+    Examples
+    --------
+    Eq. 17's arm keeps every torque but loses backlash control:
+
+    >>> from sympy import Rational as R
+    >>> out = failsafe([[R(1024, 25), -R(1024, 25), 0], [R(128, 25), 0, -24]])
+    >>> [(x.drive, x.every_torque_reachable, x.backlash_control) for x in out]
+    [(1, True, False), (2, True, False), (3, True, False)]
+    >>> [str(q.upper) for q in out[0].domain.inequalities]
+    ['1024*xi1/25', '24*xi2']
+    """
+    A = _as_matrix(A)
+    n, k = A.shape
+    out = []
+    for j in range(1, k + 1):
+        keep = [s for s in range(k) if s != j - 1]
+        rest = sympy.ImmutableMatrix(A[:, keep])
+        full = rest.free_symbols or rest.rank() == n
+        domain = None
+        if full:
+            sub = None if limits is None else [list(limits)[s] for s in keep]
+            domain = torque_domain(rest, sub, both_senses=True)
+        control = bool(full) and k - 1 > n and unidirectional_controllability(rest).controllable
+        out.append(LostDrive(j, tuple(s + 1 for s in keep), rest, bool(full), domain, control))
+    return tuple(out)
