@@ -15,12 +15,13 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
 import sympy
 
-__all__ = ["InputError", "parse_json", "parse_number", "parse_matrix", "exact_str", "atomic_open", "atomic_write"]
+__all__ = ["InputError", "parse_json", "parse_number", "parse_matrix", "exact_str", "atomic_open", "atomic_directory", "atomic_write"]
 
 
 class InputError(ValueError):
@@ -117,6 +118,42 @@ def atomic_open(path: str | os.PathLike, mode: str = "w"):
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+@contextlib.contextmanager
+def atomic_directory(path: str | os.PathLike):
+    """Build a folder under a temporary name; put it in place on success.
+
+    Yields the temporary folder.  When the block ends normally the previous
+    folder at ``path`` (if any) is moved aside and the new one renamed into
+    its place, then the old one is deleted; when it raises (or the run is
+    interrupted) the temporary folder is deleted and ``path`` is untouched.
+    A run killed outright leaves at most a hidden ``.<name>.*.tmp`` folder
+    beside ``path``, never a partial ``path``.
+
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp()) / "cat"
+    >>> with atomic_directory(d) as tmp:
+    ...     _ = (tmp / "a.txt").write_text("new")
+    >>> sorted(p.name for p in d.parent.iterdir()), (d / "a.txt").read_text()
+    (['cat'], 'new')
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp"))
+    try:
+        yield tmp
+        os.chmod(tmp, 0o755)
+        old = None
+        if path.exists():
+            old = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".old"))
+            os.rename(path, old / path.name)
+        os.rename(tmp, path)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
 
 
 def atomic_write(path: str | os.PathLike, data: str | bytes) -> Path:
