@@ -33,12 +33,16 @@ __all__ = [
 
 @functools.lru_cache(maxsize=None)
 def tooth_symbol(name: str) -> sympy.Symbol:
-    """The tooth number of a wheel as a positive integer symbol.
+    """The tooth number of a wheel as a positive symbol.
+
+    It is not declared an integer: sympy would then call N2/N1 rational,
+    and a test such as ``is_rational`` could not tell a symbolic entry of A
+    from a number.
 
     >>> tooth_symbol("N3").is_positive
     True
     """
-    return sympy.Symbol(name, positive=True, integer=True)
+    return sympy.Symbol(name, positive=True)
 
 
 def joint_angles(dof: int) -> list[sympy.Symbol]:

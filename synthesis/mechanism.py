@@ -31,7 +31,7 @@ import networkx as nx
 
 from .io import InputError
 
-__all__ = ["Mechanism", "MESH_SIGNS", "link", "validate", "wheels"]
+__all__ = ["Mechanism", "MESH_SIGNS", "link", "validate", "wheels", "graph_dict"]
 
 #: The sign of ω_{q/c} = ±(N_p/N_q)·ω_{p/c} for each mesh kind.  A bevel
 #: mesh's sign depends on the axis directions: −1 when both axes point toward
@@ -188,3 +188,44 @@ def _check_mesh(mechanism: Mechanism, d: dict) -> None:
                 f"{name}: the pairs from {body} to the carrier {d['carrier']} lie on axes "
                 f"{', '.join(sorted(axes))}, not on one axis (coaxial rule)"
             )
+
+
+def graph_dict(mechanism: Mechanism, teeth: dict | None = None) -> dict:
+    """The graph as plain data: bodies, turning pairs and meshes.
+
+    Tooth numbers are ``None`` where ``teeth`` does not give them.
+
+    Examples
+    --------
+    >>> from synthesis.construction import transmission_line
+    >>> graph_dict(transmission_line((1, 2)), {"N1": 64})["meshes"]
+    [{'bodies': ['G1.1', 'L2'], 'wheels': [{'symbol': 'N1', 'teeth': 64}, {'symbol': 'N2', 'teeth': None}], 'carrier': 'L1', 'kind': 'external', 'sign': -1, 'line': 1}]
+    """
+    teeth = teeth or {}
+    drives = {pair: j for j, pair in enumerate(mechanism.actuators, start=1)}
+    on = wheels(mechanism)
+    return {
+        "bodies": [
+            {
+                "name": b,
+                "kind": "ground" if b == link(0) else "link" if b.startswith("L") else "gear",
+                "wheels": [{"symbol": w, "teeth": teeth.get(w)} for w, body in on.items() if body == b],
+            }
+            for b in mechanism.bodies()
+        ],
+        "turning_pairs": [
+            {"bodies": [d["parent"], d["child"]], "axis": d["axis"], "actuator": drives.get((d["parent"], d["child"]))}
+            for d in mechanism.turning_pairs()
+        ],
+        "meshes": [
+            {
+                "bodies": [d["p"], d["q"]],
+                "wheels": [{"symbol": w, "teeth": teeth.get(w)} for w in (d["wheel_p"], d["wheel_q"])],
+                "carrier": d["carrier"],
+                "kind": d["kind"],
+                "sign": d["sign"],
+                "line": d["line"],
+            }
+            for d in mechanism.meshes()
+        ],
+    }
