@@ -1,0 +1,336 @@
+"""Catalogs of basic mechanisms, one entry per admissible pattern (Sec. 3).
+
+For every admissible pattern of an n-DOF arm with k drives, in catalog
+order, an entry holds: the pattern (the paper's ``#`` table), its basic
+mechanism's graph (DOT, and SVG rendered by Graphviz's ``dot``) and a
+functional sketch (SVG, :mod:`synthesis.sketch`), the structure matrix in
+tooth numbers (the form of Eq. 15), the signs of its null vector, the
+symbolic boundary of the available joint-torque domain (Eq. 23, or all
+facets for k > n+1) and the fail-safe note (Sec. 7).
+
+A catalog folder holds::
+
+    catalog.json      every entry; validated against catalog.schema.json
+    catalog.tex       a standalone LaTeX document (catalog.pdf beside it
+                      when pdflatex is on the machine)
+    index.md          the same for a code host, with the pictures
+    graphs/NAME.dot   the graph; graphs/NAME.svg and graphs/NAME.pdf rendered
+    sketches/NAME.svg the functional sketch
+
+The folder is built under a temporary name and renamed into place, so an
+interrupted run leaves the previous catalog as it was; the same input gives
+the same bytes whatever the number of worker processes.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import re
+import shutil
+import subprocess
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Callable
+
+import sympy
+
+from .construction import basic_mechanism
+from .diagrams import to_dot
+from .domain import closed_form, limit_symbols, torque_domain
+from .io import InputError, atomic_directory, exact_str
+from .kinematics import structure_matrix
+from .patterns import Pattern, admissible_patterns, family_latex
+from .sketch import sketch_svg
+from .statics import null_space, null_vector, unidirectional_controllability
+from .templating import render
+
+__all__ = ["catalog_entry", "build_catalog", "catalog_schema"]
+
+#: Fixed dates, so that the PDFs of pdflatex and of Graphviz's cairo are the
+#: same bytes on every run.
+_REPRODUCIBLE = {"SOURCE_DATE_EPOCH": "0", "FORCE_SOURCE_DATE": "1"}
+
+
+def _sign(x: sympy.Expr) -> str:
+    if x.is_positive:
+        return "+"
+    if x.is_negative:
+        return "-"
+    if x.is_zero:
+        return "0"
+    return "?"
+
+
+def _rows(A: sympy.Matrix) -> list[list[str]]:
+    return [[exact_str(x) for x in A.row(i)] for i in range(A.rows)]
+
+
+def _inequality(normal, lower, upper, **extra) -> dict:
+    """One boundary inequality, as sympy strings and as LaTeX."""
+    tau = sympy.symbols(f"tau_1:{len(normal) + 1}")
+    expression = sum(c * t for c, t in zip(normal, tau))
+    plain = {t: sympy.Symbol(str(t).replace("_", "")) for t in tau}
+    names = {x: rf"\hat{{\xi}}_{{{str(x)[2:]}}}" for x in (lower.free_symbols | upper.free_symbols) if str(x).startswith("xi")}
+    names.update({x: rf"\sigma_{{{str(x)[5:]}}}" for x in (lower.free_symbols | upper.free_symbols) if str(x).startswith("sigma")})
+    return {
+        **extra,
+        "normal": [exact_str(c) for c in normal],
+        "expression": exact_str(expression.subs(plain)),
+        "lower": exact_str(lower),
+        "upper": exact_str(upper),
+        "expression_latex": sympy.latex(expression),
+        "lower_latex": sympy.latex(lower, symbol_names=names),
+        "upper_latex": sympy.latex(upper, symbol_names=names),
+    }
+
+
+def _senses(mu: list) -> list[sympy.Expr]:
+    """The motor senses that make μ > 0 (Eq. 17): −1 where μ_j < 0, +1 where
+    μ_j > 0, and the symbol σ_j = sign(μ_j) where the sign depends on the
+    tooth numbers."""
+    return [
+        sympy.Integer(-1) if m.is_negative else sympy.Integer(1) if m.is_positive else sympy.Symbol(f"sigma{j}")
+        for j, m in enumerate(mu, start=1)
+    ]
+
+
+def _boundary(A: sympy.Matrix, mu: list | None) -> list[dict]:
+    """The symbolic boundary of the available joint-torque domain.
+
+    For k = n+1, Eq. 23 with the motor senses of Eq. 17 (μ > 0): on the
+    hyperplane that omits drives i and j, c·τ lies between σ_i (c·A_i) ξ̂_i
+    and σ_j (c·A_j) ξ̂_j, one bound negative and one positive (σ from
+    :func:`_senses`); where their signs depend on the tooth numbers the
+    bounds are written with Min and Max.  For k > n+1, every facet of D̂ in
+    the senses of the basic mechanism.
+    """
+    n, k = A.shape
+    if mu is None:
+        return [_inequality(q.normal, q.lower, q.upper, spanning=list(q.spanning))
+                for q in torque_domain(A).inequalities]
+    sigma = _senses(mu)
+    out = []
+    for plane in closed_form(A):
+        i, j = plane.omitted
+        a, b = plane.bounds(limit_symbols(k))
+        a, b = sympy.factor_terms(sigma[i - 1] * a), sympy.factor_terms(sigma[j - 1] * b)
+        out.append(_inequality(plane.normal, sympy.Min(a, b), sympy.Max(a, b), omitted=[i, j]))
+    return out
+
+
+def _failsafe(A: sympy.Matrix, pattern: Pattern) -> dict:
+    """Sec. 7 for a basic mechanism: what losing each drive leaves.
+
+    Every torque stays reachable (R2 holds for the pattern, so the remaining
+    n columns are generically non-singular); backlash control survives only
+    where the remaining columns still have a null vector free of zeros, which
+    needs k ≥ n + 2.
+    """
+    n, k = A.shape
+    survives = []
+    for j in range(k):
+        rest = A[:, [s for s in range(k) if s != j]]
+        survives.append(k - 1 > n and unidirectional_controllability(rest).controllable)
+    if not any(survives):
+        note = ("losing any one drive leaves every joint torque reachable with the other drives "
+                "used in both senses, but backlash control is lost")
+    else:
+        kept = ", ".join(str(j + 1) for j, s in enumerate(survives) if s)
+        note = (f"losing any one drive leaves every joint torque reachable; backlash control "
+                f"survives the loss of drive(s) {kept}")
+    return {"every_torque_reachable": True, "backlash_control_survives": survives, "note": note}
+
+
+def catalog_entry(pattern: Pattern) -> dict:
+    """The catalog entry of one pattern: JSON data plus its drawings.
+
+    Returns
+    -------
+    dict
+        ``data`` (the JSON entry: the enumeration fields plus
+        ``structure_matrix``, ``structure_matrix_latex``, ``null_vector``,
+        ``null_vector_signs``, ``boundary``, ``failsafe``, ``files``) and
+        ``dot`` and ``sketch`` (the texts of the two drawings).
+
+    Examples
+    --------
+    >>> from synthesis.patterns import pattern_from_name
+    >>> e = catalog_entry(pattern_from_name("g2s-2"))["data"]
+    >>> e["structure_matrix"], e["null_vector_signs"]
+    ([['1', '1', '0'], ['-N2/N1', '0', '1']], ['+', '-', '+'])
+    """
+    mechanism = basic_mechanism(pattern)
+    A = structure_matrix(mechanism)
+    n, k = A.shape
+    data = pattern.to_dict()
+    data["index"] = pattern.index
+    data["structure_matrix"] = _rows(A)
+    data["structure_matrix_latex"] = sympy.latex(A, mat_str="bmatrix", mat_delim="")
+    if k == n + 1:
+        mu = list(null_vector(A))
+    else:
+        mu = None
+        data["null_space_dimension"] = null_space(A).cols
+    data["null_vector"] = None if mu is None else [exact_str(m) for m in mu]
+    data["null_vector_signs"] = None if mu is None else [_sign(m) for m in mu]
+    data["senses"] = None if mu is None else [
+        exact_str(sympy.sign(m)) if x.is_Symbol else exact_str(x) for m, x in zip(mu, _senses(mu))
+    ]
+    data["senses_latex"] = None if mu is None else [sympy.latex(x) for x in _senses(mu)]
+    data["boundary"] = _boundary(A, mu)
+    data["failsafe"] = _failsafe(A, pattern)
+    data["files"] = {
+        "dot": f"graphs/{pattern.name}.dot",
+        "graph": f"graphs/{pattern.name}.svg",
+        "sketch": f"sketches/{pattern.name}.svg",
+    }
+    return {
+        "data": data,
+        "dot": to_dot(mechanism, name=pattern.name),
+        "sketch": sketch_svg(mechanism, title=f"{pattern.name}  {_columns(pattern)}"),
+    }
+
+
+def _columns(pattern: Pattern) -> str:
+    return " ".join(f"[{s},{e}]" for s, e in pattern.columns)
+
+
+def catalog_schema() -> dict:
+    """The JSON Schema of ``catalog.json`` (shipped with the package)."""
+    return json.loads(resources.files("synthesis").joinpath("catalog.schema.json").read_text())
+
+
+@dataclass(frozen=True)
+class _Options:
+    pdf: bool
+    sketches: bool
+
+
+def _render(dot: str, fmt: str) -> bytes:
+    done = subprocess.run(
+        ["dot", f"-T{fmt}"], input=dot.encode(), capture_output=True, env={**os.environ, **_REPRODUCIBLE}
+    )
+    if done.returncode != 0:
+        raise RuntimeError(f"dot -T{fmt} failed: {done.stderr.decode(errors='replace').strip()}")
+    # Graphviz's cairo stamps the PDF with the time; fix it, keeping the length (and so the xref).
+    return re.sub(rb"/CreationDate \(D:\d{14}Z\)", b"/CreationDate (D:19700101000000Z)", done.stdout)
+
+
+def _work(args: tuple[Pattern, _Options]) -> dict:
+    """One entry with its rendered files (runs in a worker process)."""
+    pattern, options = args
+    entry = catalog_entry(pattern)
+    entry["graph_svg"] = _render(entry["dot"], "svg")
+    entry["graph_pdf"] = _render(entry["dot"], "pdf") if options.pdf else None
+    if not options.sketches:
+        entry["sketch"] = None
+        entry["data"]["files"].pop("sketch")
+    return entry
+
+
+def _entries(patterns: list[Pattern], options: _Options, jobs: int):
+    work = [(p, options) for p in patterns]
+    if jobs <= 1:
+        yield from map(_work, work)
+        return
+    with multiprocessing.get_context("fork").Pool(jobs) as pool:
+        yield from pool.imap(_work, work, chunksize=1)
+
+
+def build_catalog(
+    dof: int,
+    out,
+    drives: int | None = None,
+    jobs: int = 1,
+    templates=None,
+    pdf: bool = True,
+    sketches: bool = True,
+    on_entry: Callable[[dict], None] | None = None,
+) -> Path:
+    """Build the catalog folder of every admissible n-DOF pattern.
+
+    Parameters
+    ----------
+    dof : int
+        n.
+    out : path
+        The catalog folder; replaced atomically when the build succeeds.
+    drives : int, optional
+        k (default n + 1).
+    jobs : int
+        Worker processes for the entries (the output does not depend on it).
+    templates : path, optional
+        A folder of templates overriding ``catalog.tex`` and ``catalog.md``.
+    pdf : bool
+        Render the graphs to PDF and compile ``catalog.tex`` with pdflatex
+        (when it is installed).
+    sketches : bool
+        Draw the functional sketches.
+    on_entry : callable, optional
+        Called with each finished entry's data (for progress).
+
+    Returns
+    -------
+    pathlib.Path
+        The catalog folder.
+    """
+    if not isinstance(jobs, int) or jobs < 1:
+        raise InputError(f"--jobs must be a positive integer, got {jobs!r}")
+    patterns = list(admissible_patterns(dof, drives))
+    n, k = dof, patterns[0].drives if patterns else (drives or dof + 1)
+    options = _Options(pdf=pdf and shutil.which("pdflatex") is not None, sketches=sketches)
+    out = Path(out)
+    with atomic_directory(out) as tmp:
+        (tmp / "graphs").mkdir()
+        if sketches:
+            (tmp / "sketches").mkdir()
+        entries = []
+        for entry in _entries(patterns, options, jobs):
+            name = entry["data"]["name"]
+            (tmp / "graphs" / f"{name}.dot").write_text(entry["dot"])
+            (tmp / "graphs" / f"{name}.svg").write_bytes(entry["graph_svg"])
+            if entry["graph_pdf"] is not None:
+                (tmp / "graphs" / f"{name}.pdf").write_bytes(entry["graph_pdf"])
+            if entry["sketch"] is not None:
+                (tmp / "sketches" / f"{name}.svg").write_text(entry["sketch"])
+            entries.append(entry["data"])
+            if on_entry is not None:
+                on_entry(entry["data"])
+        families: dict[str, int] = {}
+        for e in entries:
+            families[e["family"]] = families.get(e["family"], 0) + 1
+        catalog = {"dof": n, "drives": k, "count": len(entries), "families": families, "entries": entries}
+        (tmp / "catalog.json").write_text(json.dumps(catalog, indent=1, ensure_ascii=False) + "\n")
+        context = {"dof": n, "drives": k, "entries": entries, "families": families,
+                   "family_latex": {e["family"]: family_latex(e["actuators_per_axis"]) for e in entries},
+                   "pdf_graphs": options.pdf}
+        (tmp / "index.md").write_text(render("catalog.md", templates, **context))
+        (tmp / "catalog.tex").write_text(render("catalog.tex", templates, **context))
+        if options.pdf:
+            compile_latex(tmp / "catalog.tex")
+    return out
+
+
+def compile_latex(tex: Path) -> Path:
+    """Compile a standalone LaTeX file with pdflatex, reproducibly.
+
+    Runs twice (for references), in the file's folder, with fixed dates;
+    removes the auxiliary files; raises RuntimeError with the log's first
+    error when the compilation fails.
+    """
+    tex = Path(tex)
+    env = {**os.environ, **_REPRODUCIBLE}
+    for _ in range(2):
+        done = subprocess.run(
+            ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex.name],
+            cwd=tex.parent, capture_output=True, text=True, env=env,
+        )
+        if done.returncode != 0:
+            error = next((line for line in done.stdout.splitlines() if line.startswith("!")), "unknown error")
+            raise RuntimeError(f"pdflatex failed on {tex.name}: {error}")
+    for suffix in (".aux", ".log", ".out", ".toc"):
+        tex.with_suffix(suffix).unlink(missing_ok=True)
+    return tex.with_suffix(".pdf")

@@ -1,0 +1,37 @@
+"""``synthesis catalog``: a catalog of basic mechanisms for every admissible pattern."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..catalog import build_catalog
+from ..patterns import count_patterns
+from ._common import Progress
+
+
+def register(commands) -> None:
+    p = commands.add_parser(
+        "catalog",
+        help="build a catalog of the basic mechanisms of every admissible pattern",
+        description="Build a catalog folder for every admissible n-DOF pattern: catalog.json (with its JSON "
+        "Schema in the package), catalog.tex (and catalog.pdf when pdflatex is installed), index.md, the "
+        "mechanism graphs (DOT, SVG, PDF) and functional sketches (SVG). The folder is replaced atomically; "
+        "the bytes do not depend on --jobs.",
+    )
+    p.add_argument("--dof", type=int, required=True, metavar="N", help="number of joints n >= 1")
+    p.add_argument("--drives", type=int, metavar="K", help="number of drives k >= n+1 (default n+1)")
+    p.add_argument("--out", required=True, metavar="DIR", help="the catalog folder (replaced atomically)")
+    p.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes (default 1)")
+    p.add_argument("--templates", metavar="TDIR", help="a folder of templates overriding catalog.tex and catalog.md")
+    p.add_argument("--no-pdf", dest="pdf", action="store_false", help="skip the graph PDFs and catalog.pdf")
+    p.add_argument("--no-sketches", dest="sketches", action="store_false", help="skip the functional sketches")
+    p.set_defaults(func=run_catalog)
+
+
+def run_catalog(args: argparse.Namespace) -> int:
+    total = sum(count_patterns(args.dof, args.drives).values())
+    with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar:
+        build_catalog(args.dof, args.out, args.drives, args.jobs, args.templates, args.pdf, args.sketches,
+                      on_entry=lambda _: bar.step())
+    print(f"{args.out}: {total} entries")
+    return 0

@@ -1,0 +1,157 @@
+"""Functional sketches of a mechanism, in the manner of the paper's Fig. 2 and 4.
+
+The sketch is a side view: the joint axes stand as dash-dot verticals, the
+arm links lie along the bottom, and each transmission line runs in a row of
+its own, from its actuator ``A_j`` (a box on the axis it turns) through its
+gears (bars centred on their axes, as gears are drawn edgewise) to the link
+it drives.  Two meshing wheels touch halfway between their axes; a gear body
+with two wheels (a compound gear) shows them one above the other, joined by
+its shaft.  An idler or a motor pinion on an axis of its own stands between
+the axes it joins, or half a step before the axis it drives.
+
+The drawing is plain SVG written here, so that the same mechanism gives the
+same bytes on every run.
+"""
+
+from __future__ import annotations
+
+from xml.sax.saxutils import escape
+
+from .mechanism import Mechanism, link
+
+__all__ = ["sketch_svg"]
+
+STEP = 120  # between joint axes
+ROW = 60  # between transmission lines, plus STACK for each further mesh
+STACK = 14  # between the meshes of one line
+BAR = 8  # a wheel's thickness
+LEFT, TOP = 70, 46
+COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"]
+
+
+def _axis_x(mechanism: Mechanism) -> dict[str, float]:
+    """The horizontal place of every body's axis."""
+    x: dict[str, float] = {link(0): LEFT}
+    for d in mechanism.turning_pairs():
+        if d["axis"].isdigit():
+            x[d["child"]] = LEFT + (int(d["axis"]) - 1) * STEP
+    meshes = mechanism.meshes()
+    for _ in range(len(meshes) + 1):
+        for d in meshes:
+            p, q = d["p"], d["q"]
+            for body, other in ((p, q), (q, p)):
+                if body in x or other not in x:
+                    continue
+                partners = [m["q"] if m["p"] == body else m["p"] for m in meshes if body in (m["p"], m["q"])]
+                known = [x[b] for b in partners if b in x]
+                x[body] = sum(known) / len(known) if len(known) > 1 else known[0] - STEP / 2
+    return x
+
+
+def _text(x, y, text, size=11, anchor="middle", weight="normal") -> str:
+    return (
+        f'<text x="{x:g}" y="{y:g}" font-size="{size}" text-anchor="{anchor}" '
+        f'font-weight="{weight}" font-family="Helvetica, Arial, sans-serif">{escape(text)}</text>'
+    )
+
+
+def _wheel(cx, cy, half, colour, kind) -> str:
+    dash = ' stroke-dasharray="3 2"' if kind == "bevel" else ""
+    fill = "white" if kind == "internal" else colour
+    return (
+        f'<rect x="{cx - half:g}" y="{cy - BAR / 2:g}" width="{2 * half:g}" height="{BAR}" '
+        f'fill="{fill}" fill-opacity="0.85" stroke="{colour}" stroke-width="1.5"{dash}/>'
+    )
+
+
+def sketch_svg(mechanism: Mechanism, title: str = "", teeth: dict[str, int] | None = None) -> str:
+    """Draw a mechanism as a functional sketch, returned as SVG text.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    title : str, optional
+        A caption above the drawing (e.g. the pattern's name).
+    teeth : dict, optional
+        Tooth numbers by symbol; shown beside the symbols when given.
+
+    Examples
+    --------
+    >>> from synthesis.construction import basic_mechanism
+    >>> from synthesis.patterns import pattern_from_name
+    >>> svg = sketch_svg(basic_mechanism(pattern_from_name("g2s-2")), "g2s-2")
+    >>> svg.startswith("<svg") and svg.count("<rect") >= 5 and "A3" in svg
+    True
+    """
+    x = _axis_x(mechanism)
+    k, n = mechanism.drives, mechanism.dof
+    row_y, y = {}, TOP + 40
+    for j in range(1, k + 1):
+        row_y[j] = y
+        y += ROW + STACK * max(0, sum(1 for d in mechanism.meshes() if d["line"] == j) - 1)
+    links_y = y - 10
+    right = max(x.values()) + STEP
+    width, height = right + 30, links_y + 40
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:g}" height="{height:g}" '
+        f'viewBox="0 0 {width:g} {height:g}">',
+        f'<rect x="0" y="0" width="{width:g}" height="{height:g}" fill="white"/>',
+    ]
+    if title:
+        out.append(_text(12, 20, title, size=13, anchor="start", weight="bold"))
+    for i in range(1, n + 1):
+        ax = LEFT + (i - 1) * STEP
+        out.append(
+            f'<line x1="{ax:g}" y1="{TOP:g}" x2="{ax:g}" y2="{links_y:g}" stroke="#777" '
+            f'stroke-width="1" stroke-dasharray="10 3 2 3"/>'
+        )
+        out.append(_text(ax, TOP - 6, f"axis {i}", size=10))
+    # arm links along the bottom; link i from axis i onward
+    out.append(_text(LEFT - 40, links_y + 4, "L0", size=10))
+    out.append(
+        f'<path d="M{LEFT - 24:g},{links_y + 10:g} h48 M{LEFT - 20:g},{links_y + 10:g} l-6,8 '
+        f'M{LEFT - 8:g},{links_y + 10:g} l-6,8 M{LEFT + 4:g},{links_y + 10:g} l-6,8 '
+        f'M{LEFT + 16:g},{links_y + 10:g} l-6,8" stroke="black" fill="none"/>'
+    )
+    for i in range(1, n + 1):
+        x0 = LEFT + (i - 1) * STEP
+        x1 = x0 + STEP * (0.75 if i == n else 1)
+        out.append(f'<line x1="{x0:g}" y1="{links_y:g}" x2="{x1:g}" y2="{links_y:g}" stroke="black" stroke-width="5"/>')
+        out.append(f'<circle cx="{x0:g}" cy="{links_y:g}" r="5" fill="white" stroke="black" stroke-width="2"/>')
+        out.append(_text((x0 + x1) / 2, links_y + 18, f"L{i}", size=10))
+    for j, (mount, driven) in enumerate(mechanism.actuators, start=1):
+        colour = COLOURS[(j - 1) % len(COLOURS)]
+        meshes = [d for d in mechanism.meshes() if d["line"] == j]
+        level = {}  # body -> the height of its latest wheel in this row
+        y0 = row_y[j]
+        for position, d in enumerate(meshes):
+            y = y0 + position * STACK
+            half = abs(x[d["q"]] - x[d["p"]]) / 2
+            for body, wheel in ((d["p"], d["wheel_p"]), (d["q"], d["wheel_q"])):
+                if body in level and level[body] != y:
+                    out.append(
+                        f'<line x1="{x[body]:g}" y1="{level[body]:g}" x2="{x[body]:g}" y2="{y:g}" '
+                        f'stroke="{colour}" stroke-width="3"/>'
+                    )
+                out.append(_wheel(x[body], y, half, colour, d["kind"]))
+                label = wheel if not teeth or wheel not in teeth else f"{wheel}={teeth[wheel]}"
+                out.append(_text(x[body] + 3, y - BAR / 2 - 2, label, size=9, anchor="start"))
+                level[body] = y
+        # the actuator: a box on the axis it turns, and its shaft
+        ax = x.get(driven, LEFT)
+        box_y = y0 - 32
+        out.append(f'<rect x="{ax - 16:g}" y="{box_y:g}" width="32" height="14" fill="white" stroke="{colour}" stroke-width="1.5"/>')
+        out.append(_text(ax, box_y + 11, f"A{j}", size=10, weight="bold"))
+        end = level.get(driven, links_y if driven.startswith("L") else y0)
+        out.append(f'<line x1="{ax:g}" y1="{box_y + 14:g}" x2="{ax:g}" y2="{end:g}" stroke="{colour}" stroke-width="2"/>')
+        out.append(_text(right - 10, y0 + 4, f"line {j} on {mount}", size=9, anchor="end"))
+        # the output: a line's last wheel is fixed to the link it drives
+        if meshes:
+            last = meshes[-1]["q"]
+            if last.startswith("L"):
+                out.append(
+                    f'<line x1="{x[last]:g}" y1="{level[last]:g}" x2="{x[last]:g}" y2="{links_y:g}" '
+                    f'stroke="{colour}" stroke-width="1" stroke-dasharray="2 2"/>'
+                )
+    out.append("</svg>")
+    return "\n".join(out) + "\n"

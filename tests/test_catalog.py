@@ -1,0 +1,141 @@
+"""``synthesis catalog``: content, schema, LaTeX, determinism, atomicity."""
+
+import hashlib
+import itertools
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import jsonschema
+import pytest
+import sympy
+
+from synthesis.catalog import build_catalog, catalog_schema, compile_latex
+from synthesis.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def digest(folder: Path) -> dict[str, str]:
+    return {
+        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*")) if p.is_file()
+    }
+
+
+@pytest.fixture(scope="module")
+def two_dof(tmp_path_factory):
+    return build_catalog(2, tmp_path_factory.mktemp("c") / "2dof")
+
+
+def test_catalog_json_validates_and_holds_table_1(two_dof):
+    data = json.loads((two_dof / "catalog.json").read_text())
+    jsonschema.validate(data, catalog_schema())
+    assert (data["dof"], data["drives"], data["count"]) == (2, 3, 4)
+    assert [e["name"] for e in data["entries"]] == ["g3-1", "g3-2", "g2s-1", "g2s-2"]
+    eq15 = data["entries"][3]
+    assert eq15["pattern"] == [[1, 1, 0], [1, 0, 1]]
+    assert eq15["structure_matrix"] == [["1", "1", "0"], ["-N2/N1", "0", "1"]]
+    assert eq15["null_vector_signs"] == ["+", "-", "+"] and eq15["senses"] == ["1", "-1", "1"]
+    for e in data["entries"]:
+        for key in ("dot", "graph", "sketch"):
+            assert (two_dof / e["files"][key]).stat().st_size > 200
+
+
+def test_symbolic_boundary_agrees_with_the_corner_images(two_dof):
+    # Independent check: with random tooth numbers and limits, in the motor
+    # senses that make the null vector positive (Eq. 17), every corner image
+    # A xi (xi_j in {0, limit_j}) satisfies each catalogued inequality, and
+    # each inequality is tight at some corner.
+    data = json.loads((two_dof / "catalog.json").read_text())
+    rnd = random.Random(7)
+    for e in data["entries"]:
+        names = {}
+        parse = lambda text: sympy.sympify(text, locals=names)  # noqa: E731
+        A = sympy.Matrix([[sympy.sympify(x) for x in row] for row in e["structure_matrix"]])
+        symbols = sorted(A.free_symbols, key=str)
+        names.update({str(s): sympy.Symbol(str(s), positive=True) for s in symbols})
+        for _ in range(4):
+            values = {names[str(s)]: rnd.randint(10, 120) for s in symbols}
+            limits = [rnd.randint(1, 9) for _ in range(A.cols)]
+            mu = [parse(m).subs(values) for m in e["null_vector"]]
+            if any(m == 0 for m in mu):
+                continue
+            senses = [sympy.sign(m) for m in mu]
+            values.update({sympy.Symbol(f"sigma{j}"): s for j, s in enumerate(senses, 1)})
+            values.update({sympy.Symbol(f"xi{j}"): l for j, l in enumerate(limits, 1)})
+            assert [parse(x).subs(values) for x in e["senses"]] == senses
+            An = A.subs({s: values[names[str(s)]] for s in symbols}) * sympy.diag(*senses)
+            corners = [An * sympy.Matrix([l if b else 0 for b, l in zip(bits, limits)])
+                       for bits in itertools.product((0, 1), repeat=A.cols)]
+            taus = sympy.symbols(f"tau1:{A.rows + 1}")
+            for q in e["boundary"]:
+                lower, upper = (parse(q[k]).subs(values) for k in ("lower", "upper"))
+                expr = parse(q["expression"]).subs(values)
+                at = [expr.subs(dict(zip(taus, c))) for c in corners]
+                assert min(at) == lower and max(at) == upper, (e["name"], q["expression"])
+
+
+def test_latex_compiles_and_graphs_render(two_dof):
+    assert (two_dof / "catalog.pdf").read_bytes().startswith(b"%PDF")
+    assert b"<svg" in (two_dof / "graphs" / "g2s-2.svg").read_bytes()
+    assert (two_dof / "graphs" / "g2s-2.pdf").read_bytes().startswith(b"%PDF")
+    md = (two_dof / "index.md").read_text()
+    assert "## g2s-2" in md and "![sketch of g2s-2](sketches/g2s-2.svg)" in md
+
+
+def test_builds_are_byte_identical_for_any_jobs(tmp_path, two_dof):
+    again = build_catalog(2, tmp_path / "again", jobs=2)
+    assert digest(again) == digest(two_dof)
+
+
+def test_interrupted_run_leaves_the_earlier_catalog(tmp_path):
+    target = build_catalog(2, tmp_path / "cat", pdf=False)
+    before = digest(target)
+    proc = subprocess.Popen([sys.executable, "-m", "synthesis", "catalog", "--dof", "3", "--out", str(target)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(2.5)
+    assert proc.poll() is None, "the 3-DOF build should still be running"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert digest(target) == before
+    assert sorted(p.name for p in tmp_path.iterdir() if not p.name.startswith(".")) == ["cat"]
+
+
+def test_user_templates_escape_tex_text(tmp_path):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "catalog.tex").write_text(
+        "\\documentclass{article}\\begin{document}\n"
+        "<< 'R&D: 100% of #1, a_b {x} ~^' | tex >>\n"
+        "<% for e in entries %><< e.name|tex >>: << e.failsafe.note|tex >>\\par\n<% endfor %>"
+        "\\end{document}\n"
+    )
+    out = build_catalog(2, tmp_path / "cat", templates=mine)
+    tex = (out / "catalog.tex").read_text()
+    assert r"R\&D: 100\% of \#1, a\_b \{x\} \textasciitilde{}\textasciicircum{}" in tex
+    assert (out / "catalog.pdf").exists()
+    assert (out / "index.md").read_text().startswith("# Admissible 2-DOF")  # the shipped one
+
+
+def test_cli_catalog(tmp_path, capsys):
+    assert main(["catalog", "--dof", "2", "--out", str(tmp_path / "c"), "--no-pdf", "--no-sketches"]) == 0
+    assert not (tmp_path / "c" / "sketches").exists() and not (tmp_path / "c" / "catalog.pdf").exists()
+    assert "4 entries" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as stop:
+        main(["catalog", "--dof", "2"])
+    assert stop.value.code == 2
+    assert main(["catalog", "--dof", "0", "--out", str(tmp_path / "d")]) == 2
+    assert main(["catalog", "--dof", "2", "--out", str(tmp_path / "d"), "--jobs", "0"]) == 2
+
+
+@pytest.mark.parametrize("dof", [2, 3])
+def test_committed_catalogs_are_up_to_date(tmp_path, dof):
+    fresh = build_catalog(dof, tmp_path / f"{dof}dof", jobs=2)
+    committed = ROOT / "catalogs" / f"{dof}dof"
+    assert digest(fresh) == digest(committed), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
