@@ -86,3 +86,89 @@ def test_drive_bounds_are_eq_19():
         (3, 1): [0, -R(1, 24)],                  # -24 xi3 <= tau2
         (3, 2): [R(1, 192), -R(8, 192)],         # tau1 - 8 tau2 <= 192 xi3
     }
+
+
+# -- pseudo-inverse, Eq. 11-12, the bias and the controllability test ----------
+
+import random  # noqa: E402
+
+from scipy.optimize import linprog  # noqa: E402
+
+from random_matrices import biased_matrix, rational_matrix, rational_vector  # noqa: E402
+from synthesis.statics import (  # noqa: E402
+    exact_linprog,
+    least_bias,
+    null_space,
+    pseudo_inverse,
+    solve_torques,
+    unidirectional_controllability,
+)
+
+EQ17 = normalize_signs(EQ16).structure_matrix
+
+
+def test_pseudo_inverse_is_moore_penrose():
+    P = pseudo_inverse(EQ17)
+    assert EQ17 * P == sympy.eye(2)
+    assert P == sympy.Matrix(EQ17).pinv()
+
+
+def test_least_bias_of_eq_17_by_hand():
+    # tau = (100, 50), preload 1: tau2 = 5.12 xi1 - 24 xi3 with xi3 = 1 gives xi1 = 925/64
+    s = solve_torques(EQ17, [100, 50], preload=1)
+    assert list(s.drive_torques) == [R(925, 64), R(3075, 256), 1]
+    b = least_bias(EQ17, [100, 50], preload=1, limits=[10, 10, 10])
+    assert b.binding == 3 and not b.feasible  # xi1 = 925/64 > 10
+    assert solve_torques(EQ17, [100, 50], preload=1, limits=[10, 10, 10]) is None
+
+
+def test_least_bias_refuses_unnormalised_senses():
+    with pytest.raises(InputError, match="entry 2 is -75"):
+        least_bias(EQ16, [1, 1])
+
+
+def test_dead_drive_is_named():
+    A = [[1, 1, 0, 0], [0, 0, 1, 0]]  # xi3 = 0 on every null vector
+    assert unidirectional_controllability(A).dead_drives == (3,)
+    with pytest.raises(InputError, match="zero on drive 3"):
+        solve_torques(A, [1, 1])
+    assert unidirectional_controllability([[1, -1, 0, 0], [0, 1, -1, -1]]).controllable
+
+
+def test_null_space_of_k_n_plus_2():
+    A = rational_matrix(random.Random(4), 3, 5)
+    N = null_space(A)
+    assert N.shape == (5, 2) and A * N == sympy.zeros(3, 2) and N.rank() == 2
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.tuples(st.integers(2, 4), st.integers(1, 2), st.integers(0, 10**6)), st.integers(0, 5))
+def test_eq_11_and_12_properties(case, preload):
+    n, extra, seed = case
+    rng = random.Random(seed)
+    A = biased_matrix(rng, n, n + extra)
+    tau = rational_vector(rng, n)
+    s = solve_torques(A, tau, preload=preload)
+    assert A * s.drive_torques == tau
+    assert A * s.homogeneous == sympy.zeros(n, 1)          # the homogeneous term never changes tau
+    assert (s.particular.T * s.homogeneous)[0] == 0        # Eq. 12
+    assert s.particular == pseudo_inverse(A) * tau
+    assert min(s.drive_torques) == preload                 # the least bias: some drive sits at the preload
+    if extra == 1:
+        b = least_bias(A, tau, preload)
+        assert s.drive_torques[b.binding - 1] == preload   # exactly the binding drive
+        # an independent LP: min lambda with A+tau + lambda mu >= preload
+        p, mu = [float(x) for x in s.particular], [float(x) for x in null_vector(A)]
+        res = linprog([1], A_ub=[[-m] for m in mu], b_ub=[x - preload for x in p], bounds=[(None, None)], method="highs")
+        assert abs(res.x[0] - float(b.least)) < 1e-6 * max(1, abs(res.x[0]))
+    else:
+        # the LP bias is the least total drive torque (checked against HiGHS on floats)
+        res = linprog([1] * A.cols, A_eq=[[float(x) for x in A.row(i)] for i in range(n)],
+                      b_eq=[float(x) for x in tau], bounds=[(preload, None)] * A.cols, method="highs")
+        assert abs(res.fun - float(sum(s.drive_torques))) < 1e-6 * max(1, abs(res.fun))
+
+
+def test_exact_linprog_is_exact_and_reports_infeasible():
+    x = exact_linprog([1, 1], ub=([[-1, -2], [-3, -1]], [-2, -3]))
+    assert list(x) == [R(4, 5), R(3, 5)]
+    assert exact_linprog([1], ub=([[1]], [-1])) is None
