@@ -38,6 +38,7 @@ from .templating import render
 
 __all__ = [
     "limit_symbols",
+    "facet_expression",
     "Inequality",
     "TorqueDomain",
     "hyperplanes",
@@ -54,6 +55,16 @@ def limit_symbols(k: int) -> tuple[sympy.Symbol, ...]:
     (xi1, xi2, xi3)
     """
     return sympy.symbols(f"xi1:{k + 1}", positive=True)
+
+
+def facet_expression(normal, torques=None) -> sympy.Expr:
+    """cᵀτ in the symbols ``tau1 .. taun`` (or the given ones).
+
+    >>> facet_expression([1, -8])
+    tau1 - 8*tau2
+    """
+    tau = torques or sympy.symbols(f"tau1:{len(normal) + 1}")
+    return sum(c * t for c, t in zip(normal, tau))
 
 
 def _primitive(c: list) -> list:
@@ -136,8 +147,7 @@ class Inequality:
 
     def expression(self, torques=None) -> sympy.Expr:
         """cᵀτ in the symbols ``tau1 .. taun`` (or the given ones)."""
-        tau = torques or sympy.symbols(f"tau1:{len(self.normal) + 1}")
-        return sum(c * t for c, t in zip(self.normal, tau))
+        return facet_expression(self.normal, torques)
 
     def to_dict(self) -> dict:
         """The JSON form: normal as integers or strings, bounds as exact strings."""
@@ -329,11 +339,20 @@ class BoundaryPlane:
 
     def latex(self) -> str:
         r"""``c^T \tau`` between the two bounds, as LaTeX."""
-        tau = _tau_symbols(len(self.normal))
         i, j = self.omitted
-        lhs = sympy.latex(sum(c * t for c, t in zip(self.normal, tau)))
+        lhs = sympy.latex(facet_expression(self.normal, _tau_symbols(len(self.normal))))
         a, b = (sympy.latex(x) for x in self.coefficients)
-        return rf"{lhs} \in \left[\min, \max\right]\left({a}\,\hat\xi_{{{i}}},\ {b}\,\hat\xi_{{{j}}}\right)"
+        pair = rf"\left({a}\right)\hat\xi_{{{i}}},\ \left({b}\right)\hat\xi_{{{j}}}"
+        return rf"\min\left({pair}\right) \le {lhs} \le \max\left({pair}\right)"
+
+    def to_dict(self) -> dict:
+        """The JSON form: the omitted pair, the normal and the two coefficients as strings."""
+        return {
+            "omitted": list(self.omitted),
+            "normal": [exact_str(x) for x in self.normal],
+            "coefficients": [exact_str(x) for x in self.coefficients],
+            "bounds": [exact_str(x) for x in self.bounds()],
+        }
 
 
 def closed_form(A) -> tuple[BoundaryPlane, ...]:

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .domain import _primitive, hyperplanes
+from .domain import _primitive, facet_expression, hyperplanes
 from .io import InputError, exact_str, parse_number
 from .statics import _as_matrix, _column, exact_linprog, null_vector, solve_torques
 from .templating import render
@@ -253,22 +253,16 @@ class Sizing:
         lines = [f"objective: {self.objective}; every one of {len(self.drive_torques)} required torques verified"]
         for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1):
             why = "no required torque loads it" if b is None else (
-                f"{b.side} facet {_facet(b.normal)} at sample {b.sample} ({', '.join(exact_str(t) for t in b.torque)})"
+                f"{b.side} facet {sympy.sstr(facet_expression(b.normal))} at sample {b.sample} ({', '.join(exact_str(t) for t in b.torque)})"
             )
             lines.append(f"xi{j} >= {exact_str(x)}  ~ {float(x):.6g}  [{why}]")
         return "\n".join(lines) + "\n"
 
     def latex(self) -> str:
         rows = [(j, sympy.latex(x), b) for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1)]
-        return render("sizing.tex", rows=rows, facet=lambda c: sympy.latex(_expr(c)), objective=self.objective)
+        return render("sizing.tex", rows=rows, facet=lambda c: sympy.latex(facet_expression(c, sympy.symbols(f"tau_1:{len(c) + 1}"))), objective=self.objective)
 
 
-def _expr(c):
-    return sum(x * t for x, t in zip(c, sympy.symbols(f"tau_1:{len(c) + 1}")))
-
-
-def _facet(c) -> str:
-    return sympy.sstr(sum(x * t for x, t in zip(c, sympy.symbols(f"tau1:{len(c) + 1}"))))
 
 
 def size_actuators(A, torques, objective: str = "total") -> Sizing:

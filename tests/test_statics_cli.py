@@ -108,3 +108,12 @@ def test_latex_compiles(capsys, tmp_path):
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stdout[-2000:]
     assert (tmp_path / "s.pdf").stat().st_size > 1000
+
+
+def test_domain_closed_form_for_a_symbolic_matrix(capsys):
+    status, out, _ = run(capsys, "domain", "--matrix", '[["a11","a12","a13"],["a21","a22","a23"]]', "--format", "json")
+    assert status == 0
+    planes = json.loads(out)["closed_form"]
+    assert [p["omitted"] for p in planes] == [[1, 2], [1, 3], [2, 3]]
+    assert planes[0]["normal"] == ["a23", "-a13"]
+    assert planes[0]["coefficients"] == ["a11*a23 - a13*a21", "a12*a23 - a13*a22"]

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import sympy
 
-from ..domain import torque_domain
+from ..domain import closed_form, facet_expression, torque_domain
 from ..failsafe import failsafe
 from ..io import InputError, exact_str, parse_json, parse_matrix, parse_number
 from ..plots import figure_bytes, plot_domain
@@ -213,12 +213,17 @@ def run_domain(args: argparse.Namespace) -> int:
         emit(figure_bytes(plot_domain(A, limits, box), args.format), args.out)
         return 0
     domain = torque_domain(A, limits)
+    planes = closed_form(A) if A.free_symbols and k == n + 1 and limits is None else ()
     if args.format == "json":
-        emit(to_json(domain.to_dict()), args.out)
+        data = domain.to_dict() | ({"closed_form": [p.to_dict() for p in planes]} if planes else {})
+        emit(to_json(data), args.out)
     elif args.format == "latex":
-        emit(domain.latex(), args.out)
+        closed = render("closed_form.tex", rows=[p.latex() for p in planes]) if planes else ""
+        emit(domain.latex() + closed, args.out)
     else:
-        emit(domain.text(), args.out)
+        lines = [f"omitting drives {p.omitted}: {sympy.sstr(facet_expression(p.normal))} between "
+                 f"{sympy.sstr(p.bounds()[0])} and {sympy.sstr(p.bounds()[1])}" for p in planes]
+        emit(domain.text() + ("closed form (Eq. 23):\n" + "\n".join(lines) + "\n" if planes else ""), args.out)
     return 0
 
 
