@@ -30,10 +30,9 @@ import math
 from dataclasses import dataclass
 
 import sympy
-from sympy.polys.matrices import DomainMatrix
 
 from .io import InputError, exact_str
-from .statics import _as_matrix, _broadcast
+from .statics import _as_matrix, _broadcast, _det, _dm
 from .templating import render
 
 __all__ = [
@@ -75,11 +74,16 @@ def _primitive(c: list) -> list:
         g = math.gcd(*[int(x) for x in c])
         c = [sympy.Integer(x / g) for x in c]
     else:
-        c = [sympy.factor(x) for x in c]
+        c = [_tidy(x) for x in c]
     first = next(x for x in c if x != 0)
     if first.is_negative or (first.is_negative is None and first.could_extract_minus_sign()):
         c = [-x for x in c]
     return c
+
+
+def _tidy(x: sympy.Expr) -> sympy.Expr:
+    """A symbolic entry as one fraction with its common factors pulled out."""
+    return sympy.factor_terms(sympy.cancel(x)) if x.free_symbols else x
 
 
 def _cofactor_normal(A_S: sympy.Matrix) -> list:
@@ -87,7 +91,7 @@ def _cofactor_normal(A_S: sympy.Matrix) -> list:
     n = A_S.rows
     if n == 1:
         return [sympy.Integer(1)]
-    return [(-1) ** r * A_S[[q for q in range(n) if q != r], :].det(method="berkowitz") for r in range(n)]
+    return [(-1) ** r * _det(A_S[[q for q in range(n) if q != r], :]) for r in range(n)]
 
 
 def hyperplanes(A) -> list[tuple[sympy.ImmutableMatrix, tuple[int, ...]]]:
@@ -285,16 +289,22 @@ def torque_domain(A, limits=None, both_senses: bool = False) -> TorqueDomain:
 def _vertices(A, xi, planes, both_senses):
     """Corner images Aξ (ξ_j ∈ {0 or −ξ̂_j, ξ̂_j}) on facets whose normals span Rⁿ."""
     n, k = A.shape
-    signs = [[sympy.sign((c.T * A[:, j])[0]) for j in range(k)] for c, _ in planes]
+    # drive j's bit in a corner is 1 when ξ_j = ξ̂_j; a facet side is tight at a corner
+    # exactly when the corner takes every drive that pushes along that side and none against it
+    masks = []
+    for c, _ in planes:
+        d = [(c.T * A[:, j])[0] for j in range(k)]
+        masks.append((sum(1 << j for j in range(k) if d[j] > 0), sum(1 << j for j in range(k) if d[j] < 0)))
+    normals = _dm(sympy.Matrix.hstack(*[c for c, _ in planes]).T)
     out = []
     for bits in itertools.product((0, 1), repeat=k):
+        corner = sum(1 << j for j in range(k) if bits[j])
         tight = [
-            planes[p][0]
-            for p, s in enumerate(signs)
-            if all(s[j] == 0 or (s[j] > 0) == bool(bits[j]) for j in range(k))
-            or all(s[j] == 0 or (s[j] < 0) == bool(bits[j]) for j in range(k))
+            p
+            for p, (pos, neg) in enumerate(masks)
+            if (pos & ~corner == 0 and neg & corner == 0) or (neg & ~corner == 0 and pos & corner == 0)
         ]
-        if len(tight) < n or DomainMatrix.from_Matrix(sympy.Matrix.hstack(*tight)).rank() < n:
+        if len(tight) < n or normals.extract(tight, list(range(n))).rank() < n:
             continue
         low = [-x if both_senses else 0 for x in xi]
         corner = sympy.Matrix([xi[j] if bits[j] else low[j] for j in range(k)])
@@ -375,7 +385,8 @@ def closed_form(A) -> tuple[BoundaryPlane, ...]:
     out = []
     for i, j in itertools.combinations(range(k), 2):
         keep = [s for s in range(k) if s not in (i, j)]
-        c = [sympy.factor(x) for x in _cofactor_normal(A[:, keep])]
-        coeff = tuple(sympy.factor(sum(c[r] * A[r, s] for r in range(n))) for s in (i, j))
+        c = _cofactor_normal(A[:, keep])
+        # c·a = det[A_S | a] up to the sign (−1)^(n+1) of moving a to the last column
+        coeff = tuple((-1) ** (n + 1) * _det(A[:, keep + [s]]) for s in (i, j))
         out.append(BoundaryPlane((i + 1, j + 1), sympy.ImmutableMatrix(c), coeff))
     return tuple(out)

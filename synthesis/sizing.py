@@ -33,7 +33,7 @@ import sympy
 
 from .domain import _primitive, facet_expression, hyperplanes
 from .io import InputError, exact_str, parse_number
-from .statics import _as_matrix, _column, exact_linprog, null_vector, solve_torques
+from .statics import _as_matrix, _column, _require_controllable, _solver, exact_linprog, null_vector
 from .templating import render
 
 __all__ = [
@@ -95,6 +95,10 @@ def facet_normal(A, omitted) -> sympy.ImmutableMatrix:
     return sympy.ImmutableMatrix([sympy.factor(x) for x in c])
 
 
+def _simplify(x):
+    return sympy.simplify(x) if x.free_symbols else x
+
+
 def drive_bounds(A) -> list[DriveBound]:
     """The n(n+1) bounds of Eq. 25, n for each drive, in drive order.
 
@@ -128,12 +132,12 @@ def drive_bounds(A) -> list[DriveBound]:
             if i == j:
                 continue
             c = facet_normal(A, (i, j))
-            along = sympy.simplify((c.T * A[:, j - 1])[0])
+            along = _simplify((c.T * A[:, j - 1])[0])
             if along == 0:
                 raise InputError(
                     f"drives other than {i} and {j} do not span a hyperplane: the facet is degenerate"
                 )
-            bounds.append(DriveBound(j, i, sympy.ImmutableMatrix([sympy.simplify(x / along) for x in c])))
+            bounds.append(DriveBound(j, i, sympy.ImmutableMatrix([_simplify(x / along) for x in c])))
     return bounds
 
 
@@ -310,10 +314,12 @@ def size_actuators(A, torques, objective: str = "total") -> Sizing:
         limits, binding = _decoupled(A, taus)
         objective = "decoupled"
     else:
+        _require_controllable(A)
         limits, binding = _programme(A, taus, objective)
+    solve = _solver(A)
     realised = []
     for s, tau in enumerate(taus, start=1):
-        sol = solve_torques(A, tau, preload=0, limits=list(limits))
+        sol = solve(tau, preload=0, limits=list(limits))
         if sol is None:
             raise InputError(f"internal check failed: required torque {s} is not realisable")
         realised.append(sol.drive_torques)
@@ -345,11 +351,14 @@ def _decoupled(A, taus):
 def _programme(A, taus, objective):
     """The linear programme in ξ̂ over the facet sides (module docstring)."""
     n, k = A.shape
+    planes = hyperplanes(A)
+    C = sympy.Matrix.hstack(*[c for c, _ in planes]).T
+    along, at = C * A, C * sympy.Matrix.hstack(*taus)  # c·A_j and c·τ, a row a facet
     rows, rhs, facets = [], [], []
-    for c, _ in hyperplanes(A):
-        d = [(c.T * A[:, j])[0] for j in range(k)]
+    for p, (c, _) in enumerate(planes):
+        d = list(along.row(p))
         for sign, side in ((1, "upper"), (-1, "lower")):
-            values = [sign * (c.T * tau)[0] for tau in taus]
+            values = [sign * x for x in at.row(p)]
             need = max(values)
             if need > 0:
                 rows.append([-max(0, sign * x) for x in d])

@@ -22,6 +22,7 @@ import math
 from dataclasses import dataclass
 
 import sympy
+from sympy.polys.matrices import DomainMatrix
 
 from .io import InputError
 
@@ -41,6 +42,25 @@ __all__ = [
 ]
 
 
+def _dm(M) -> DomainMatrix:
+    """M over the field of its entries (rationals, or fractions of the symbols)."""
+    return DomainMatrix.from_Matrix(sympy.Matrix(M)).to_field()
+
+
+def _rank(M) -> int:
+    return _dm(M).rank()
+
+
+def _det(M) -> sympy.Expr:
+    """An exact determinant, computed over the field of the entries (fast)."""
+    dm = _dm(M)
+    return dm.domain.to_sympy(dm.det())
+
+
+def _is_zero(x) -> bool:
+    return x == 0 if not x.free_symbols else sympy.simplify(x) == 0
+
+
 def _exact(x):
     return sympy.Rational(str(x)) if isinstance(x, sympy.Float) else x
 
@@ -51,7 +71,7 @@ def _as_matrix(A, square: bool = False) -> sympy.ImmutableMatrix:
     n, k = A.shape
     if k < n or (k == n and not square):
         raise InputError(f"a structure matrix with {n} joints needs at least {n + 1} drives (columns), got {k}")
-    if not A.free_symbols and A.rank() < n:
+    if not A.free_symbols and _rank(A) < n:
         raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
     return A
 
@@ -93,14 +113,15 @@ def null_vector(A) -> sympy.ImmutableMatrix:
     n, k = A.shape
     if k != n + 1:
         raise InputError(f"a single null vector needs k = n + 1 drives; this matrix has n = {n}, k = {k}")
-    mu = [sympy.factor((-1) ** j * A[:, [c for c in range(k) if c != j]].det()) for j in range(k)]
-    if all(sympy.simplify(m) == 0 for m in mu):
+    mu = [(-1) ** j * _det(A[:, [c for c in range(k) if c != j]]) for j in range(k)]
+    mu = [sympy.factor(m) if m.free_symbols else m for m in mu]
+    if all(_is_zero(m) for m in mu):
         raise InputError(f"the structure matrix has rank below {n}: its null space is more than a line")
     if all(m.is_rational for m in mu):
         exact = [sympy.Rational(m) for m in mu]
         scale = sympy.Rational(math.lcm(*[q.q for q in exact]), math.gcd(*[q.p for q in exact]))
         mu = [m * scale for m in exact]
-    first = next(m for m in mu if sympy.simplify(m) != 0)
+    first = next(m for m in mu if not _is_zero(m))
     if first.is_negative or (first.is_negative is None and first.could_extract_minus_sign()):
         mu = [-m for m in mu]
     return sympy.ImmutableMatrix(mu)
@@ -214,7 +235,9 @@ def pseudo_inverse(A) -> sympy.ImmutableMatrix:
     [-1/3,  2/3]])
     """
     A = _as_matrix(A)
-    return sympy.ImmutableMatrix((A.T * (A * A.T).inv()).applyfunc(sympy.simplify))
+    if A.free_symbols:
+        return sympy.ImmutableMatrix((A.T * (A * A.T).inv()).applyfunc(sympy.simplify))
+    return sympy.ImmutableMatrix((_dm(A.T) * _dm(A * A.T).inv()).to_Matrix())
 
 
 @dataclass(frozen=True)
@@ -251,14 +274,12 @@ def unidirectional_controllability(A) -> Controllability:
     A = _as_matrix(A)
     n, k = A.shape
     if k == n + 1:
-        basis = sympy.ImmutableMatrix(
-            [(-1) ** j * A[:, [c for c in range(k) if c != j]].det() for j in range(k)]
-        )
-        if all(sympy.simplify(x) == 0 for x in basis):
+        basis = sympy.ImmutableMatrix([(-1) ** j * _det(A[:, [c for c in range(k) if c != j]]) for j in range(k)])
+        if all(_is_zero(x) for x in basis):
             raise InputError(f"the structure matrix has rank below {n}: its null space is more than a line")
     else:
         basis = null_space(A)
-    dead = tuple(j + 1 for j in range(k) if all(sympy.simplify(x) == 0 for x in basis[j, :]))
+    dead = tuple(j + 1 for j in range(k) if all(_is_zero(x) for x in basis[j, :]))
     return Controllability(not dead, dead)
 
 
@@ -328,15 +349,20 @@ def least_bias(A, torque, preload=0, limits=None, mu=None) -> Bias:
     for j, m in enumerate(mu, start=1):
         if not m.is_positive:
             raise InputError(f"null vector entry {j} is {m}, not positive: normalise the motor senses first (Eq. 17)")
-    p = pseudo_inverse(A) * _column(torque, n, "the torque")
+    return _bias(pseudo_inverse(A) * _column(torque, n, "the torque"), mu, preload, limits)
+
+
+def _bias(p, mu, preload, limits) -> Bias:
+    """The bias interval for the particular solution p and a positive μ."""
+    k = len(mu)
     lows = _broadcast(preload, k, "the preload") - p
-    candidates = [sympy.simplify(lows[j] / mu[j]) for j in range(k)]
+    candidates = [lows[j] / mu[j] for j in range(k)]
     least = max(candidates)
     binding = candidates.index(least) + 1
     greatest = None
     if limits is not None:
         highs = _broadcast(limits, k, "the limits") - p
-        greatest = min(sympy.simplify(highs[j] / mu[j]) for j in range(k))
+        greatest = min(highs[j] / mu[j] for j in range(k))
     return Bias(least, greatest, binding, greatest is None or bool(least <= greatest))
 
 
@@ -395,24 +421,36 @@ def solve_torques(A, torque, preload=0, limits=None) -> TorqueSolution | None:
     (Matrix([[3, 2, 1, 1]]), (6/5, 6/5))
     """
     A = _as_matrix(A)
-    n, k = A.shape
     _require_controllable(A)
-    tau = _column(torque, n, "the torque")
-    p = pseudo_inverse(A) * tau
+    return _solver(A)(torque, preload, limits)
+
+
+def _solver(A):
+    """solve_torques for one checked matrix, with A⁺ and the null space computed once."""
+    n, k = A.shape
+    P, N = pseudo_inverse(A), null_space(A)
     if k == n + 1:
-        mu = null_vector(A)
-        bias = least_bias(A, tau, preload, limits, mu)
-        if not bias.feasible:
+        for j, m in enumerate(N, start=1):
+            if not m.is_positive:
+                raise InputError(f"null vector entry {j} is {m}, not positive: normalise the motor senses first (Eq. 17)")
+    gram = (N.T * N).inv()
+
+    def solve(torque, preload=0, limits=None):
+        tau = _column(torque, n, "the torque")
+        p = sympy.ImmutableMatrix(P * tau)
+        if k == n + 1:
+            bias = _bias(p, N, preload, limits)
+            if not bias.feasible:
+                return None
+            return TorqueSolution(sympy.ImmutableMatrix(p + bias.least * N), p, bias.least * N, (bias.least,))
+        low = _broadcast(preload, k, "the preload")
+        high = None if limits is None else _broadcast(limits, k, "the limits")
+        xi = _exact_lp(A, tau, low, high)
+        if xi is None:
             return None
-        return TorqueSolution(sympy.ImmutableMatrix(p + bias.least * mu), p, bias.least * mu, (bias.least,))
-    low = _broadcast(preload, k, "the preload")
-    high = None if limits is None else _broadcast(limits, k, "the limits")
-    xi = _exact_lp(A, tau, low, high)
-    if xi is None:
-        return None
-    N = null_space(A)
-    y = (N.T * N).inv() * N.T * (xi - p)
-    return TorqueSolution(xi, p, sympy.ImmutableMatrix(xi - p), tuple(y))
+        return TorqueSolution(xi, p, sympy.ImmutableMatrix(xi - p), tuple(gram * N.T * (xi - p)))
+
+    return solve
 
 
 def _exact_lp(A, tau, low, high):
@@ -481,13 +519,9 @@ def exact_linprog(cost, ub=None, eq=None, bounds=None):
                 rhs.append(b)
     point = None
     if rows:
-        M = sympy.Matrix.vstack(*rows)
-        if M.rank() == m:
-            try:
-                sol, params = M.gauss_jordan_solve(sympy.Matrix(rhs))
-                point = sympy.ImmutableMatrix(sol)
-            except ValueError:
-                point = None
+        rref, pivots = _dm(sympy.Matrix.vstack(*rows).row_join(sympy.Matrix(rhs))).rref()
+        if pivots == tuple(range(m)):
+            point = sympy.ImmutableMatrix(rref.to_Matrix()[:m, m])
     if point is None or not _satisfies(point, G, h, E, f, bounds):
         point = sympy.ImmutableMatrix([sympy.nsimplify(v, rational=True, tolerance=1e-9) for v in x])
         if not _satisfies(point, G, h, E, f, bounds):
@@ -496,8 +530,9 @@ def exact_linprog(cost, ub=None, eq=None, bounds=None):
 
 
 def _satisfies(x, G, h, E, f, bounds) -> bool:
+    product = lambda M: (_dm(M) * _dm(x)).to_Matrix() if M.rows else sympy.zeros(0, 1)  # noqa: E731
     return (
-        all(v <= 0 for v in G * x - h)
-        and all(v == 0 for v in E * x - f)
+        all(v <= 0 for v in product(G) - h)
+        and all(v == 0 for v in product(E) - f)
         and all((lo is None or x[j] >= lo) and (hi is None or x[j] <= hi) for j, (lo, hi) in enumerate(bounds))
     )
