@@ -7,12 +7,24 @@ the null vector changes no joint torque but keeps every drive pushing one way
 
 ``patterns``
     admissible structure-matrix patterns (R1–R4), families and names.
+``statics``
+    null space, sign normalisation, pseudo-inverse, Eq. 11–12 and the bias.
+``domain``
+    the available joint-torque domain: facets, vertices, closed form (Eq. 19, 23).
+``sizing``
+    the least actuator limits for a required torque domain (Eq. 25).
+``failsafe``
+    the arm with one drive lost (Sec. 7).
+``plots``
+    the domain in the τ-plane (Fig. 9), a 3-D view, the actuator box (Fig. 8).
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
 ['g3-1', 'g3-2', 'g2s-1', 'g2s-2']
 """
 
+from .domain import TorqueDomain, closed_form, torque_domain
+from .failsafe import failsafe
 from .io import InputError
 from .patterns import (
     CheckResult,
@@ -21,6 +33,15 @@ from .patterns import (
     check_pattern,
     count_patterns,
     pattern_from_name,
+)
+from .sizing import box_vertices, read_samples, size_actuators
+from .statics import (
+    normalize_signs,
+    null_space,
+    null_vector,
+    pseudo_inverse,
+    solve_torques,
+    unidirectional_controllability,
 )
 
 __all__ = [
@@ -31,4 +52,17 @@ __all__ = [
     "check_pattern",
     "count_patterns",
     "pattern_from_name",
+    "null_vector",
+    "null_space",
+    "normalize_signs",
+    "pseudo_inverse",
+    "solve_torques",
+    "unidirectional_controllability",
+    "TorqueDomain",
+    "torque_domain",
+    "closed_form",
+    "box_vertices",
+    "read_samples",
+    "size_actuators",
+    "failsafe",
 ]

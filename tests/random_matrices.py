@@ -8,8 +8,6 @@ import random
 import sympy
 from sympy import Rational as R
 
-from synthesis.statics import normalize_signs
-
 
 def rational_matrix(rng: random.Random, n: int, k: int) -> sympy.ImmutableMatrix:
     """An n × k matrix of small rationals whose every n-column subset is non-singular."""
@@ -17,11 +15,6 @@ def rational_matrix(rng: random.Random, n: int, k: int) -> sympy.ImmutableMatrix
         A = sympy.ImmutableMatrix(n, k, lambda i, j: R(rng.randint(-12, 12), rng.randint(1, 4)))
         if all(A[:, list(S)].det() != 0 for S in itertools.combinations(range(k), n)):
             return A
-
-
-def normalised_matrix(rng: random.Random, n: int) -> sympy.ImmutableMatrix:
-    """A random n × (n+1) matrix with its motor senses redefined so that μ > 0."""
-    return normalize_signs(rational_matrix(rng, n, n + 1)).structure_matrix
 
 
 def rational_vector(rng: random.Random, length: int, low=-20, high=20) -> sympy.ImmutableMatrix:
