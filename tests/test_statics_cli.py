@@ -6,19 +6,10 @@ import subprocess
 
 import pytest
 
-from synthesis.cli import main
+from test_cli_patterns import run_exit as run
 
 EQ16 = "[[40.96, 40.96, 0], [5.12, 0, -24]]"
 EQ17 = '[[40.96, "-1024/25", 0], [5.12, 0, -24]]'
-
-
-def run(capsys, *argv):
-    try:
-        status = main(list(argv))
-    except SystemExit as stop:
-        status = stop.code
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 def test_statics_json(capsys):
