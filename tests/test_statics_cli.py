@@ -82,7 +82,11 @@ def test_outputs_are_deterministic_and_atomic(capsys, tmp_path):
             assert run(capsys, "domain", "--matrix", EQ17, "--limits", "[10, 13, 3]", "--box", "[100, 50]",
                        "--format", fmt, "--out", str(f))[0] == 0
         assert files[0].read_bytes() == files[1].read_bytes()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["0.png", "0.svg", "1.png", "1.svg"]
+    box = [tmp_path / f"box{i}.svg" for i in range(2)]
+    for f in box:  # Fig. 8, from Eq. 16's matrix normalised
+        assert run(capsys, "statics", "--matrix", EQ16, "--limits", "[10, 13, 3]", "--format", "svg", "--out", str(f))[0] == 0
+    assert box[0].read_bytes() == box[1].read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["0.png", "0.svg", "1.png", "1.svg", "box0.svg", "box1.svg"]
 
 
 @pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")

@@ -10,7 +10,7 @@ import sympy
 from ..domain import closed_form, facet_expression, torque_domain
 from ..failsafe import failsafe
 from ..io import InputError, exact_str, parse_json, parse_matrix, parse_number
-from ..plots import figure_bytes, plot_domain
+from ..plots import figure_bytes, plot_actuator_box, plot_domain
 from ..sizing import box_vertices, read_samples, size_actuators
 from ..statics import (
     normalize_signs,
@@ -29,13 +29,14 @@ def register(commands) -> None:
         help="null space, pseudo-inverse, bias and fail-safe analysis of a structure matrix",
         description="Statics of tau = A xi: the null space, the sign normalisation (Eq. 16 -> 17), the "
         "pseudo-inverse, and for a required torque the drive torques xi = A+ tau + lambda mu (Eq. 11-12) "
-        "with the least bias keeping every drive at the preload; then each drive's loss (Sec. 7).",
+        "with the least bias keeping every drive at the preload; then each drive's loss (Sec. 7). "
+        "svg/png draw the actuator box 0 <= xi <= xi_hat with the null vector (Fig. 8; k = 3, needs --limits).",
     )
     _add_matrix(s)
     s.add_argument("--torque", metavar="JSON", help="a required joint torque, e.g. '[100, 50]'")
     s.add_argument("--preload", metavar="P", default="0", help="least drive torque xi_min, a number or a JSON list (default 0)")
     s.add_argument("--limits", metavar="JSON", help="drive limits xi_hat, one per drive")
-    add_output(s, ["text", "json", "latex"])
+    add_output(s, ["text", "json", "latex", "svg", "png"])
     s.set_defaults(func=run_statics)
 
     d = commands.add_parser(
@@ -175,7 +176,14 @@ def run_statics(args: argparse.Namespace) -> int:
     torque = _vector(args.torque, "--torque", n)
     preload = _vector(args.preload, "--preload")
     preload = preload[0] if len(preload) == 1 else preload
-    r = statics_report(A, torque, preload, _limits(args.limits, k))
+    limits = _limits(args.limits, k)
+    if args.format in ("svg", "png"):
+        if limits is None:
+            raise InputError("a plot needs numeric --limits")
+        work = normalize_signs(A).structure_matrix if k == n + 1 else A
+        emit(figure_bytes(plot_actuator_box(work, limits), args.format), args.out)
+        return 0
+    r = statics_report(A, torque, preload, limits)
     if args.format == "json":
         emit(to_json(r), args.out)
     elif args.format == "latex":
