@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .domain import _primitive, facet_expression, hyperplanes
+from .domain import _cofactor_normal, _primitive, facet_expression, hyperplanes
 from .io import InputError, exact_str, parse_number
 from .statics import _as_matrix, _column, _require_controllable, _solver, exact_linprog, null_vector
 from .templating import render
@@ -86,13 +86,9 @@ def facet_normal(A, omitted) -> sympy.ImmutableMatrix:
     Matrix([[-24, 0]])
     """
     A = sympy.ImmutableMatrix(A)
-    n, k = A.shape
+    k = A.cols
     keep = [s for s in range(k) if s + 1 not in omitted]
-    A_S = A[:, keep]
-    if n == 1:
-        return sympy.ImmutableMatrix([1])
-    c = [(-1) ** r * A_S[[q for q in range(n) if q != r], :].det() for r in range(n)]
-    return sympy.ImmutableMatrix([sympy.factor(x) for x in c])
+    return sympy.ImmutableMatrix([sympy.factor(x) for x in _cofactor_normal(A[:, keep])])
 
 
 def _simplify(x):
