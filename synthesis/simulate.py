@@ -44,6 +44,12 @@ rigid-model inertia including the reflected motors.
   least λ that keeps every ξ_j ≥ ξ_min,j (DESIGN.md §4), μ > 0 after the sign
   normalisation of Eq. 17.
 
+The mesh torque is f_j = ξ_j − J_j φ̈_j, not ξ_j: the allocation keeps the
+motor torques at ξ_min or more, and the meshes stay loaded as long as ξ_min,j
+also exceeds the motors' inertia torque J_j |(Bθ̈)_j| (at the arm side about
+J·|θ̈| = 0.01·θ̈ N·m with the defaults).  A faster move unloads them; the
+tests show both sides of that condition.
+
 Outputs (:class:`Simulation`): the tracking error over time, the contact
 losses per line (δ_j leaves the contact side for the dead zone), the impact
 velocities (|δ̇_j|/r_j, arm side, when contact is regained), the range of each
@@ -490,7 +496,7 @@ class Simulation:
     Attributes
     ----------
     controller : str
-    structure_matrix : sympy.ImmutableMatrix, the A the drives act through
+    model : Model, the arm and the lines the drives act through
     response : Response
     tracking_error : numpy array (n × samples), θ_d − θ, rad
     line_torques : numpy array (k × samples), f_j r_j, N·m at the arm
@@ -498,11 +504,16 @@ class Simulation:
     """
 
     controller: str
-    structure_matrix: sympy.ImmutableMatrix
+    model: Model
     response: Response
     tracking_error: np.ndarray
     line_torques: np.ndarray
     end_positions: np.ndarray
+
+    @property
+    def structure_matrix(self) -> sympy.ImmutableMatrix:
+        """The exact A the drives act through: I, or A with its senses normalised (Eq. 17)."""
+        return self.model.structure_matrix
 
     @property
     def contact_losses(self) -> tuple[int, ...]:
@@ -539,6 +550,8 @@ def simulate(A, controller: str, trajectory: Trajectory, arm=None,
     """
     A = sympy.ImmutableMatrix(A)
     n = A.rows
+    if A.free_symbols:
+        raise InputError("simulation needs a numeric structure matrix: give the tooth numbers")
     if A.cols != n + 1:
         raise InputError(f"simulation needs k = n + 1 drives; this structure matrix has n = {n}, k = {A.cols}")
     if arm is None:
@@ -571,7 +584,7 @@ def simulate(A, controller: str, trajectory: Trajectory, arm=None,
     r = np.array([float(x) for x in model.ratios])[:, None]
     arrivals = trajectory.arrivals(trajectory.waypoints[1])
     ends = np.array([[np.interp(t, response.times, response.states[i]) for i in range(n)] for t in arrivals])
-    return Simulation(controller, A, response, reference - response.states[:n], f * r, ends)
+    return Simulation(controller, model, response, reference - response.states[:n], f * r, ends)
 
 
 def plot_simulations(simulations):
