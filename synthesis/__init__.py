@@ -7,6 +7,9 @@ the null vector changes no joint torque but keeps every drive pushing one way
 
 ``patterns``
     admissible structure-matrix patterns (R1–R4), families and names.
+``simulate``
+    time-domain backlash simulation, conventional and redundant control
+    (imported as ``synthesis.simulate``, not through this façade).
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
