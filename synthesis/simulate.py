@@ -218,7 +218,13 @@ class Model:
     inertia: np.ndarray
 
     def line_torques(self, y):
-        """Line torques f (k, or k × samples) and deflections δ of states y."""
+        """Line torques f (k, or k × samples) and deflections δ of states y, at the motors.
+
+        >>> m = line_model([[-2, -3]], ConstantInertia(), Parameters(damping=0))
+        >>> f, delta = m.line_torques(np.array([0.0, 0.0, 0.003, 0.0, 0.0, 0.0]))
+        >>> f.round(6).tolist(), delta.tolist()
+        ([1.0, 0.0], [0.003, 0.0])
+        """
         n, k = self.A.shape
         delta = y[2 * n:2 * n + k] - self.A.T @ y[:n]
         rate = y[2 * n + k:] - self.A.T @ y[n:2 * n]
@@ -359,7 +365,11 @@ class Trajectory:
                 (b - a) * (60 * u - 180 * u**2 + 120 * u**3) / T**2)
 
     def arrivals(self, goal) -> list[float]:
-        """The times at the end of each dwell at ``goal``."""
+        """The times at the end of each dwell at ``goal``.
+
+        >>> bidirectional_moves([0.0], [1.0], cycles=1, move_time=1.0, dwell=1.0).arrivals((1.0,))
+        [2.0, 6.0]
+        """
         period = self.move_time + self.dwell
         return [i * period for i, w in enumerate(self.waypoints) if i and tuple(w) == tuple(goal)]
 
@@ -429,13 +439,13 @@ def integrate(model: Model, y0, t_end: float, drive=None, samples: int = 1000) -
 
     Examples
     --------
-    A free follower released against a preloaded spring leaves contact once:
+    An undriven train whose follower spins at 1 rad/s, both drive gears at
+    rest in their dead zones: each mesh is struck, then left again.
 
     >>> m = line_model([[-2, -3]], ConstantInertia(), Parameters(damping=0))
-    >>> y0 = _equilibrium(m, np.zeros(1), np.array([0.3, -0.3]))
-    >>> r = integrate(m, y0, 0.05, samples=11)
-    >>> [len(x) > 0 for x in r.losses]
-    [True, True]
+    >>> r = integrate(m, [0.0, 1.0, 0.0, 0.0, 0.0, 0.0], 0.05, samples=11)
+    >>> [len(x) > 0 for x in r.regains], [len(x) > 0 for x in r.losses]
+    ([True, True], [True, True])
     """
     n, k = model.A.shape
     drive = drive or (lambda t, theta, omega: np.zeros(k))
