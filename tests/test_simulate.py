@@ -16,6 +16,7 @@ from synthesis.simulate import (
     ConstantInertia,
     Parameters,
     Trajectory,
+    TwoLinkArm,
     bidirectional_moves,
     energy,
     integrate,
@@ -102,6 +103,46 @@ def test_energy_is_conserved_on_an_undamped_undriven_train():
     assert all(len(g) >= 2 for g in r.regains) and all(len(x) >= 2 for x in r.losses)  # many impacts
     e = energy(model, r.states)
     assert np.abs(e - e[0]).max() < 1e-4 * e[0]  # stated tolerance: relative drift below 1e-4
+
+
+def test_energy_is_conserved_on_the_undamped_undriven_arm():
+    # the 2R arm's Coriolis terms must be consistent with M(θ) for this to hold
+    model = line_model(EQ16, TwoLinkArm(), Parameters(damping=0))
+    r = integrate(model, [0.0, 0.0, 2.0, -3.0] + [0.0] * 6, 0.2, samples=201)
+    assert all(len(g) >= 2 for g in r.regains)
+    e = energy(model, r.states)
+    assert np.abs(e - e[0]).max() < 1e-4 * e[0]  # stated tolerance: relative drift below 1e-4
+
+
+def test_two_link_arm_matches_lagrange():
+    # M and h of the closed form against Lagrange's equations derived by sympy
+    q1, q2, w1, w2 = sympy.symbols("q1 q2 w1 w2")
+    arm = TwoLinkArm()
+    (l1, l2), (m1, m2) = [[R(str(x)) for x in v] for v in (arm.lengths, arm.masses)]
+    p1 = sympy.Matrix([l1 / 2 * sympy.cos(q1), l1 / 2 * sympy.sin(q1)])
+    p2 = sympy.Matrix([l1 * sympy.cos(q1) + l2 / 2 * sympy.cos(q1 + q2), l1 * sympy.sin(q1) + l2 / 2 * sympy.sin(q1 + q2)])
+    q, w = sympy.Matrix([q1, q2]), sympy.Matrix([w1, w2])
+    v1, v2 = p1.jacobian(q) * w, p2.jacobian(q) * w
+    T = (m1 * v1.dot(v1) + m2 * v2.dot(v2) + m1 * l1**2 / 12 * w1**2 + m2 * l2**2 / 12 * (w1 + w2) ** 2) / 2
+    M = sympy.hessian(T, (w1, w2))
+    dM = [M.diff(x) for x in (q1, q2)]
+    h = (dM[0] * w1 + dM[1] * w2) * w - sympy.Matrix([sympy.diff(T, x) for x in (q1, q2)])  # Ṁθ̇ − ∂T/∂θ
+    rng = np.random.default_rng(8)
+    for _ in range(5):
+        x = rng.uniform(-3, 3, 4)
+        values = dict(zip((q1, q2, w1, w2), x))
+        M_got, h_got = arm.dynamics(x[:2], x[2:])
+        assert np.allclose(M_got, np.array(M.subs(values), dtype=float), atol=1e-12)
+        assert np.allclose(h_got, np.array(h.subs(values), dtype=float).ravel(), atol=1e-12)
+
+
+def test_the_line_compliance_is_the_only_tracking_error():
+    # zero backlash: the computed-torque law is exact for the rigid arm, so the error
+    # falls in proportion to the line compliance, 1/K (a tenfold stiffness: a tenth, within 20 %)
+    t = bidirectional_moves([0.0], [0.4], cycles=1, move_time=0.25, dwell=0.05)
+    soft, stiff = (np.abs(simulate(TRAIN, "redundant", t, parameters=Parameters(backlash=0, stiffness=K),
+                                   samples=200).tracking_error).max() for K in (2e3, 2e4))
+    assert 8 < soft / stiff < 12
 
 
 @settings(max_examples=40, deadline=None)
