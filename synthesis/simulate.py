@@ -235,6 +235,11 @@ class Model:
         return K * spring + np.where(contact, C * rate, 0.0), delta
 
 
+def _ratios(A) -> tuple:
+    """r_j = max_i |A_ij|, the ratio through which line j's parameters are reflected."""
+    return tuple(max(abs(x) for x in A.col(j)) for j in range(A.cols))
+
+
 def line_model(A, arm, parameters: Parameters = Parameters()) -> Model:
     """The float model of an arm driven through the columns of A (module docstring).
 
@@ -251,7 +256,7 @@ def line_model(A, arm, parameters: Parameters = Parameters()) -> Model:
     n, k = A.shape
     if n != arm.dof:
         raise InputError(f"the structure matrix has {n} joints but the arm has {arm.dof}")
-    ratios = tuple(max(abs(x) for x in A.col(j)) for j in range(k))
+    ratios = _ratios(A)
     if any(r == 0 for r in ratios):
         raise InputError("a column of the structure matrix is zero: that drive moves nothing")
     r = np.array([float(x) for x in ratios])
@@ -293,10 +298,6 @@ class Controller:
         return p + np.max((self.preload - p) / self.null_vector) * self.null_vector
 
 
-def _preload(A, parameters):
-    return np.array([parameters.preload / float(max(abs(x) for x in A.col(j))) for j in range(A.cols)])
-
-
 def redundant_controller(A, parameters: Parameters = Parameters()) -> Controller:
     """The redundant unidirectional controller of an n × (n+1) A.
 
@@ -313,7 +314,7 @@ def redundant_controller(A, parameters: Parameters = Parameters()) -> Controller
     A = norm.structure_matrix
     return Controller("redundant", np.array(pseudo_inverse(A).tolist(), dtype=float),
                       np.array(norm.null_vector.tolist(), dtype=float).ravel(),
-                      _preload(A, parameters), parameters.kp, parameters.kd)
+                      parameters.preload / np.array([float(r) for r in _ratios(A)]), parameters.kp, parameters.kd)
 
 
 def conventional_controller(dof: int, parameters: Parameters = Parameters()) -> Controller:
@@ -465,18 +466,18 @@ def integrate(model: Model, y0, t_end: float, drive=None, samples: int = 1000) -
         raise RuntimeError(f"the integration failed: {sol.message}")
     losses, regains, impacts = [], [], []
     for j in range(k):
-        lost, gained, speed = [], [], []
+        lost, gained = [], []
         for side, i in ((1, 2 * j), (-1, 2 * j + 1)):
             for t, y in zip(sol.t_events[i] if events else [], sol.y_events[i] if events else []):
-                rate = y[2 * n + k + j] - model.A[:, j] @ y[n:2 * n]
+                rate = float(y[2 * n + k + j] - model.A[:, j] @ y[n:2 * n])
                 if rate * side < 0:
                     lost.append(float(t))
                 else:
-                    gained.append(float(t))
-                    speed.append(abs(float(rate)) / float(model.ratios[j]))
+                    gained.append((float(t), abs(rate) / float(model.ratios[j])))
+        gained.sort()
         losses.append(tuple(sorted(lost)))
-        regains.append(tuple(sorted(gained)))
-        impacts.append(tuple(speed))
+        regains.append(tuple(t for t, _ in gained))
+        impacts.append(tuple(v for _, v in gained))
     return Response(sol.t, sol.y, tuple(losses), tuple(regains), tuple(impacts))
 
 
