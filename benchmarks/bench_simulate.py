@@ -37,10 +37,10 @@ def main() -> None:
             print(f"{name}, {controller}: {seconds:.1f} s wall for {moves.duration:g} s simulated; "
                   f"contact losses {s.contact_losses}; max impact {impacts:.3g} rad/s; "
                   f"max tracking error {np.abs(s.tracking_error).max():.3g} rad; "
-                  f"repeatability {" ".join(f"{x:.3g}" for x in s.repeatability)} rad; "
+                  f"repeatability {' '.join(f'{x:.3g}' for x in s.repeatability)} rad; "
                   f"{cpu:.1f} s CPU")
         ratio = runs["conventional"].repeatability / runs["redundant"].repeatability
-        print(f"{name}: repeatability conventional / redundant = {" ".join(f"{x:.3g}" for x in ratio)}")
+        print(f"{name}: repeatability conventional / redundant = {' '.join(f'{x:.3g}' for x in ratio)}")
 
 
 if __name__ == "__main__":
