@@ -17,6 +17,9 @@ the null vector changes no joint torque but keeps every drive pushing one way
     the arm with one drive lost (Sec. 7).
 ``plots``
     the domain in the τ-plane (Fig. 9), a 3-D view, the actuator box (Fig. 8).
+``simulate``
+    time-domain backlash simulation, conventional and redundant control
+    (imported as ``synthesis.simulate``, not through this façade).
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
