@@ -31,9 +31,9 @@ from dataclasses import dataclass
 
 import sympy
 
-from .domain import _primitive, hyperplanes
+from .domain import _cofactor_normal, _primitive, facet_expression, hyperplanes
 from .io import InputError, exact_str, parse_number
-from .statics import _as_matrix, _column, exact_linprog, null_vector, solve_torques
+from .statics import _as_matrix, _column, _require_controllable, _solver, exact_linprog, null_vector
 from .templating import render
 
 __all__ = [
@@ -86,13 +86,13 @@ def facet_normal(A, omitted) -> sympy.ImmutableMatrix:
     Matrix([[-24, 0]])
     """
     A = sympy.ImmutableMatrix(A)
-    n, k = A.shape
+    k = A.cols
     keep = [s for s in range(k) if s + 1 not in omitted]
-    A_S = A[:, keep]
-    if n == 1:
-        return sympy.ImmutableMatrix([1])
-    c = [(-1) ** r * A_S[[q for q in range(n) if q != r], :].det() for r in range(n)]
-    return sympy.ImmutableMatrix([sympy.factor(x) for x in c])
+    return sympy.ImmutableMatrix([sympy.factor(x) for x in _cofactor_normal(A[:, keep])])
+
+
+def _simplify(x):
+    return sympy.simplify(x) if x.free_symbols else x
 
 
 def drive_bounds(A) -> list[DriveBound]:
@@ -128,12 +128,12 @@ def drive_bounds(A) -> list[DriveBound]:
             if i == j:
                 continue
             c = facet_normal(A, (i, j))
-            along = sympy.simplify((c.T * A[:, j - 1])[0])
+            along = _simplify((c.T * A[:, j - 1])[0])
             if along == 0:
                 raise InputError(
                     f"drives other than {i} and {j} do not span a hyperplane: the facet is degenerate"
                 )
-            bounds.append(DriveBound(j, i, sympy.ImmutableMatrix([sympy.simplify(x / along) for x in c])))
+            bounds.append(DriveBound(j, i, sympy.ImmutableMatrix([_simplify(x / along) for x in c])))
     return bounds
 
 
@@ -253,22 +253,16 @@ class Sizing:
         lines = [f"objective: {self.objective}; every one of {len(self.drive_torques)} required torques verified"]
         for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1):
             why = "no required torque loads it" if b is None else (
-                f"{b.side} facet {_facet(b.normal)} at sample {b.sample} ({', '.join(exact_str(t) for t in b.torque)})"
+                f"{b.side} facet {sympy.sstr(facet_expression(b.normal))} at sample {b.sample} ({', '.join(exact_str(t) for t in b.torque)})"
             )
             lines.append(f"xi{j} >= {exact_str(x)}  ~ {float(x):.6g}  [{why}]")
         return "\n".join(lines) + "\n"
 
     def latex(self) -> str:
         rows = [(j, sympy.latex(x), b) for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1)]
-        return render("sizing.tex", rows=rows, facet=lambda c: sympy.latex(_expr(c)), objective=self.objective)
+        return render("sizing.tex", rows=rows, facet=lambda c: sympy.latex(facet_expression(c, sympy.symbols(f"tau_1:{len(c) + 1}"))), objective=self.objective)
 
 
-def _expr(c):
-    return sum(x * t for x, t in zip(c, sympy.symbols(f"tau_1:{len(c) + 1}")))
-
-
-def _facet(c) -> str:
-    return sympy.sstr(sum(x * t for x, t in zip(c, sympy.symbols(f"tau1:{len(c) + 1}"))))
 
 
 def size_actuators(A, torques, objective: str = "total") -> Sizing:
@@ -316,10 +310,12 @@ def size_actuators(A, torques, objective: str = "total") -> Sizing:
         limits, binding = _decoupled(A, taus)
         objective = "decoupled"
     else:
+        _require_controllable(A)
         limits, binding = _programme(A, taus, objective)
+    solve = _solver(A)
     realised = []
     for s, tau in enumerate(taus, start=1):
-        sol = solve_torques(A, tau, preload=0, limits=list(limits))
+        sol = solve(tau, preload=0, limits=list(limits))
         if sol is None:
             raise InputError(f"internal check failed: required torque {s} is not realisable")
         realised.append(sol.drive_torques)
@@ -351,11 +347,14 @@ def _decoupled(A, taus):
 def _programme(A, taus, objective):
     """The linear programme in ξ̂ over the facet sides (module docstring)."""
     n, k = A.shape
+    planes = hyperplanes(A)
+    C = sympy.Matrix.hstack(*[c for c, _ in planes]).T
+    along, at = C * A, C * sympy.Matrix.hstack(*taus)  # c·A_j and c·τ, a row a facet
     rows, rhs, facets = [], [], []
-    for c, _ in hyperplanes(A):
-        d = [(c.T * A[:, j])[0] for j in range(k)]
+    for p, (c, _) in enumerate(planes):
+        d = list(along.row(p))
         for sign, side in ((1, "upper"), (-1, "lower")):
-            values = [sign * (c.T * tau)[0] for tau in taus]
+            values = [sign * x for x in at.row(p)]
             need = max(values)
             if need > 0:
                 rows.append([-max(0, sign * x) for x in d])
