@@ -62,6 +62,11 @@ def _term(exact) -> Term:
     return Term(exact, float(sympy.re(sympy.N(exact, 30))))
 
 
+def _tidy(e):
+    """Simplify an exact number that is algebraic; leave one with sin/cos of a pose as it is (fast)."""
+    return e if e.has(sympy.sin, sympy.cos) else sympy.radsimp(sympy.simplify(e))
+
+
 @dataclass(frozen=True)
 class FacetRating:
     """One bound of drive j (Eq. 27): the facet omitting drives ``other`` and ``drive``.
@@ -162,18 +167,25 @@ def acceleration_term(F, a_s, W_a=None) -> Term:
     """
     F = sympy.Matrix(F)
     W = weight_matrix(W_a, F.rows, "W_a")
-    return _term(sympy.sqrt(sympy.radsimp(sympy.simplify((F.T * W.inv() * F)[0]))) * a_s)
+    return _term(sympy.sqrt(_tidy((F.T * W.inv() * F)[0])) * a_s)
 
 
 def _largest_eigenvalue(S, W) -> Term:
-    """The largest λ with det(S − λW) = 0 (S symmetric, W positive definite)."""
-    lam = sympy.Dummy("lambda")
+    """The largest λ with det(S − λW) = 0 (S symmetric, W positive definite).
+
+    Rational S: the largest real root of the characteristic polynomial
+    (rational, a radical or a ``CRootOf``).  2 × 2: the quadratic formula.
+    Otherwise only the float (no exact form).
+    """
     value = float(scipy.linalg.eigh(np.array(S, dtype=float), np.array(W, dtype=float), eigvals_only=True)[-1])
-    p = sympy.Poly(sympy.expand((S - lam * W).det()), lam)
-    if all(c.is_rational for c in p.all_coeffs()):
-        return _term(p.real_roots()[-1])
-    if p.degree() <= 2:
-        return _term(max(sympy.roots(p, lam), key=lambda r: float(sympy.re(sympy.N(r)))))
+    if all(x.is_rational for x in S):
+        lam = sympy.Dummy("lambda")
+        return _term(sympy.Poly((S - lam * W).det(), lam).real_roots()[-1])
+    if S.rows == 2:
+        a = W.det()
+        b = -(S[0, 0] * W[1, 1] + S[1, 1] * W[0, 0] - 2 * S[0, 1] * W[0, 1])
+        c = S[0, 0] * S[1, 1] - S[0, 1] ** 2
+        return Term((-b + sympy.sqrt(b**2 - 4 * a * c)) / (2 * a), value)
     return Term(None, value)
 
 
@@ -191,7 +203,7 @@ def velocity_term(H, v_s, W_v=None) -> Term:
     W = weight_matrix(W_v, H.rows, "W_v")
     eig = _largest_eigenvalue((H + H.T) / 2, W)
     scale = sympy.sympify(v_s) ** 2
-    return Term(None if eig.exact is None else sympy.expand(scale * eig.exact), float(scale) * eig.value)
+    return Term(None if eig.exact is None else _tidy(scale * eig.exact), float(scale) * eig.value)
 
 
 def _magnitude(value, what: str) -> sympy.Expr:
@@ -204,12 +216,12 @@ def _magnitude(value, what: str) -> sympy.Expr:
 def _facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating:
     w = bound.weights
     n = len(w)
-    F = sympy.ImmutableMatrix(sum((w[i] * terms.G[i] for i in range(n)), sympy.zeros(n, 1)).applyfunc(sympy.radsimp))
-    H = sympy.ImmutableMatrix(sum((w[i] * terms.P[i] for i in range(n)), sympy.zeros(n, n)).applyfunc(sympy.radsimp))
-    g = sympy.radsimp((w.T * terms.f)[0])
+    F = sympy.ImmutableMatrix(sum((w[i] * terms.G[i] for i in range(n)), sympy.zeros(n, 1)).applyfunc(_tidy))
+    H = sympy.ImmutableMatrix(sum((w[i] * terms.P[i] for i in range(n)), sympy.zeros(n, n)).applyfunc(_tidy))
+    g = _tidy((w.T * terms.f)[0])
     acc, vel, grav = acceleration_term(F, a_s, W_a), velocity_term(H, v_s, W_v), _term(g)
     parts = (acc, vel, grav)
-    exact = None if any(t.exact is None for t in parts) else sympy.radsimp(sum(t.exact for t in parts))
+    exact = None if any(t.exact is None for t in parts) else _tidy(sum(t.exact for t in parts))
     return FacetRating(bound.drive, bound.other, w, F, H, g, acc, vel, grav, Term(exact, sum(t.value for t in parts)))
 
 
