@@ -368,10 +368,10 @@ def _pose(dyn: Dynamics, pose) -> tuple:
 
 
 def _tidy(e):
-    """Simplify an exact value: fully when algebraic, as a rational function otherwise."""
+    """Tidy an exact value: a rational function in stand-ins, or a number with rationalised radicals."""
     if e.free_symbols:
         return sympy.factor(sympy.cancel(e))
-    return sympy.radsimp(sympy.simplify(e))
+    return sympy.radsimp(sympy.expand(e))
 
 
 def _trig_values(q: tuple):

@@ -34,6 +34,7 @@ from .dynamics import Arm, EffectorTerms, equations_of_motion, numeric_effector_
 from .io import InputError, atomic_write, parse_number
 from .sizing import drive_bounds
 from .statics import normalize_signs
+from .templating import render
 
 __all__ = [
     "Term",
@@ -47,6 +48,7 @@ __all__ = [
     "WorkspaceRatings",
     "workspace_ratings",
     "plot_workspace",
+    "derivation_latex",
 ]
 
 
@@ -63,8 +65,8 @@ def _term(exact) -> Term:
 
 
 def _tidy(e):
-    """Simplify an exact number that is algebraic; leave one with sin/cos of a pose as it is (fast)."""
-    return e if e.has(sympy.sin, sympy.cos) else sympy.radsimp(sympy.simplify(e))
+    """Tidy an algebraic number (expand, rationalise, denest); leave one with sin/cos of a pose as it is."""
+    return e if e.has(sympy.sin, sympy.cos) else sympy.sqrtdenest(sympy.radsimp(sympy.expand(e)))
 
 
 @dataclass(frozen=True)
@@ -425,3 +427,66 @@ def plot_workspace(ws: WorkspaceRatings, path, fmt: str | None = None) -> None:
         fig.savefig(buffer, format=fmt, metadata=metadata)
         plt.close(fig)
     atomic_write(path, buffer.getvalue())
+
+
+def _latex(term: Term) -> str:
+    return sympy.latex(term.exact) if term.exact is not None else f"{term.value:.12g}"
+
+
+def derivation_latex(ratings: Ratings, templates=None) -> str:
+    r"""The derivation at one pose as LaTeX (``derivation.tex``; needs amsmath).
+
+    G_i, P_i, f_i (Eq. 13), then per drive and facet w, F_j, H_j, g_j
+    (Eq. 28–30), the three terms (Eq. 38, 44, 30) and their sum, and the
+    binding facet.  Exact where an exact form exists.
+
+    Examples
+    --------
+    >>> from synthesis.dynamics import Arm, Link, equations_of_motion, effector_terms
+    >>> arm = Arm("planar", (Link(1, 1, 1, (0,)), Link(1, 1, 1, (0,))), (0, -10))
+    >>> out = end_effector_ratings([[40, 40, 0], [5, 0, -24]], effector_terms(equations_of_motion(arm), [0, "pi/2"]), 1, 1)
+    >>> tex = derivation_latex(out)
+    >>> tex.count(r"\paragraph{Drive"), r"\hat\xi_{1} = \frac{\sqrt{5}}{40} + \frac{21}{40}" in tex
+    (3, True)
+    """
+    L = sympy.latex
+    drives = [
+        {
+            "drive": d.drive,
+            "binding": d.binding.other,
+            "rating": _latex(d.rating),
+            "value": f"{d.rating.value:.6g}",
+            "facets": [
+                {
+                    "other": f.other,
+                    "weights": L(f.weights.T),
+                    "F": L(f.F),
+                    "H": L(f.H),
+                    "g": L(f.g),
+                    "acceleration": _latex(f.acceleration),
+                    "velocity": _latex(f.velocity),
+                    "gravity": _latex(f.gravity),
+                    "total": _latex(f.total),
+                    "value": f"{f.total.value:.6g}",
+                }
+                for f in d.facets
+            ],
+        }
+        for d in ratings.drives
+    ]
+    t = ratings.terms
+    return render(
+        "derivation.tex",
+        templates,
+        pose=L(sympy.Matrix(t.pose).T),
+        structure_matrix=L(ratings.structure_matrix),
+        flipped=list(ratings.flipped_drives),
+        accel=L(ratings.accel),
+        vel=L(ratings.vel),
+        accel_weights=L(ratings.accel_weights),
+        vel_weights=L(ratings.vel_weights),
+        G=[L(g) for g in t.G],
+        P=[L(p) for p in t.P],
+        f=[L(x) for x in t.f],
+        drives=drives,
+    )
