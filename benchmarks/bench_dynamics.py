@@ -11,38 +11,24 @@ sweep of the example 2R arm (points^2 poses) and of the spatial arm
 from __future__ import annotations
 
 import argparse
-import time
+import sys
 import tomllib
 from pathlib import Path
 
 from sympy import Rational as R
 
-from synthesis.dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion
-from synthesis.effector import end_effector_ratings, workspace_ratings
-
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from bench_enumerate import timed  # noqa: E402
+from test_dynamics import ARM_3R  # noqa: E402
+from test_dynamics import ARM_SPATIAL as SPATIAL  # noqa: E402
+
+from synthesis.dynamics import arm_from_table, effector_terms, equations_of_motion  # noqa: E402
+from synthesis.effector import end_effector_ratings, workspace_ratings  # noqa: E402
+
 EQ16 = [[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]]
 G2SE = [[2, 1, 0, 0], [1, 0, -1, 0], [1, 0, 0, 3]]  # a 3-DOF structure matrix of pattern g2se (columns [1,3], [1,1], [2,2], [3,3])
-ARM_3R = Arm(
-    "planar",
-    (Link("3/10", 2, "3/20", ("3/200",)), Link("1/4", 1, "1/8", ("1/200",)), Link("1/10", "1/2", "1/20", ("1/1000",))),
-    (0, "-981/100"),
-)
-SPATIAL = Arm(
-    "spatial",
-    (
-        Link("1/2", 3, "1/4", ("1/50", "1/50", "1/50")),
-        Link("3/10", 2, "3/20", ("1/1000", "3/200", "3/200"), ("1/5", "3/2")),
-        Link("1/4", 1, "1/8", ("1/2000", "1/200", "1/200"), ("1/5", "5/2")),
-    ),
-    (0, 0, "-981/100"),
-)
-
-
-def timed(fn):
-    start = time.perf_counter()
-    value = fn()
-    return value, time.perf_counter() - start
 
 
 def main() -> None:
