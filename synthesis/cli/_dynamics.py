@@ -78,10 +78,10 @@ def _strings(m) -> list:
     return [[exact_str(x) for x in row] for row in sympy.Matrix(m).tolist()]
 
 
-def _common_dict(args_accel, args_vel, W_a, W_v, A, flipped) -> dict:
+def _common_dict(accel, vel, W_a, W_v, A, flipped) -> dict:
     return {
-        "accel": exact_str(args_accel),
-        "vel": exact_str(args_vel),
+        "accel": exact_str(accel),
+        "vel": exact_str(vel),
         "weights": {"accel": _strings(W_a), "vel": _strings(W_v)},
         "structure_matrix": _strings(A),
         "flipped_drives": list(flipped),
