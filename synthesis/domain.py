@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import sympy
 
 from .io import InputError, exact_str
-from .statics import _as_matrix, _broadcast, _det, _dm
+from .statics import _as_matrix, _broadcast, _det, _dm, _tidy
 from .templating import render
 
 __all__ = [
@@ -79,11 +79,6 @@ def _primitive(c: list) -> list:
     if first.is_negative or (first.is_negative is None and first.could_extract_minus_sign()):
         c = [-x for x in c]
     return c
-
-
-def _tidy(x: sympy.Expr) -> sympy.Expr:
-    """A symbolic entry as one fraction with its common factors pulled out."""
-    return sympy.factor_terms(sympy.cancel(x)) if x.free_symbols else x
 
 
 def _cofactor_normal(A_S: sympy.Matrix) -> list:

@@ -58,7 +58,16 @@ def _det(M) -> sympy.Expr:
 
 
 def _is_zero(x) -> bool:
-    return x == 0 if not x.free_symbols else sympy.simplify(x) == 0
+    return x == 0 if not x.free_symbols else sympy.cancel(x) == 0
+
+
+def _tidy(x: sympy.Expr) -> sympy.Expr:
+    """A symbolic entry as one fraction with its common factors pulled out.
+
+    Cheaper than :func:`sympy.factor`, which is far too slow for the minors
+    of a 4 × 5 matrix of tooth ratios.
+    """
+    return sympy.factor_terms(sympy.cancel(x)) if x.free_symbols else x
 
 
 def _exact(x):
@@ -114,7 +123,7 @@ def null_vector(A) -> sympy.ImmutableMatrix:
     if k != n + 1:
         raise InputError(f"a single null vector needs k = n + 1 drives; this matrix has n = {n}, k = {k}")
     mu = [(-1) ** j * _det(A[:, [c for c in range(k) if c != j]]) for j in range(k)]
-    mu = [sympy.factor(m) if m.free_symbols else m for m in mu]
+    mu = [_tidy(m) for m in mu]
     if all(_is_zero(m) for m in mu):
         raise InputError(f"the structure matrix has rank below {n}: its null space is more than a line")
     if all(m.is_rational for m in mu):
