@@ -20,6 +20,12 @@ the null vector changes no joint torque but keeps every drive pushing one way
 ``simulate``
     time-domain backlash simulation, conventional and redundant control
     (imported as ``synthesis.simulate``, not through this façade).
+``dynamics``
+    arm models (planar 2R/3R, the spatial 3-DOF arm of Fig. 5), Lagrange's
+    equations and Eq. 13's G_i, P_i, f_i at a pose.
+``effector``
+    actuator sizing from end-effector performance (Eq. 26–44), over a pose
+    or a workspace.
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
@@ -28,6 +34,8 @@ the null vector changes no joint torque but keeps every drive pushing one way
 
 from .domain import TorqueDomain, closed_form, torque_domain
 from .failsafe import failsafe
+from .dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion
+from .effector import end_effector_ratings, workspace_ratings
 from .io import InputError
 from .patterns import (
     CheckResult,
@@ -68,4 +76,11 @@ __all__ = [
     "read_samples",
     "size_actuators",
     "failsafe",
+    "Arm",
+    "Link",
+    "arm_from_table",
+    "equations_of_motion",
+    "effector_terms",
+    "end_effector_ratings",
+    "workspace_ratings",
 ]
