@@ -62,7 +62,7 @@ def _add_line(g: nx.MultiGraph, column: tuple[int, int], drive: int, dof: int) -
         g.add_edge(link(m - 1), gear, "pair", parent=link(m - 1), child=gear, axis=str(m))
     chain = gears + [link(e)]
     for m, p, q in zip(range(s, e), chain, chain[1:]):
-        _add_mesh(g, p, q, f"{p}:out", f"{q}:in", link(m), drive, m)
+        _add_mesh(g, p, q, f"{p}:out", f"{q}:from-{p}", link(m), drive, m)
     return (link(s - 1), gears[0] if gears else link(e))
 
 
