@@ -201,23 +201,20 @@ def set_mesh_kind(mechanism: Mechanism, drive: int, segment: int, kind: str, sig
 def _renumber(mechanism: Mechanism) -> Mechanism:
     """Number the wheels N1, N2, … by the rule of the module notes."""
     g = mechanism.graph
-    meshes = [(u, v, k) for u, v, k in g.edges(keys=True) if k != "pair"]
+    meshes = [d for _, _, k, d in g.edges(keys=True, data=True) if k != "pair"]
+    leaving = {(d["line"], d["p"]): d for d in meshes}
     names: dict[str, str] = {}
     walked = 0
     for j, (_, motor) in enumerate(mechanism.actuators, start=1):
         body, position = motor, 0
-        while True:
-            step = [(u, v, k) for u, v, k in meshes if g.edges[u, v, k]["line"] == j and g.edges[u, v, k]["p"] == body]
-            if not step:
-                break
-            d = g.edges[step[0]]
+        while (j, body) in leaving and walked <= len(meshes):
+            d = leaving[j, body]
             for wheel in (d["wheel_p"], d["wheel_q"]):
                 names.setdefault(wheel, f"N{len(names) + 1}")
             d["order"] = (j, position)
             body, position, walked = d["q"], position + 1, walked + 1
     if walked != len(meshes):
         raise InputError("some meshes are on no line's path from its motor to its output")
-    for u, v, k in meshes:
-        d = g.edges[u, v, k]
+    for d in meshes:
         d["wheel_p"], d["wheel_q"] = names[d["wheel_p"]], names[d["wheel_q"]]
     return mechanism

@@ -61,6 +61,34 @@ def _pair_variable(pair: dict, thetas: list[sympy.Symbol]) -> sympy.Symbol:
     return sympy.Symbol(f"r_{child}")
 
 
+def _circuit_forms(mechanism: Mechanism) -> list[dict]:
+    """Each mesh's equation as a linear form {pair variable: coefficient}."""
+    thetas = joint_angles(mechanism.dof)
+    parent = {d["child"]: d for d in mechanism.turning_pairs()}
+
+    def rotation(body: str) -> dict:
+        form = {}
+        while body in parent:
+            v = _pair_variable(parent[body], thetas)
+            form[v] = form.get(v, 0) + 1
+            body = parent[body]["parent"]
+        return form
+
+    def relative(x: str, c: str) -> dict:
+        out = rotation(x)
+        for v, n in rotation(c).items():
+            out[v] = out.get(v, 0) - n
+        return out
+
+    forms = []
+    for d in mechanism.meshes():
+        q, p = relative(d["q"], d["carrier"]), relative(d["p"], d["carrier"])
+        n_q, n_p = tooth_symbol(d["wheel_q"]), -d["sign"] * tooth_symbol(d["wheel_p"])
+        form = {v: n_q * q.get(v, 0) + n_p * p.get(v, 0) for v in sorted(q.keys() | p.keys(), key=str)}
+        forms.append({v: x for v, x in form.items() if x != 0})
+    return forms
+
+
 def circuit_equations(mechanism: Mechanism) -> list[sympy.Expr]:
     """One expression per mesh that vanishes: N_q·ω_{q/c} − sign·N_p·ω_{p/c}.
 
@@ -68,52 +96,64 @@ def circuit_equations(mechanism: Mechanism) -> list[sympy.Expr]:
     --------
     >>> from synthesis.construction import transmission_line
     >>> circuit_equations(transmission_line((1, 2)))
-    [N1*(r_G1.1 - theta1) + N2*theta2]
+    [N1*r_G1.1 - N1*theta1 + N2*theta2]
     """
-    thetas = joint_angles(mechanism.dof)
-    parent = {d["child"]: d for d in mechanism.turning_pairs()}
-
-    def rotation(body: str) -> tuple[sympy.Expr, list[str]]:
-        total, chain = sympy.Integer(0), []
-        while body in parent:
-            total += _pair_variable(parent[body], thetas)
-            chain.append(body)
-            body = parent[body]["parent"]
-        return total, chain
-
-    def relative(x: str, c: str) -> sympy.Expr:
-        return rotation(x)[0] - rotation(c)[0]
-
-    return [
-        tooth_symbol(d["wheel_q"]) * relative(d["q"], d["carrier"])
-        - d["sign"] * tooth_symbol(d["wheel_p"]) * relative(d["p"], d["carrier"])
-        for d in mechanism.meshes()
-    ]
+    return [sympy.Add(*(x * v for v, x in form.items())) for form in _circuit_forms(mechanism)]
 
 
-def _solve(equations: list[sympy.Expr], unknowns: set[sympy.Symbol]) -> dict:
-    solution: dict[sympy.Symbol, sympy.Expr] = {}
-    pending = [sympy.expand(e) for e in equations]
-    while pending:
-        index = next((i for i, e in enumerate(pending) if len(e.free_symbols & unknowns) == 1), None)
+def _solve(forms: list[dict], unknowns: set[sympy.Symbol]) -> dict:
+    """Solve the linear forms for the unknowns; each value a form in the joint angles.
+
+    A form with one unknown left is solved and substituted into the forms
+    that hold that unknown only; a remainder goes to :func:`sympy.linsolve`.
+    """
+    forms = [dict(f) for f in forms]
+    solution: dict = {}
+    while True:
+        index = next((i for i, f in enumerate(forms) if len(f.keys() & unknowns) == 1), None)
         if index is None:
             break
-        eq = pending.pop(index)
-        (u,) = eq.free_symbols & unknowns
-        coefficient = eq.coeff(u)
-        solution[u] = sympy.expand(-(eq - coefficient * u) / coefficient)
+        form = forms.pop(index)
+        (u,) = form.keys() & unknowns
+        pivot = form.pop(u)
+        solution[u] = {v: -x / pivot for v, x in form.items()}
         unknowns = unknowns - {u}
-        pending = [sympy.expand(e.xreplace({u: solution[u]})) for e in pending]
-        pending = [e for e in pending if e != 0]
-        if any(not (e.free_symbols & unknowns) for e in pending):
+        for f in forms:
+            if u in f:
+                weight = f.pop(u)
+                for v, x in solution[u].items():
+                    f[v] = f.get(v, 0) + weight * x
+                    if f[v] == 0 or (isinstance(f[v], sympy.Add) and sympy.cancel(f[v]) == 0):
+                        del f[v]
+        if any(f and not (f.keys() & unknowns) for f in forms):
             raise InputError("the meshes lock the joints: a circuit equation constrains the joint angles")
-    if pending:
-        rest = sympy.linsolve(pending, sorted(unknowns, key=str))
+        forms = [f for f in forms if f]
+    if forms:
+        order = sorted(unknowns, key=str)
+        rest = sympy.linsolve([sympy.Add(*(x * v for v, x in f.items())) for f in forms], order)
         if not rest:
             raise InputError("the meshes lock the joints: the circuit equations have no solution")
-        values = dict(zip(sorted(unknowns, key=str), next(iter(rest))))
-        solution = {u: sympy.expand(v.xreplace(values)) for u, v in solution.items()} | values
+        values = dict(zip(order, next(iter(rest))))
+        for u, value in list(solution.items()) + [(u, {u: 1}) for u in order]:
+            expr = sympy.expand(sympy.Add(*(x * v for v, x in value.items())).xreplace(values))
+            solution[u] = {v: expr.coeff(v) for v in expr.free_symbols if v.name.startswith(("theta", "r_"))}
     return solution
+
+
+def _input_forms(mechanism: Mechanism) -> list[dict]:
+    validate(mechanism)
+    thetas = joint_angles(mechanism.dof)
+    pairs = {(d["parent"], d["child"]): d for d in mechanism.turning_pairs()}
+    unknowns = {_pair_variable(d, thetas) for d in pairs.values()} - set(thetas)
+    solution = _solve(_circuit_forms(mechanism), unknowns)
+    out = []
+    for j, actuator in enumerate(mechanism.actuators, start=1):
+        v = _pair_variable(pairs[actuator], thetas)
+        form = solution.get(v, {v: sympy.Integer(1)})
+        if any(w not in thetas for w in form):
+            raise InputError(f"input {j} (actuator {actuator[0]}-{actuator[1]}) is not determined by the joint angles")
+        out.append(form)
+    return out
 
 
 def input_relations(mechanism: Mechanism) -> sympy.ImmutableMatrix:
@@ -135,22 +175,12 @@ def input_relations(mechanism: Mechanism) -> sympy.ImmutableMatrix:
     >>> input_relations(add_reduction(add_reduction(m, 1), 2)).T
     Matrix([[-N2*theta1/N1, -N4*theta1/N3]])
     """
-    validate(mechanism)
     thetas = joint_angles(mechanism.dof)
-    pairs = {(d["parent"], d["child"]): d for d in mechanism.turning_pairs()}
-    unknowns = {_pair_variable(d, thetas) for d in pairs.values()} - set(thetas)
-    solution = _solve(circuit_equations(mechanism), unknowns)
-    phis = []
-    for j, actuator in enumerate(mechanism.actuators, start=1):
-        phi = _pair_variable(pairs[actuator], thetas).xreplace(solution)
-        if any(s.name.startswith("r_") for s in phi.free_symbols):
-            raise InputError(f"input {j} (actuator {actuator[0]}-{actuator[1]}) is not determined by the joint angles")
-        phis.append(phi)
-    return sympy.ImmutableMatrix(phis)
+    return sympy.ImmutableMatrix([sympy.Add(*(f.get(t, 0) * t for t in thetas)) for f in _input_forms(mechanism)])
 
 
-def _entry(phi: sympy.Expr, theta: sympy.Symbol) -> sympy.Expr:
-    c = phi.coeff(theta)
+def _entry(c) -> sympy.Expr:
+    c = sympy.sympify(c)
     return sympy.factor(c) if isinstance(c, sympy.Add) else c
 
 
@@ -165,9 +195,8 @@ def structure_matrix(mechanism: Mechanism) -> sympy.ImmutableMatrix:
     [     1],
     [-N2/N1]])
     """
-    phis = input_relations(mechanism)
-    thetas = joint_angles(mechanism.dof)
-    return sympy.ImmutableMatrix([[_entry(phi, t) for phi in phis] for t in thetas])
+    forms = _input_forms(mechanism)
+    return sympy.ImmutableMatrix([[_entry(f.get(t, 0)) for f in forms] for t in joint_angles(mechanism.dof)])
 
 
 def substitute_teeth(A: sympy.Matrix, teeth: dict[str, int]) -> sympy.ImmutableMatrix:

@@ -123,12 +123,15 @@ def wheels(mechanism: Mechanism) -> dict[str, str]:
     return dict(sorted(found.items(), key=lambda item: int(item[0][1:])))
 
 
-def _tree_path(mechanism: Mechanism, a: str, b: str) -> list[dict]:
-    tree = nx.Graph()
-    for d in mechanism.turning_pairs():
-        tree.add_edge(d["parent"], d["child"], pair=d)
-    nodes = nx.shortest_path(tree, a, b)
-    return [tree.edges[u, v]["pair"] for u, v in zip(nodes, nodes[1:])]
+def _path_axes(parent: dict, a: str, b: str) -> set[str]:
+    """The axes of the turning pairs on the tree path between bodies a and b."""
+    up_a, up_b = [a], [b]
+    while up_a[-1] in parent:
+        up_a.append(parent[up_a[-1]]["parent"])
+    while up_b[-1] in parent:
+        up_b.append(parent[up_b[-1]]["parent"])
+    common = set(up_a) & set(up_b)
+    return {parent[x]["axis"] for x in up_a + up_b if x not in common}
 
 
 def validate(mechanism: Mechanism) -> Mechanism:
@@ -166,8 +169,9 @@ def validate(mechanism: Mechanism) -> Mechanism:
         raise InputError(f"bodies not held by turning pairs to the ground: {', '.join(loose)}")
     if tree.number_of_edges() != len(pairs) or not nx.is_tree(tree):
         raise InputError("the turning pairs close a loop: each body must be held by exactly one pair")
+    parent = {d["child"]: d for d in pairs}
     for d in mechanism.meshes():
-        _check_mesh(mechanism, d)
+        _check_mesh(parent, d)
     for j, (parent, child) in enumerate(mechanism.actuators, start=1):
         if not g.has_edge(parent, child, "pair"):
             raise InputError(f"actuator {j} is on {parent}-{child}, which is not a turning pair")
@@ -177,12 +181,12 @@ def validate(mechanism: Mechanism) -> Mechanism:
     return mechanism
 
 
-def _check_mesh(mechanism: Mechanism, d: dict) -> None:
+def _check_mesh(parent: dict, d: dict) -> None:
     name = f"mesh {d['wheel_p']}-{d['wheel_q']} ({d['p']}-{d['q']})"
     if d["sign"] not in MESH_SIGNS.get(d["kind"], ()):
         raise InputError(f"{name}: a {d['kind']} mesh cannot have sign {d['sign']:+d}")
     for body in (d["p"], d["q"]):
-        axes = {pair["axis"] for pair in _tree_path(mechanism, body, d["carrier"])}
+        axes = _path_axes(parent, body, d["carrier"])
         if len(axes) != 1:
             raise InputError(
                 f"{name}: the pairs from {body} to the carrier {d['carrier']} lie on axes "

@@ -221,7 +221,10 @@ def _derive(mechanism: Mechanism, pattern: Pattern, line, source: str, where: st
                 raise InputError(f"{where}.meshes: unknown kind {kind!r} (use {', '.join(_KINDS)})")
             mechanism = set_mesh_kind(mechanism, drive, segment, *_KINDS[kind])
         for idler in _get(line, "idlers", list, source, [], f"{where}."):
-            if not isinstance(idler, dict) or set(idler) - {"link", "kind"} or "link" not in idler:
+            if (
+                not isinstance(idler, dict) or set(idler) - {"link", "kind"}
+                or not isinstance(idler.get("link"), int) or isinstance(idler["link"], bool)
+            ):
                 raise InputError(f"{where}.idlers: each idler is a table {{ link = m, kind = \"simple\" }}")
             if not s <= idler["link"] < e:
                 raise InputError(f"{where}.idlers: line {drive} [{s}, {e}] has steps on links {s}..{e - 1}, not {idler['link']}")

@@ -1,0 +1,116 @@
+"""The TOML mechanism spec: strict keys, values, pass-through tables, offsets."""
+
+import pytest
+import sympy
+
+from synthesis import InputError
+from synthesis.spec import centre_distance, load_spec, spec_from_text
+
+ARM = """
+pattern = "g2s-2"
+module = 1
+offsets = [50]
+
+[[line]]
+drive = 1
+idlers = [{ link = 1, kind = "compound" }]
+
+[teeth]
+N1 = 64
+N2 = 16
+N3 = 24
+N4 = 12
+"""
+
+
+def test_basic_spec_and_defaults():
+    spec = spec_from_text('pattern = "g2s-2"')
+    assert spec.pattern.name == "g2s-2" and spec.teeth == {} and spec.requirements == {} and spec.arm == {}
+    assert spec.module is None and spec.offsets is None
+    with pytest.raises(InputError, match="<string>: tooth numbers missing for N1, N2"):
+        spec.numeric_structure_matrix()
+
+
+def test_columns_instead_of_a_name():
+    spec = spec_from_text("columns = [[1, 2], [1, 1], [2, 2]]")
+    assert spec.pattern.name == "g2s-2"
+    with pytest.raises(InputError, match="canonical order"):
+        spec_from_text("columns = [[1, 1], [1, 2], [2, 2]]")
+    with pytest.raises(InputError, match="R2 fails|R1 fails"):
+        spec_from_text("columns = [[1, 2], [1, 1], [1, 1]]")
+
+
+def test_derived_spec_with_offsets_that_fit():
+    spec = spec_from_text(ARM)
+    assert spec.numeric_structure_matrix() == sympy.Matrix([[1, 1, 0], [sympy.Rational(1, 8), 0, 1]])
+    assert spec.offsets == (50,)
+
+
+@pytest.mark.parametrize("offset, fits", [(22, True), (58, True), (21, False), (59, False)])
+def test_offset_check_of_an_idler_chain(offset, fits):
+    # Centre distances 40 (64 + 16) and 18 (24 + 12) with module 1 span 22..58.
+    text = ARM.replace("offsets = [50]", f"offsets = [{offset}]")
+    if fits:
+        assert spec_from_text(text).offsets == (offset,)
+    else:
+        with pytest.raises(InputError, match="does not fit link 1"):
+            spec_from_text(text)
+
+
+def test_offset_check_of_a_single_mesh_is_an_equality():
+    text = 'pattern = "g2s-2"\nmodule = 2.5\noffsets = [{}]\n[teeth]\nN1 = 30\nN2 = 18\n'
+    assert centre_distance(sympy.Rational(5, 2), 30, 18, "external") == 60
+    assert spec_from_text(text.format(60)).module == sympy.Rational(5, 2)
+    with pytest.raises(InputError, match="one mesh: they must be equal"):
+        spec_from_text(text.format(61))
+    with pytest.raises(InputError, match="needs teeth N2"):
+        spec_from_text('pattern = "g2s-2"\nmodule = 1\noffsets = [60]\n[teeth]\nN1 = 30\n')
+
+
+def test_requirements_and_arm_are_passed_through():
+    spec = spec_from_text('pattern = "g2s-2"\n[requirements]\nbox = [100, 50]\nanything = "x"\n[arm]\nlengths = [0.5, 0.25]')
+    assert spec.requirements == {"box": [100, 50], "anything": "x"}
+    assert spec.arm == {"lengths": [sympy.Rational(1, 2), sympy.Rational(1, 4)]}
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ('pattern = "g2s-2"\ncolour = 1', "unknown key 'colour'"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nidler = []', "unknown key line\\[1\\].'idler'"),
+        ('pattern = "g2s-2"\n[[line]]\nreductions = 1', "line\\[1\\].drive must be an integer"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 4', "drive 4 is not one of the drives 1..3"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nreductions = -1', "reductions must be >= 0"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nmeshes = ["spur"]', "unknown kind 'spur'"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nmeshes = []\nidlers = [{ link = 2 }]', "not 2"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 2\nmeshes = ["bevel"]', "needs 0 entries"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nidlers = [{ link = 1, kind = "double" }]', "unknown idler kind"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nidlers = [{ link = "a" }]', "each idler is a table"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nidlers = [1]', "each idler is a table"),
+        ('pattern = "g2s-2"\nline = 3', "line must be a list"),
+        ('pattern = "g2s-2"\nrequirements = 3', "requirements must be a table"),
+        ('pattern = "g2s-2"\n[teeth]\nN3 = 20', "teeth.N3: no such wheel"),
+        ('pattern = "g2s-2"\n[teeth]\nN1 = 0', "teeth.N1 must be a positive integer"),
+        ('pattern = "g2s-2"\n[teeth]\nN1 = 12.5', "teeth.N1 must be a positive integer"),
+        ('pattern = "g2s-2"\n[teeth]\nN1 = true', "teeth.N1 must be a positive integer"),
+        ('pattern = "g9-1"', "pattern: "),
+        ('columns = [[1, 2]]\npattern = "g2s-2"', "exactly one of"),
+        ('pattern = "g2s-2"\nmodule = -1', "module must be a positive number"),
+        ('pattern = "g2s-2"\noffsets = [1, 2]', "offsets needs 1 entries"),
+        ('pattern = "g2s-2"\nname = 3', "name must be a string"),
+        ("pattern = ", "malformed TOML"),
+    ],
+)
+def test_bad_specs_name_the_problem_and_the_file(text, message):
+    with pytest.raises(InputError, match=message) as err:
+        spec_from_text(text, "arm.toml")
+    assert str(err.value).startswith("arm.toml: ") and "\n" not in str(err.value)
+
+
+def test_load_spec_errors(tmp_path):
+    with pytest.raises(InputError, match="cannot read spec"):
+        load_spec(tmp_path / "missing.toml")
+    path = tmp_path / "bad.toml"
+    path.write_text('pattern = "g2s-2"\nextra = 1\n')
+    with pytest.raises(InputError, match=f"{path}: unknown key 'extra'"):
+        load_spec(path)
