@@ -264,17 +264,43 @@ def test_validation_messages():
         validate(_broken(lambda g, a: g.edges["G1.1", "L2", "mesh:G1.1-L2"].update(sign=1) or a))
 
 
-def test_undetermined_input_is_reported():
-    # Drive 1's gear meshes nothing and one extra joint-like freedom is removed by a mesh
-    # between two links elsewhere: DOF is still n, but input 1 is free.
+def _mesh(g, p, q, wp, wq, carrier, line, order):
+    g.add_edge(p, q, f"mesh:{p}-{q}:{wp}", p=p, q=q, wheel_p=wp, wheel_q=wq, carrier=carrier,
+               kind="external", sign=-1, line=line, segment=1, order=(line, order))
+
+
+def test_meshes_that_lock_the_joints_are_reported():
     def edit(g, a):
         g.remove_edge("G1.1", "L2", "mesh:G1.1-L2")
-        g.add_edge("L0", "L2", "mesh:L0-L2", p="L0", q="L2", wheel_p="N1", wheel_q="N2", carrier="L1",
-                   kind="external", sign=-1, line=1, segment=1, order=(1, 0))
+        _mesh(g, "L0", "L2", "N1", "N2", "L1", 1, 0)
         return a
 
-    with pytest.raises(InputError, match="lock the joints|not determined"):
+    with pytest.raises(InputError, match="lock the joints"):
         input_relations(_broken(edit))
+
+
+def test_undetermined_input_is_reported():
+    # Drive 1's gear meshes nothing; two idlers X, Y on link 1 are locked by three
+    # meshes (a system the one-at-a-time order cannot peel: sympy.linsolve solves it).
+    def edit(g, a):
+        g.remove_edge("G1.1", "L2", "mesh:G1.1-L2")
+        for body in ("X", "Y"):
+            g.add_edge("L1", body, "pair", parent="L1", child=body, axis=body)
+        for i, (wp, wq) in enumerate([("N1", "N2"), ("N5", "N6"), ("N7", "N8")]):
+            _mesh(g, "X", "Y", wp, wq, "L1", 9, i)
+        return a
+
+    m = validate(_broken(edit))
+    with pytest.raises(InputError, match="input 1 .* is not determined"):
+        input_relations(m)
+
+
+def test_coupled_circuit_equations_go_to_linsolve():
+    from synthesis.kinematics import _solve
+
+    a, b = sympy.symbols("r_a r_b")
+    solution = _solve([{a: 1, b: 1, t1: -1}, {a: 1, b: -1, t2: -1}], {a, b})
+    assert solution == {a: {t1: R(1, 2), t2: R(1, 2)}, b: {t1: R(1, 2), t2: R(-1, 2)}}
 
 
 def test_singular_submatrix_behind_an_admissible_pattern():
