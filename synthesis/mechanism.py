@@ -97,13 +97,6 @@ class Mechanism:
         found = [d for _, _, k, d in self.graph.edges(keys=True, data=True) if k != "pair"]
         return sorted(found, key=lambda d: d["order"])
 
-    def pair_of(self, body: str) -> dict:
-        """The turning pair by which ``body`` is held on its parent."""
-        for d in self.turning_pairs():
-            if d["child"] == body:
-                return d
-        raise InputError(f"body {body} has no turning pair")
-
 
 def _body_key(name: str):
     return (name[0] != "L", name)

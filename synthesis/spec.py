@@ -33,7 +33,6 @@ the file.
 
 from __future__ import annotations
 
-import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -142,8 +141,12 @@ def spec_from_text(text: str, source: str = "<string>") -> MechanismSpec:
     pattern = _pattern(data, source)
     mechanism = basic_mechanism(pattern)
     lines = _get(data, "line", list, source, [])
+    seen: dict = {}
     for i, line in enumerate(lines, start=1):
         mechanism = _derive(mechanism, pattern, line, source, f"line[{i}]")
+        if line["drive"] in seen:
+            raise InputError(f"{source}: line[{i}].drive {line['drive']} repeats line[{seen[line['drive']]}]")
+        seen[line["drive"]] = i
     teeth = _teeth(data, mechanism, source)
     module = _positive(data, "module", source) if "module" in data else None
     offsets = _offsets(data, pattern, source)

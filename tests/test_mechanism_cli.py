@@ -9,19 +9,10 @@ from pathlib import Path
 import pytest
 import sympy
 
-from synthesis.cli import main
+from test_cli_patterns import run_exit as run  # main(argv) with SystemExit as a status
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 ARM = str(EXAMPLES / "experimental-arm.toml")
-
-
-def run(capsys, *argv):
-    try:
-        status = main(list(argv))
-    except SystemExit as stop:
-        status = stop.code
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 def test_json_contract_for_the_experimental_arm(capsys):

@@ -88,6 +88,7 @@ def test_requirements_and_arm_are_passed_through():
         ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nidlers = [{ link = "a" }]', "each idler is a table"),
         ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nidlers = [1]', "each idler is a table"),
         ('pattern = "g2s-2"\nline = 3', "line must be a list"),
+        ('pattern = "g2s-2"\n[[line]]\ndrive = 2\n[[line]]\ndrive = 2', "line\\[2\\].drive 2 repeats line\\[1\\]"),
         ('pattern = "g2s-2"\nrequirements = 3', "requirements must be a table"),
         ('pattern = "g2s-2"\n[teeth]\nN3 = 20', "teeth.N3: no such wheel"),
         ('pattern = "g2s-2"\n[teeth]\nN1 = 0', "teeth.N1 must be a positive integer"),

@@ -27,7 +27,7 @@ def register(commands) -> None:
         "with the spec's tooth numbers also the exact numeric matrix (Eq. 16), its null vector and the sign "
         "normalisation (Eq. 17).",
     )
-    p.add_argument("source", metavar="NAME_OR_SPEC", help="a pattern name such as g2s-2, or a spec file (*.toml)")
+    p.add_argument("source", metavar="NAME_OR_SPEC", help="a pattern name such as g2s-2, or a spec file (a name ending in .toml, or any existing file)")
     add_output(p, ["text", "json", "latex", "dot"])
     p.set_defaults(func=run_mechanism)
 
