@@ -123,7 +123,7 @@ def _latex(spec: MechanismSpec) -> str:
         null_vector=tex(mu),
         normalized=normalized and tex(normalized.structure_matrix),
         normalized_null_vector=normalized and tex(normalized.null_vector),
-        flipped=normalized and ", ".join(map(str, normalized.flipped_drives)),
+        flipped=normalized.flipped_drives if normalized else (),
     )
 
 
