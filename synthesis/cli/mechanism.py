@@ -58,7 +58,12 @@ def _matrices(spec: MechanismSpec) -> tuple:
 
 
 def report(spec: MechanismSpec) -> dict:
-    """The data of ``--format json``."""
+    """The data of ``--format json``.
+
+    >>> data = report(spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16'))
+    >>> data["structure_matrix"]["numeric"], data["null_vector"], data["normalized"]["flipped_drives"]
+    ([['1', '1', '0'], ['-1/4', '0', '1']], ['4', '-4', '1'], [2])
+    """
     symbolic, numeric, mu, normalized = _matrices(spec)
     data = {
         "name": spec.name or spec.pattern.name,
