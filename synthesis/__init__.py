@@ -26,6 +26,18 @@ the null vector changes no joint torque but keeps every drive pushing one way
 ``effector``
     actuator sizing from end-effector performance (Eq. 26–44), over a pose
     or a workspace.
+    admissible structure-matrix patterns (R1–R4), families and names;
+``mechanism``
+    the mechanism graph (bodies, turning pairs, meshes, actuators) and its
+    validation;
+``construction``
+    transmission lines, basic mechanisms, idlers, reductions, mesh kinds;
+``kinematics``
+    the structure matrix A(N) from the fundamental-circuit equations (Eq. 15);
+``spec``
+    the TOML mechanism spec a designer writes;
+``diagrams``
+    the graph in Graphviz DOT.
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
@@ -36,7 +48,11 @@ from .domain import TorqueDomain, closed_form, torque_domain
 from .failsafe import failsafe
 from .dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion
 from .effector import end_effector_ratings, workspace_ratings
+from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind, transmission_line
+from .diagrams import to_dot
 from .io import InputError
+from .kinematics import singular_drives, structure_matrix, substitute_teeth
+from .mechanism import Mechanism
 from .patterns import (
     CheckResult,
     Pattern,
@@ -54,6 +70,7 @@ from .statics import (
     solve_torques,
     unidirectional_controllability,
 )
+from .spec import MechanismSpec, load_spec, spec_from_text
 
 __all__ = [
     "InputError",
@@ -83,4 +100,17 @@ __all__ = [
     "effector_terms",
     "end_effector_ratings",
     "workspace_ratings",
+    "Mechanism",
+    "transmission_line",
+    "basic_mechanism",
+    "add_idler",
+    "add_reduction",
+    "set_mesh_kind",
+    "structure_matrix",
+    "substitute_teeth",
+    "singular_drives",
+    "MechanismSpec",
+    "load_spec",
+    "spec_from_text",
+    "to_dot",
 ]
