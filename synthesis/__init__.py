@@ -7,61 +7,52 @@ the null vector changes no joint torque but keeps every drive pushing one way
 
 ``patterns``
     admissible structure-matrix patterns (R1–R4), families and names.
+``mechanism``
+    the mechanism graph (bodies, turning pairs, meshes, actuators) and its
+    validation.
+``construction``
+    transmission lines, basic mechanisms, idlers, reductions, mesh kinds.
+``kinematics``
+    the structure matrix A(N) from the fundamental-circuit equations (Eq. 15).
+``spec``
+    the TOML mechanism spec a designer writes.
 ``statics``
-    null space, sign normalisation, pseudo-inverse, Eq. 11–12 and the bias.
+    null space, sign normalisation (Eq. 16–17), pseudo-inverse, Eq. 11–12, the bias.
 ``domain``
     the available joint-torque domain: facets, vertices, closed form (Eq. 19, 23).
 ``sizing``
     the least actuator limits for a required torque domain (Eq. 25).
 ``failsafe``
     the arm with one drive lost (Sec. 7).
-``plots``
-    the domain in the τ-plane (Fig. 9), a 3-D view, the actuator box (Fig. 8).
-``simulate``
-    time-domain backlash simulation, conventional and redundant control
-    (imported as ``synthesis.simulate``, not through this façade).
 ``dynamics``
     arm models (planar 2R/3R, the spatial 3-DOF arm of Fig. 5), Lagrange's
     equations and Eq. 13's G_i, P_i, f_i at a pose.
 ``effector``
-    actuator sizing from end-effector performance (Eq. 26–44), over a pose
-    or a workspace.
-    admissible structure-matrix patterns (R1–R4), families and names;
-``mechanism``
-    the mechanism graph (bodies, turning pairs, meshes, actuators) and its
-    validation;
-``construction``
-    transmission lines, basic mechanisms, idlers, reductions, mesh kinds;
-``kinematics``
-    the structure matrix A(N) from the fundamental-circuit equations (Eq. 15);
-``spec``
-    the TOML mechanism spec a designer writes;
-``diagrams``
-    the graph in Graphviz DOT.
+    actuator sizing from end-effector performance (Eq. 26–44).
+``diagrams``, ``sketch``, ``plots``
+    the graph in Graphviz DOT, the functional sketch (Fig. 2, 4), the domain
+    plots (Fig. 8, 9).
+``simulate``
+    time-domain backlash simulation, conventional and redundant control
+    (imported as ``synthesis.simulate``, not through this façade).
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
 ['g3-1', 'g3-2', 'g2s-1', 'g2s-2']
 """
 
-from .domain import TorqueDomain, closed_form, torque_domain
-from .failsafe import failsafe
-from .dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion
-from .effector import end_effector_ratings, workspace_ratings
 from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind, transmission_line
 from .diagrams import to_dot
+from .domain import TorqueDomain, closed_form, torque_domain
+from .dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion
+from .effector import end_effector_ratings, workspace_ratings
+from .failsafe import failsafe
 from .io import InputError
 from .kinematics import singular_drives, structure_matrix, substitute_teeth
 from .mechanism import Mechanism
-from .patterns import (
-    CheckResult,
-    Pattern,
-    admissible_patterns,
-    check_pattern,
-    count_patterns,
-    pattern_from_name,
-)
+from .patterns import CheckResult, Pattern, admissible_patterns, check_pattern, count_patterns, pattern_from_name
 from .sizing import box_vertices, read_samples, size_actuators
+from .spec import MechanismSpec, load_spec, spec_from_text
 from .statics import (
     normalize_signs,
     null_space,
@@ -70,36 +61,17 @@ from .statics import (
     solve_torques,
     unidirectional_controllability,
 )
-from .spec import MechanismSpec, load_spec, spec_from_text
 
 __all__ = [
     "InputError",
+    # patterns
     "CheckResult",
     "Pattern",
     "admissible_patterns",
     "check_pattern",
     "count_patterns",
     "pattern_from_name",
-    "null_vector",
-    "null_space",
-    "normalize_signs",
-    "pseudo_inverse",
-    "solve_torques",
-    "unidirectional_controllability",
-    "TorqueDomain",
-    "torque_domain",
-    "closed_form",
-    "box_vertices",
-    "read_samples",
-    "size_actuators",
-    "failsafe",
-    "Arm",
-    "Link",
-    "arm_from_table",
-    "equations_of_motion",
-    "effector_terms",
-    "end_effector_ratings",
-    "workspace_ratings",
+    # mechanisms
     "Mechanism",
     "transmission_line",
     "basic_mechanism",
@@ -113,4 +85,26 @@ __all__ = [
     "load_spec",
     "spec_from_text",
     "to_dot",
+    # statics, domain, sizing
+    "null_vector",
+    "null_space",
+    "normalize_signs",
+    "pseudo_inverse",
+    "solve_torques",
+    "unidirectional_controllability",
+    "TorqueDomain",
+    "torque_domain",
+    "closed_form",
+    "box_vertices",
+    "read_samples",
+    "size_actuators",
+    "failsafe",
+    # dynamics
+    "Arm",
+    "Link",
+    "arm_from_table",
+    "equations_of_motion",
+    "effector_terms",
+    "end_effector_ratings",
+    "workspace_ratings",
 ]
