@@ -1,0 +1,106 @@
+"""``synthesis gears``: tooth numbers that realise a target structure matrix, and the forward sweep."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+
+from ..gears import BUDGET, parse_teeth, parse_vary, plot_sweep, realise, sweep
+from ..io import InputError, exact_str, parse_json, parse_matrix
+from ..patterns import pattern_from_name
+from ..plots import figure_bytes
+from ..spec import load_spec
+from ._common import add_output, emit, to_json
+
+
+def register(commands) -> None:
+    g = commands.add_parser(
+        "gears",
+        help="gear trains (tooth numbers, stages, idlers) that realise a target structure matrix",
+        description="Search the gear trains of a pattern whose structure matrix is the target: each line's "
+        "reduction and steps are factorised into stage ratios of allowed tooth numbers, the sign set by "
+        "reductions, idlers and internal meshes. Solutions are complete mechanism specs (TOML), ranked by "
+        "the number of gears, then the largest gear. Exit status 1 when no train exists within the bounds. "
+        "With --sweep: vary wheels of a spec and tabulate or plot A, the null vector and the ratings.",
+    )
+    g.add_argument("--pattern", metavar="NAME", help="the pattern, e.g. g2s-2")
+    g.add_argument("--spec", metavar="FILE", help="a mechanism spec: its pattern, module and offsets (search), or the train to sweep")
+    g.add_argument("--target", metavar="JSON", help="the target A as JSON rows, e.g. '[[40.96,40.96,0],[5.12,0,-24]]'")
+    g.add_argument("--teeth", default="10..120", metavar="RANGE", help="allowed tooth numbers: LOW..HIGH or A,B,C (default 10..120)")
+    g.add_argument("--max-stages", type=int, default=3, metavar="S", help="most stage ratios per reduction or step (default 3)")
+    g.add_argument("--tolerance", metavar="E", help="largest error per entry (default: exact)")
+    g.add_argument("--limit", type=int, default=10, metavar="K", help="number of solutions (default 10)")
+    g.add_argument("--module", metavar="M", help="gear module, for the centre-distance check (with --offsets)")
+    g.add_argument("--offsets", metavar="JSON", help="axis offsets a_1..a_(n-1), e.g. '[50]' (with --module)")
+    g.add_argument("--no-internal", action="store_true", help="external meshes only (no internal gears)")
+    g.add_argument("--budget", type=int, default=BUDGET, metavar="N", help=f"most candidates per component (default {BUDGET})")
+    g.add_argument("--sweep", action="store_true", help="forward exploration of --spec over --vary wheels")
+    g.add_argument("--vary", action="append", default=[], metavar="N5=40..80", help="a wheel and its tooth numbers (repeatable)")
+    g.add_argument("--box", metavar="JSON", help="required torque box |tau_i| <= T_i for the ratings, e.g. '[100,50]'")
+    add_output(g, ["text", "json", "csv", "svg", "png"])
+    g.set_defaults(func=run_gears)
+
+
+def run_gears(args: argparse.Namespace) -> int:
+    return _run_sweep(args) if args.sweep else _run_search(args)
+
+
+def _run_search(args) -> int:
+    if args.format not in ("text", "json"):
+        raise InputError(f"--format {args.format} is for --sweep; a search writes text or json")
+    if (args.pattern is None) == (args.spec is None):
+        raise InputError("give exactly one of --pattern and --spec")
+    if args.target is None:
+        raise InputError("--target is required (or use --sweep)")
+    module, offsets = args.module, None if args.offsets is None else parse_json(args.offsets, "--offsets")
+    if args.spec:
+        spec = load_spec(args.spec)
+        pattern = spec.pattern
+        module = spec.module if module is None else module
+        offsets = spec.offsets if offsets is None else offsets
+    else:
+        pattern = pattern_from_name(args.pattern)
+    if offsets is not None and not isinstance(offsets, (list, tuple)):
+        raise InputError("--offsets must be a JSON list, e.g. '[50]'")
+    result = realise(
+        pattern, parse_matrix(args.target, "--target"), parse_teeth(args.teeth), args.max_stages,
+        args.tolerance, args.limit, module, offsets, not args.no_internal, args.budget,
+    )
+    emit(to_json(result.to_dict()) if args.format == "json" else result.text(), args.out)
+    return 0 if result.solutions else 1
+
+
+def _run_sweep(args) -> int:
+    if args.spec is None or not args.vary or args.box is None:
+        raise InputError("--sweep needs --spec FILE, at least one --vary WHEEL=TEETH and --box JSON")
+    vary = dict(parse_vary(v) for v in args.vary)
+    box = parse_json(args.box, "--box")
+    if not isinstance(box, list):
+        raise InputError("--box must be a JSON list, one bound per joint")
+    rows = sweep(load_spec(args.spec), vary, box)
+    if args.format in ("svg", "png"):
+        emit(figure_bytes(plot_sweep(rows), args.format), args.out)
+    elif args.format == "json":
+        emit(to_json({"vary": {w: list(v) for w, v in vary.items()}, "box": [exact_str(b) for b in box],
+                      "rows": [r.to_dict() for r in rows]}), args.out)
+    else:
+        emit(_table(rows, args.format), args.out)
+    return 0
+
+
+def _table(rows, fmt: str) -> str:
+    n, k = rows[0].structure_matrix.shape
+    head = list(rows[0].teeth) + [f"A{i}{j}" for i in range(1, n + 1) for j in range(1, k + 1)]
+    head += [f"mu{j}" for j in range(1, k + 1)] + [f"xi_hat{j}" for j in range(1, k + 1)]
+    body = []
+    for r in rows:
+        limits = [exact_str(x) for x in r.actuator_limits] if r.actuator_limits else ["-"] * k
+        body.append([str(v) for v in r.teeth.values()] + [exact_str(x) for x in r.structure_matrix]
+                    + [exact_str(x) for x in r.null_vector] + limits)
+    if fmt == "csv":
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerows([head] + body)
+        return buf.getvalue()
+    widths = [max(len(row[c]) for row in [head] + body) for c in range(len(head))]
+    return "".join("  ".join(v.rjust(w) for v, w in zip(row, widths)).rstrip() + "\n" for row in [head] + body)

@@ -1,0 +1,708 @@
+"""The gear-count explorer: tooth numbers that realise a target structure matrix.
+
+A column ``[s, e]`` of A(N) is one transmission line (DESIGN.md §3), and its
+entries share the line's structure: row s is the motor reduction R, and each
+later row multiplies in one more step (the mesh carried by link m, with its
+idlers)::
+
+    A[s] = R,   A[m+1] = A[m] · q_m   (m = s … e−1)
+
+Every *component* (R, or a step q_m) is a signed product of stage ratios
+N_driven/N_driving, so an exact rational target is **factorised** component
+by component, never searched blindly: p/q is split into f stage ratios a_i/b_i
+with every a_i, b_i an allowed tooth number, so Π a_i = p·g and Π b_i = q·g.
+The factorisations are enumerated by their largest tooth, smallest first
+(each level M adds the tooth multisets whose largest tooth is M and looks
+their products up), so the first level with a match is the optimum.  A prime
+factor of p or q that no allowed tooth number holds makes the ratio
+impossible, and that is the reason given.
+
+Signs: each reduction stage and each external mesh gives −1, an internal
+mesh +1 (:data:`synthesis.mechanism.MESH_SIGNS`).  A step of f stage ratios
+uses f − 1 compound idlers, and one simple idler when the sign needs it (a
+simple idler flips the sign and keeps the ratio); a positive one-stage step
+may instead be one internal mesh (``internal=True``).  Bevel meshes are not
+searched (planar trains).
+
+Choices where DESIGN.md is silent:
+
+* ``gears`` counts wheels (tooth numbers to cut): a compound gear counts two,
+  a simple idler one.  Solutions are ranked by gears, then the largest tooth
+  number, then the sum of all tooth numbers, then the spec text.
+* The reduction stages of a line pair the largest driven wheel with the
+  largest pinion (balanced stage ratios).
+* A simple idler gets the smallest allowed tooth number that fits.
+* With ``module`` and ``offsets`` every step (not the reductions, which sit on
+  their own motor axes) must close its centre-distance polygon, as
+  :mod:`synthesis.spec` checks it.
+* With a ``tolerance`` every entry of the realised A is within it of the
+  target (absolute error) and keeps the target's sign; the components of a
+  line are chosen in order, each within the error left by the ones before.
+* The search is bounded by ``budget``: the tooth multisets built and the
+  candidate pairs looked at per component.  A component that reaches it
+  stops at the largest tooth reached, and the answer says so.
+
+The forward exploration :func:`sweep` varies chosen wheels of a spec and
+tabulates A, the null vector and the actuator ratings for a required torque
+box (Eq. 16, 17, 25).
+"""
+
+from __future__ import annotations
+
+import bisect
+import functools
+import itertools
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import sympy
+
+from .io import InputError, exact_str, parse_matrix, parse_number
+from .kinematics import substitute_teeth
+from .patterns import Pattern
+from .sizing import box_vertices, size_actuators
+from .spec import MechanismSpec, centre_distance, spec_from_text
+from .statics import normalize_signs, null_vector
+
+__all__ = ["parse_teeth", "stage_ratios", "GearTrain", "GearSearch", "realise", "SweepRow", "sweep", "parse_vary", "plot_sweep"]
+
+#: Default bound on the tooth multisets and candidate pairs of one component.
+BUDGET = 400_000
+
+
+def parse_teeth(text: str) -> tuple[int, ...]:
+    """The allowed tooth numbers: a range ``"10..120"`` or a set ``"12,15,20"``.
+
+    >>> parse_teeth("10..13"), parse_teeth("20, 12,15")
+    ((10, 11, 12, 13), (12, 15, 20))
+    >>> parse_teeth("50..10")
+    Traceback (most recent call last):
+    ...
+    synthesis.io.InputError: teeth range 50..10 is empty: write LOW..HIGH with LOW <= HIGH
+    """
+    text = str(text).strip()
+    try:
+        numbers = [int(x) for x in (text.split("..") if ".." in text else text.split(","))]
+    except ValueError:
+        raise InputError(f"teeth must be a range LOW..HIGH or a list A,B,C of integers, got {text!r}") from None
+    if ".." in text:
+        if len(numbers) != 2 or numbers[0] > numbers[1]:
+            raise InputError(f"teeth range {text} is empty: write LOW..HIGH with LOW <= HIGH")
+        teeth = tuple(range(numbers[0], numbers[1] + 1))
+    else:
+        teeth = tuple(sorted(set(numbers)))
+    if teeth[0] < 1:
+        raise InputError(f"tooth numbers must be positive integers, got {teeth[0]}")
+    return teeth
+
+
+def _describe(teeth: tuple[int, ...]) -> str:
+    if len(teeth) > 2 and teeth == tuple(range(teeth[0], teeth[-1] + 1)):
+        return f"{teeth[0]}..{teeth[-1]}"
+    return "{" + ", ".join(map(str, teeth)) + "}"
+
+
+class _Budget(Exception):
+    """The search budget of a component ran out."""
+
+
+def _levels(lo: Fraction, hi: Fraction, stages: int, teeth: tuple[int, ...], budget: int):
+    """Per largest tooth M (ascending), the pairs (driven, driving) of f-multisets with ratio in [lo, hi].
+
+    Integer arithmetic only: a driven product N needs a driving product D
+    with lo·D <= N <= hi·D (one dictionary look-up when lo = hi).  Raises
+    _Budget, after the levels already yielded, when ``budget`` runs out.
+    """
+    index: dict[int, list[tuple]] = {}
+    products: list[int] = []
+    bounds = (lo.numerator, lo.denominator, hi.numerator, hi.denominator)
+    inverse = (hi.denominator, hi.numerator, lo.denominator, lo.numerator)
+    used = 0
+    for pos, top in enumerate(teeth):
+        new = [low + (top,) * c for c in range(1, stages + 1)
+               for low in itertools.combinations_with_replacement(teeth[:pos], stages - c)]
+        used += len(new)
+        if used > budget:
+            raise _Budget(top)
+        sizes = [math.prod(x) for x in new]
+        fresh = sorted(set(sizes) - index.keys())
+        for x, n in zip(new, sizes):
+            index.setdefault(n, []).append(x)
+        if lo != hi:
+            products += fresh
+            products.sort()
+        found = []
+        for x, n in zip(new, sizes):  # driven: D in [N/hi, N/lo]
+            found += [(x, y) for d in _partners(n, inverse, index, products) for y in index[d]]
+        new_set = set(new)
+        for y, d in zip(new, sizes):  # driving: N in [lo·D, hi·D]
+            found += [(x, y) for n in _partners(d, bounds, index, products) for x in index[n] if x not in new_set]
+        used += len(found)
+        if used > budget:
+            raise _Budget(top)
+        yield top, found
+
+
+def _partners(m: int, bounds: tuple, index: dict, products: list[int]) -> list[int]:
+    """The products p in ``index`` with m·a/b <= p <= m·c/d, ``bounds = (a, b, c, d)`` (d = 0: unbounded)."""
+    a, b, c, d = bounds
+    if a * d == b * c:
+        p, r = divmod(m * a, b)
+        return [p] if not r and p in index else []
+    start = bisect.bisect_left(products, -(-m * a // b))
+    stop = bisect.bisect_right(products, m * c // d) if d else len(products)
+    return products[start:stop]
+
+
+def _prime_reason(ratio: Fraction, teeth: tuple[int, ...]) -> str | None:
+    for p in sorted(sympy.primefactors(ratio.numerator * ratio.denominator)):
+        if not any(t % p == 0 for t in teeth):
+            return f"the ratio {ratio} has the prime factor {p}, which no tooth number in {_describe(teeth)} holds"
+    return None
+
+
+def stage_ratios(ratio, stages: int, teeth, limit: int = 5, tolerance=0, budget: int = BUDGET) -> list[tuple]:
+    """Split a ratio into ``stages`` stage ratios of tooth numbers, least largest tooth first.
+
+    Parameters
+    ----------
+    ratio : positive number (exact rational, or any real with ``tolerance``)
+    stages : int
+        f >= 1 stage ratios a_i/b_i, each a pair ``(driven, driving)``.
+    teeth : sequence of int
+        The allowed tooth numbers.
+    limit : int
+        Stop after the level (largest tooth) at which ``limit`` are found.
+    tolerance : number
+        Allowed |Π a_i/b_i − ratio|; 0 for an exact factorisation.
+
+    Returns
+    -------
+    list of tuple of (int, int)
+        Ranked by the largest tooth, then the sum of teeth; largest driven
+        wheel paired with the largest driving one.
+
+    Examples
+    --------
+    Eq. 16's reduction 40.96 = 1024/25 in two stages of 10..120 teeth:
+
+    >>> stage_ratios(sympy.Rational(1024, 25), 2, range(10, 121), limit=2)
+    [((64, 10), (64, 10)), ((96, 15), (64, 10))]
+    """
+    teeth = tuple(sorted(set(teeth)))
+    lo, hi = _interval(sympy.sympify(ratio), sympy.sympify(tolerance))
+    found = []
+    try:
+        for _, pairs in _levels(lo, hi, stages, teeth, budget):
+            found += [_pairing(x, y) for x, y in sorted(pairs, key=_pair_key)[:limit]]
+            if len(found) >= limit:
+                break
+    except _Budget:
+        pass
+    return sorted(set(found), key=lambda s: (max(max(p) for p in s), sum(map(sum, s)), s))[:limit]
+
+
+def _pair_key(pair: tuple) -> tuple:
+    return (sum(pair[0]) + sum(pair[1]), pair)
+
+
+def _pairing(driven: tuple, driving: tuple) -> tuple:
+    return tuple(sorted(zip(sorted(driven, reverse=True), sorted(driving, reverse=True)), reverse=True))
+
+
+_DIGITS = 10**30
+
+
+def _interval(x: sympy.Expr, tolerance: sympy.Expr) -> tuple[Fraction, Fraction]:
+    """Rational bounds [lo, hi] ⊇ [|x| − tol, |x| + tol] ∩ [0, ∞), exact when both are rational."""
+    x = abs(x)
+    if x.is_Rational and tolerance.is_Rational:
+        return Fraction(int((x - tolerance).p), int((x - tolerance).q)) if x > tolerance else Fraction(0), \
+            Fraction(int((x + tolerance).p), int((x + tolerance).q))
+    lo = sympy.floor((x - tolerance) * _DIGITS)
+    hi = sympy.ceiling((x + tolerance) * _DIGITS)
+    return max(Fraction(int(lo), _DIGITS), Fraction(0)), Fraction(int(hi), _DIGITS)
+
+
+# --- components: the motor reduction of a line, and each step of a line -------------------------
+
+@dataclass(frozen=True)
+class _Piece:
+    """A component's train: meshes (driving, driven) in walk order, its mesh kind and idlers."""
+
+    meshes: tuple
+    ratio: Fraction
+    wheels: int
+    kind: str = "external"
+    idlers: tuple = ()
+
+    @property
+    def key(self):
+        teeth = [t for m in self.meshes for t in m]
+        return (self.wheels, max(teeth, default=0), sum(teeth), self.meshes)
+
+
+@dataclass(frozen=True)
+class _Search:
+    """What a component search is allowed: teeth, stages, geometry, internal meshes, budget, limit."""
+
+    teeth: tuple
+    max_stages: int
+    module: object
+    limit: int
+    internal: bool
+    budget: int
+
+
+def _configs(sign: int, step: bool, search: _Search):
+    """(stages f, kind, compound idlers, simple idlers, wheels) giving ``sign``, fewest wheels first."""
+    if not step:
+        return [(f, "reduction", 0, 0, 2 * f) for f in range(search.max_stages + 1) if (-1) ** f == sign]
+    out = []
+    for f in range(1, search.max_stages + 1):
+        c = f - 1
+        t = (c + (sign > 0)) % 2
+        out.append((f, "external", c, t, 2 * f + t))
+        if f == 1 and sign > 0 and search.internal:
+            out.append((1, "internal", 0, 0, 2))
+    return sorted(out, key=lambda cfg: cfg[4])
+
+
+def _fits(meshes, kind: str, module, offset) -> bool:
+    if module is None or offset is None:
+        return True
+    sides = [centre_distance(module, p, q, kind) for p, q in meshes]
+    return 2 * max(sides + [offset]) <= sum(sides) + offset
+
+
+def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset) -> list[_Piece]:
+    f, kind, c, t, wheels = cfg
+    ratio = Fraction(math.prod(driven), math.prod(driving))
+    if kind == "reduction":
+        return [_Piece(tuple((b, a) for a, b in _pairing(driven, driving)), ratio, wheels)]
+    orders = {tuple(zip(driving, p)) for p in itertools.permutations(driven)} if offset is not None else \
+        {tuple((b, a) for a, b in _pairing(driven, driving))}
+    out = []
+    for chain in sorted(orders):
+        if kind == "internal" and chain[0][0] == chain[0][1]:
+            continue
+        idlers = ("compound",) * c + ("simple",) * t
+        if not t:
+            if _fits(chain, kind, search.module, offset):
+                out.append(_Piece(chain, ratio, wheels, kind, idlers))
+            continue
+        (b, a) = chain[-1]
+        for s in search.teeth:
+            meshes = chain[:-1] + ((b, s), (s, a))
+            if _fits(meshes, kind, search.module, offset):
+                out.append(_Piece(meshes, ratio, wheels, kind, idlers))
+                break
+    return out
+
+
+@functools.lru_cache(maxsize=4096)
+def _pieces(lo: Fraction, hi: Fraction, sign: int, step: bool, offset, search: _Search):
+    """The best ``limit`` trains of one component, and why there are none (or None)."""
+    found: list[_Piece] = []
+    why: list[str] = []
+    for cfg in _configs(sign, step, search):
+        if len(found) >= search.limit and cfg[4] > sorted(p.key for p in found)[search.limit - 1][0]:
+            break
+        f = cfg[0]
+        if f == 0:
+            if lo <= 1 <= hi:
+                found.append(_Piece((), Fraction(1), 0))
+            continue
+        span = Fraction(search.teeth[-1], search.teeth[0]) ** f
+        if lo > span or hi < 1 / span:
+            why.append(f"{f} stage{'s' * (f > 1)} give{'s' * (f == 1)} ratios from 1/{span} to {span} only")
+            continue
+        if lo == hi and (reason := _prime_reason(lo, search.teeth)):
+            return (), reason
+        before = len(found)
+        try:
+            for _, pairs in _levels(lo, hi, f, search.teeth, search.budget):
+                for x, y in sorted(pairs, key=_pair_key):  # one level: the least sum of teeth first
+                    found += _realise_pair(x, y, cfg, search, offset)
+                    if len(found) - before >= search.limit:
+                        break
+                if len(found) - before >= search.limit:
+                    break
+        except _Budget as stop:
+            why.append(f"the search budget of {search.budget} ran out at {f} stages (largest tooth {stop.args[0]})")
+    if not found:
+        if not step:
+            why.append(f"a {'negative' if sign < 0 else 'positive'} reduction needs {'an odd' if sign < 0 else 'an even'} number of stages")
+        fit = f" that fits the offset {offset} with module {search.module}" if offset is not None and search.module is not None else ""
+        why.insert(0, f"no train of at most {search.max_stages} stages with teeth in {_describe(search.teeth)}{fit} gives it")
+    return tuple(sorted(found, key=lambda p: p.key)[: search.limit]), "; ".join(why) or None
+
+
+# --- lines ----------------------------------------------------------------------------------------
+
+def _sign(x) -> int:
+    return 1 if x > 0 else -1
+
+
+def _line_options(values: list, column: tuple, tolerance, offsets, search: _Search):
+    """The best trains (reduction piece, step pieces…) of one line, or ((), reason)."""
+    s, e = column
+    tol = sympy.sympify(tolerance or 0)
+
+    def extend(done: tuple, value: Fraction, m: int):
+        if m == e:
+            return [done], None
+        target = values[m - s + 1]
+        lo, hi = _interval(target / sympy.Rational(value.numerator, value.denominator), tol / sympy.Rational(value.numerator, value.denominator))
+        pieces, why = _pieces(lo, hi, _sign(target / values[m - s]), True, offsets[m - 1] if offsets else None, search)
+        if not pieces:
+            return [], f"step on link {m} (ratio A[{m + 1}]/A[{m}] = {exact_str(target / values[m - s])}): {why}"
+        out, reason = [], None
+        for piece in pieces:
+            more, reason = extend(done + (piece,), value * piece.ratio, m + 1)
+            out += more
+        return out, (None if out else reason)
+
+    lo, hi = _interval(values[0], tol)
+    reductions, why = _pieces(lo, hi, _sign(values[0]), False, None, search)
+    if not reductions:
+        return (), f"motor reduction A[{s}] = {exact_str(values[0])}: {why}"
+    options, reason = [], None
+    for r in reductions:
+        more, reason = extend((r,), r.ratio, s)
+        options += more
+    if not options:
+        return (), reason
+    return tuple(sorted(options, key=_line_key)[: search.limit]), None
+
+
+def _line_key(option: tuple):
+    keys = [p.key for p in option]
+    return (sum(k[0] for k in keys), max(k[1] for k in keys), sum(k[2] for k in keys), tuple(k[3] for k in keys))
+
+
+# --- solutions ------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class GearTrain:
+    """One solution: a complete mechanism spec and how well it realises the target.
+
+    Attributes
+    ----------
+    spec : str
+        TOML text that :func:`synthesis.spec.spec_from_text` accepts as it is.
+    gears : int
+        The number of wheels (tooth numbers).
+    largest : int
+        The largest tooth number.
+    error : sympy.Expr
+        max |A_ij − target_ij|, exact (0 for an exact realisation).
+    structure_matrix : sympy.ImmutableMatrix
+        A of the spec, re-evaluated through :mod:`synthesis.spec`.
+    """
+
+    spec: str
+    gears: int
+    largest: int
+    error: sympy.Expr
+    structure_matrix: sympy.ImmutableMatrix
+
+    def to_dict(self) -> dict:
+        return {"spec": self.spec, "gears": self.gears, "largest": self.largest, "error": exact_str(self.error)}
+
+
+@dataclass(frozen=True)
+class GearSearch:
+    """The answer of :func:`realise`: the ranked solutions, or why there are none."""
+
+    solutions: tuple
+    reason: str | None = None
+
+    def to_dict(self) -> dict:
+        out = {"solutions": [s.to_dict() for s in self.solutions]}
+        if self.reason:
+            out["reason"] = self.reason
+        return out
+
+    def text(self) -> str:
+        if not self.solutions:
+            return f"no train exists within the bounds: {self.reason}\n"
+        blocks = []
+        for i, s in enumerate(self.solutions, start=1):
+            err = "exact" if s.error == 0 else f"error {exact_str(s.error)} ~ {float(s.error):.3g}"
+            blocks.append(f"# solution {i}: {s.gears} gears, largest {s.largest}, {err}\n{s.spec}")
+        return "\n".join(blocks)
+
+
+def _decimal(x) -> str:
+    """A rational with a finite decimal form, as TOML writes it (the spec reads it back exactly)."""
+    x = sympy.Rational(x)
+    k = max(sympy.multiplicity(2, x.q), sympy.multiplicity(5, x.q))
+    if 10**k % x.q:
+        raise InputError(f"{x} has no finite decimal form for the TOML spec; give module and offsets as decimals")
+    if k == 0:
+        return str(x.p)
+    digits = str(abs(x.p) * (10**k // x.q)).rjust(k + 1, "0")
+    return ("-" if x < 0 else "") + digits[:-k] + "." + digits[-k:]
+
+
+def _topology(pattern: Pattern, lines: tuple) -> str:
+    out = [f'pattern = "{pattern.name}"']
+    for drive, ((s, e), option) in enumerate(zip(pattern.columns, lines), start=1):
+        reduction, steps = option[0], option[1:]
+        body = []
+        if any(p.kind != "external" for p in steps):
+            body.append("meshes = [" + ", ".join(f'"{p.kind}"' for p in steps) + "]")
+        idlers = [f'{{ link = {m}, kind = "{kind}" }}' for m, p in zip(range(s, e), steps) for kind in p.idlers]
+        if idlers:
+            body.append("idlers = [" + ", ".join(idlers) + "]")
+        if reduction.meshes:
+            body.append(f"reductions = {len(reduction.meshes)}")
+        if body:
+            out += ["", "[[line]]", f"drive = {drive}"] + body
+    return "\n".join(out) + "\n"
+
+
+@functools.lru_cache(maxsize=256)
+def _walk(topology: str) -> tuple:
+    """The meshes' wheel symbols (line, wheel_p, wheel_q) in the tooth-symbol rule's walk order."""
+    return tuple((d["line"], d["wheel_p"], d["wheel_q"]) for d in spec_from_text(topology).mechanism.meshes())
+
+
+def _spec_text(pattern: Pattern, lines: tuple, module, offsets) -> str:
+    topology = _topology(pattern, lines)
+    teeth: dict[str, int] = {}
+    walk = iter(_walk(topology))
+    for option in lines:
+        for p in option:
+            for driving, driven in p.meshes:
+                _, wp, wq = next(walk)
+                teeth[wp], teeth[wq] = driving, driven
+    head = f'name = "gear train for {pattern.name}"\n'
+    if module is not None:
+        head += f"module = {_decimal(module)}\n"
+    if offsets is not None:
+        head += "offsets = [" + ", ".join(_decimal(a) for a in offsets) + "]\n"
+    table = "\n[teeth]\n" + "".join(f"{k} = {v}\n" for k, v in sorted(teeth.items(), key=lambda kv: int(kv[0][1:])))
+    return head + topology + table
+
+
+def _check_target(pattern: Pattern, target) -> None:
+    if target.shape != (pattern.dof, pattern.drives):
+        raise InputError(f"the target is {target.shape[0]} x {target.shape[1]}, but pattern {pattern.name} is {pattern.dof} x {pattern.drives}")
+    for j, (s, e) in enumerate(pattern.columns, start=1):
+        for i in range(1, pattern.dof + 1):
+            x = target[i - 1, j - 1]
+            if not x.is_number or not x.is_real:
+                raise InputError(f"target entry ({i}, {j}) must be a real number, got {x}")
+            if (s <= i <= e) != (x != 0):
+                need = "a non-zero" if s <= i <= e else "a zero"
+                raise InputError(f"target entry ({i}, {j}) is {x}, but pattern {pattern.name} needs {need} there (column {j} spans rows {s}..{e})")
+
+
+def realise(pattern: Pattern, target, teeth, max_stages: int = 3, tolerance=None, limit: int = 10,
+            module=None, offsets=None, internal: bool = True, budget: int = BUDGET) -> GearSearch:
+    """Gear trains of ``pattern`` whose structure matrix is ``target`` (Eq. 15 → 16).
+
+    Parameters
+    ----------
+    pattern : Pattern
+    target : matrix-like, n × k
+        Exact rationals (``40.96`` is read as 1024/25), or any reals with ``tolerance``.
+    teeth : sequence of int
+        Allowed tooth numbers (see :func:`parse_teeth`).
+    max_stages : int
+        Most stage ratios per component: reduction stages of a line, and per
+        step its mesh plus compound idlers.
+    tolerance : number, optional
+        Largest absolute error per entry; None asks for an exact realisation.
+    limit : int
+        The number of solutions to return.
+    module, offsets : numbers, optional
+        With both, every step must fit its link's offset (centre distances).
+    internal : bool
+        Allow an internal mesh for a positive one-stage step.
+    budget : int
+        Bound on the candidates per component (time and memory).
+
+    Returns
+    -------
+    GearSearch
+        Solutions ranked by gears, largest tooth, sum of teeth; each spec is
+        re-evaluated through :mod:`synthesis.spec`.  No solutions: ``reason``.
+
+    Examples
+    --------
+    Eq. 16 on g2s-2 with 10..120 teeth:
+
+    >>> from synthesis.patterns import pattern_from_name
+    >>> best = realise(pattern_from_name("g2s-2"), [[40.96, 40.96, 0], [5.12, 0, -24]], range(10, 121), limit=1).solutions[0]
+    >>> best.gears, best.largest, best.error
+    (16, 80, 0)
+    >>> best.structure_matrix
+    Matrix([
+    [1024/25, 1024/25,   0],
+    [ 128/25,       0, -24]])
+    """
+    if hasattr(target, "tolist"):
+        target = target.tolist()
+    target = parse_matrix(target if isinstance(target, str) else [list(row) for row in target], "target")
+    _check_target(pattern, target)
+    teeth = tuple(sorted(set(teeth)))
+    if not teeth or teeth[0] < 1:
+        raise InputError("the allowed tooth numbers must be positive integers")
+    if max_stages < 0 or limit < 1 or budget < 1:
+        raise InputError("max_stages must be >= 0, limit and budget >= 1")
+    tol = None if tolerance is None else parse_number(tolerance, "tolerance")
+    if tol is not None and (not tol.is_number or tol.is_negative):
+        raise InputError(f"the tolerance must be a number >= 0, got {tol}")
+    if tol is None and not all(x.is_Rational for x in target):
+        raise InputError("the target has irrational entries: give a tolerance")
+    if (module is None) != (offsets is None):
+        raise InputError("give both module and offsets for the centre-distance check, or neither")
+    if offsets is not None:
+        offsets = tuple(sympy.Rational(parse_number(a, "offset")) for a in offsets)
+        if len(offsets) != pattern.dof - 1:
+            raise InputError(f"offsets needs {pattern.dof - 1} entries (a_1..a_{pattern.dof - 1}), got {len(offsets)}")
+    module = None if module is None else sympy.Rational(parse_number(module, "module"))
+    search = _Search(teeth, max_stages, module, limit, internal, budget)
+    lines = []
+    for j, (s, e) in enumerate(pattern.columns, start=1):
+        values = [target[i - 1, j - 1] for i in range(s, e + 1)]
+        options, why = _line_options(values, (s, e), tol, offsets, search)
+        if not options:
+            return GearSearch((), f"line {j} [{s}, {e}]: {why}")
+        lines.append(options)
+    combos = sorted(itertools.product(*lines), key=lambda c: _line_key(tuple(p for o in c for p in o)))
+    return GearSearch(tuple(_train(pattern, c, target, module, offsets) for c in combos[:limit]))
+
+
+def _train(pattern: Pattern, lines: tuple, target, module, offsets) -> GearTrain:
+    text = _spec_text(pattern, lines, module, offsets)
+    spec = spec_from_text(text)
+    A = spec.numeric_structure_matrix()
+    error = max((abs(a - t) for a, t in zip(A, target)), key=lambda d: (d.evalf(30), sympy.srepr(d)))
+    return GearTrain(text, len(spec.teeth), max(spec.teeth.values()), error, A)
+
+
+# --- the forward sweep ------------------------------------------------------------------------------
+
+def parse_vary(text: str) -> tuple[str, tuple[int, ...]]:
+    """A ``--vary`` option: a wheel and its tooth numbers, ``"N5=40..80"``.
+
+    >>> parse_vary("N5=60..62")
+    ('N5', (60, 61, 62))
+    """
+    name, sep, values = str(text).partition("=")
+    if not sep or not name.strip().startswith("N"):
+        raise InputError(f"--vary needs WHEEL=TEETH, e.g. N5=40..80, got {text!r}")
+    return name.strip(), parse_teeth(values)
+
+
+@dataclass(frozen=True)
+class SweepRow:
+    """One point of a sweep: the varied tooth numbers and what they give.
+
+    ``actuator_limits`` is None (and ``note`` says why) when the drives of
+    that A cannot all be loaded, e.g. a singular pattern for unlucky teeth.
+    """
+
+    teeth: dict
+    structure_matrix: sympy.ImmutableMatrix
+    null_vector: sympy.ImmutableMatrix
+    actuator_limits: tuple | None
+    note: str = ""
+
+    def to_dict(self) -> dict:
+        return {
+            "teeth": self.teeth,
+            "structure_matrix": [[exact_str(x) for x in row] for row in self.structure_matrix.tolist()],
+            "null_vector": [exact_str(x) for x in self.null_vector],
+            "actuator_limits": None if self.actuator_limits is None else [exact_str(x) for x in self.actuator_limits],
+            **({"note": self.note} if self.note else {}),
+        }
+
+
+#: Most points one sweep evaluates.
+SWEEP_POINTS = 5000
+
+
+def sweep(spec: MechanismSpec, vary: dict, box) -> tuple[SweepRow, ...]:
+    """Vary chosen wheels of a spec; tabulate A, μ and the ratings for a torque box (Eq. 16, 17, 25).
+
+    The ratings are the least actuator limits ξ̂ (Eq. 25) after the sign
+    normalisation (Eq. 17) for the box |τ_i| ≤ T_i.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import synthesis
+    >>> from synthesis.spec import load_spec
+    >>> arm = load_spec(Path(synthesis.__file__).parents[1] / "examples" / "experimental-arm.toml")
+    >>> [(r.teeth, list(r.null_vector), r.actuator_limits) for r in sweep(arm, {"N8": (12, 24)}, [100, 50])]
+    [({'N8': 12}, [75, -75, 16], (625/64, 3125/256, 125/48)), ({'N8': 24}, [75, -75, 32], (625/128, 1875/256, 25/8))]
+    """
+    unknown = [w for w in vary if w not in spec.teeth and w not in {s.name for s in spec.structure_matrix().free_symbols}]
+    if unknown:
+        raise InputError(f"no wheel {', '.join(unknown)} in this spec's A(N)")
+    points = math.prod(len(v) for v in vary.values())
+    if not vary or points > SWEEP_POINTS:
+        raise InputError(f"a sweep needs 1..{SWEEP_POINTS} points, got {points}")
+    symbolic = spec.structure_matrix()
+    corners = box_vertices(box)
+    rows = []
+    for values in itertools.product(*vary.values()):
+        chosen = dict(zip(vary, values))
+        A = substitute_teeth(symbolic, {**spec.teeth, **chosen})
+        mu = null_vector(A)
+        try:
+            limits, note = tuple(size_actuators(normalize_signs(A).structure_matrix, corners).actuator_limits), ""
+        except InputError as err:
+            limits, note = None, str(err)
+        rows.append(SweepRow(chosen, A, mu, limits, note))
+    return tuple(rows)
+
+
+def _direction(mu) -> list[float]:
+    scale = max(abs(float(m)) for m in mu) or 1.0
+    return [float(m) / scale for m in mu]
+
+
+def plot_sweep(rows: tuple):
+    """The designer's trade-off view of :func:`sweep`: ratings and null vector against the first varied wheel.
+
+    One curve per drive, and per combination of the other varied wheels;
+    points whose drives cannot all be loaded are left out of the ratings.
+    The null vector is drawn as its direction μ/max|μ_j| (its primitive
+    integer form jumps with the tooth numbers' common factors).
+
+    >>> from synthesis.spec import spec_from_text
+    >>> arm = spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16')
+    >>> plot_sweep(sweep(arm, {"N2": (12, 16, 20)}, [1, 1])).axes[0].get_ylabel()
+    'rating xi_hat_j'
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    wheels = list(rows[0].teeth)
+    fig, (ax_limits, ax_mu) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.4))
+    groups: dict[tuple, list[SweepRow]] = {}
+    for row in rows:
+        groups.setdefault(tuple(row.teeth[w] for w in wheels[1:]), []).append(row)
+    for rest, group in groups.items():
+        tag = "".join(f", {w}={v}" for w, v in zip(wheels[1:], rest))
+        x = [row.teeth[wheels[0]] for row in group]
+        for j in range(len(group[0].null_vector)):
+            loaded = [(xi, float(row.actuator_limits[j])) for xi, row in zip(x, group) if row.actuator_limits is not None]
+            ax_limits.plot([p for p, _ in loaded], [v for _, v in loaded], marker="o", label=f"drive {j + 1}{tag}")
+            ax_mu.plot(x, [_direction(row.null_vector)[j] for row in group], marker="o", label=f"mu_{j + 1}{tag}")
+    ax_limits.set_ylabel("rating xi_hat_j")
+    ax_mu.set_ylabel("null vector mu_j / max |mu|")
+    ax_mu.set_xlabel(f"teeth {wheels[0]}")
+    for ax in (ax_limits, ax_mu):
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+    return fig
