@@ -245,7 +245,11 @@ class _Piece:
 
 @dataclass(frozen=True)
 class _Search:
-    """What a component search is allowed: teeth, stages, geometry, internal meshes, budget, limit."""
+    """What a component search is allowed: teeth, stages, geometry, internal meshes, budget, limit.
+
+    ``train`` fixes the topology: ((drive, m), config) items, the number of
+    reductions for m = 0, (mesh kind, idlers) for a step on link m.
+    """
 
     teeth: tuple
     max_stages: int
@@ -253,48 +257,71 @@ class _Search:
     limit: int
     internal: bool
     budget: int
+    train: tuple | None = None
 
 
-def _configs(sign: int, step: bool, search: _Search):
-    """(stages f, kind, compound idlers, simple idlers, wheels) giving ``sign``, fewest wheels first."""
-    if not step:
-        return [(f, "reduction", 0, 0, 2 * f) for f in range(search.max_stages + 1) if (-1) ** f == sign]
+#: The sign of each mesh kind a spec names (:mod:`synthesis.spec`).
+_KIND_SIGNS = {"external": -1, "internal": 1, "bevel": -1, "bevel+": 1}
+
+
+def _configs(sign: int, where: tuple, search: _Search) -> list[tuple]:
+    """(stages f, kind, idlers, wheels) giving ``sign``, fewest wheels first.
+
+    ``where`` is (drive, link m), m = 0 for the motor reduction.  With a
+    fixed train only its own configuration, when its sign is ``sign``.
+    """
+    if search.train is not None:
+        fixed = dict(search.train)[where]
+        if where[1] == 0:
+            return [(fixed, "reduction", (), 2 * fixed)] if (-1) ** fixed == sign else []
+        kind, idlers = fixed
+        f = 1 + idlers.count("compound")
+        wheels = 2 * f + idlers.count("simple")
+        return [(f, kind, idlers, wheels)] if _KIND_SIGNS[kind] * (-1) ** len(idlers) == sign else []
+    if where[1] == 0:
+        return [(f, "reduction", (), 2 * f) for f in range(search.max_stages + 1) if (-1) ** f == sign]
     out = []
     for f in range(1, search.max_stages + 1):
-        c = f - 1
-        t = (c + (sign > 0)) % 2
-        out.append((f, "external", c, t, 2 * f + t))
+        idlers = ("compound",) * (f - 1) + ("simple",) * ((f - 1 + (sign > 0)) % 2)
+        out.append((f, "external", idlers, 2 * f + idlers.count("simple")))
         if f == 1 and sign > 0 and search.internal:
-            out.append((1, "internal", 0, 0, 2))
-    return sorted(out, key=lambda cfg: cfg[4])
+            out.append((1, "internal", (), 2))
+    return sorted(out, key=lambda cfg: cfg[3])
 
 
 def _fits(meshes, kind: str, module, offset) -> bool:
-    if module is None or offset is None:
+    if module is None or offset is None or kind.startswith("bevel"):
         return True
     sides = [centre_distance(module, p, q, kind) for p, q in meshes]
     return 2 * max(sides + [offset]) <= sum(sides) + offset
 
 
+def _chain(stages: tuple, idlers: tuple, simple: int) -> tuple:
+    """The meshes (driving, driven) of a step from its stage ratios, idlers in order, simple idlers' teeth."""
+    meshes, current, k = [], stages[0][0], 0
+    for idler in idlers:
+        if idler == "compound":
+            meshes.append((current, stages[k][1]))
+            k, current = k + 1, stages[k + 1][0]
+        else:
+            meshes.append((current, simple))
+            current = simple
+    return tuple(meshes) + ((current, stages[k][1]),)
+
+
 def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset) -> list[_Piece]:
-    f, kind, c, t, wheels = cfg
+    f, kind, idlers, wheels = cfg
     ratio = Fraction(math.prod(driven), math.prod(driving))
+    balanced = tuple((b, a) for a, b in _pairing(driven, driving))
     if kind == "reduction":
-        return [_Piece(tuple((b, a) for a, b in _pairing(driven, driving)), ratio, wheels)]
-    orders = {tuple(zip(driving, p)) for p in itertools.permutations(driven)} if offset is not None else \
-        {tuple((b, a) for a, b in _pairing(driven, driving))}
+        return [_Piece(balanced, ratio, wheels)]
+    orders = sorted({tuple(zip(driving, p)) for p in itertools.permutations(driven)}) if offset is not None else [balanced]
     out = []
-    for chain in sorted(orders):
-        if kind == "internal" and chain[0][0] == chain[0][1]:
+    for stages in orders:
+        if kind == "internal" and stages[0][0] == stages[0][1]:
             continue
-        idlers = ("compound",) * c + ("simple",) * t
-        if not t:
-            if _fits(chain, kind, search.module, offset):
-                out.append(_Piece(chain, ratio, wheels, kind, idlers))
-            continue
-        (b, a) = chain[-1]
-        for s in search.teeth:
-            meshes = chain[:-1] + ((b, s), (s, a))
+        for simple in search.teeth if "simple" in idlers else search.teeth[:1]:
+            meshes = _chain(stages, idlers, simple)
             if _fits(meshes, kind, search.module, offset):
                 out.append(_Piece(meshes, ratio, wheels, kind, idlers))
                 break
@@ -302,12 +329,13 @@ def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset) -
 
 
 @functools.lru_cache(maxsize=4096)
-def _pieces(lo: Fraction, hi: Fraction, sign: int, step: bool, offset, search: _Search):
+def _pieces(lo: Fraction, hi: Fraction, sign: int, where: tuple, offset, search: _Search):
     """The best ``limit`` trains of one component, and why there are none (or None)."""
     found: list[_Piece] = []
     why: list[str] = []
-    for cfg in _configs(sign, step, search):
-        if len(found) >= search.limit and cfg[4] > sorted(p.key for p in found)[search.limit - 1][0]:
+    configs = _configs(sign, where, search)
+    for cfg in configs:
+        if len(found) >= search.limit and cfg[3] > sorted(p.key for p in found)[search.limit - 1][0]:
             break
         f = cfg[0]
         if f == 0:
@@ -332,10 +360,13 @@ def _pieces(lo: Fraction, hi: Fraction, sign: int, step: bool, offset, search: _
         except _Budget as stop:
             why.append(f"the search budget of {search.budget} ran out at {f} stages (largest tooth {stop.args[0]})")
     if not found:
-        if not step:
+        if not configs and search.train is not None:
+            return (), f"the spec's train gives a {'positive' if sign < 0 else 'negative'} ratio here, the target a {'negative' if sign < 0 else 'positive'} one"
+        if where[1] == 0:
             why.append(f"a {'negative' if sign < 0 else 'positive'} reduction needs {'an odd' if sign < 0 else 'an even'} number of stages")
         fit = f" that fits the offset {offset} with module {search.module}" if offset is not None and search.module is not None else ""
-        why.insert(0, f"no train of at most {search.max_stages} stages with teeth in {_describe(search.teeth)}{fit} gives it")
+        bound = "the spec's train" if search.train is not None else f"no train of at most {search.max_stages} stages"
+        why.insert(0, f"{bound} with teeth in {_describe(search.teeth)}{fit} gives{' it' if search.train is None else ' no solution'}")
     return tuple(sorted(found, key=lambda p: p.key)[: search.limit]), "; ".join(why) or None
 
 
@@ -345,7 +376,7 @@ def _sign(x) -> int:
     return 1 if x > 0 else -1
 
 
-def _line_options(values: list, column: tuple, tolerance, offsets, search: _Search):
+def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, search: _Search):
     """The best trains (reduction piece, step pieces…) of one line, or ((), reason)."""
     s, e = column
     tol = sympy.sympify(tolerance or 0)
@@ -355,7 +386,7 @@ def _line_options(values: list, column: tuple, tolerance, offsets, search: _Sear
             return [done], None
         target = values[m - s + 1]
         lo, hi = _interval(target / sympy.Rational(value.numerator, value.denominator), tol / sympy.Rational(value.numerator, value.denominator))
-        pieces, why = _pieces(lo, hi, _sign(target / values[m - s]), True, offsets[m - 1] if offsets else None, search)
+        pieces, why = _pieces(lo, hi, _sign(target / values[m - s]), (drive, m), offsets[m - 1] if offsets else None, search)
         if not pieces:
             return [], f"step on link {m} (ratio A[{m + 1}]/A[{m}] = {exact_str(target / values[m - s])}): {why}"
         out, reason = [], None
@@ -365,7 +396,7 @@ def _line_options(values: list, column: tuple, tolerance, offsets, search: _Sear
         return out, (None if out else reason)
 
     lo, hi = _interval(values[0], tol)
-    reductions, why = _pieces(lo, hi, _sign(values[0]), False, None, search)
+    reductions, why = _pieces(lo, hi, _sign(values[0]), (drive, 0), None, search)
     if not reductions:
         return (), f"motor reduction A[{s}] = {exact_str(values[0])}: {why}"
     options, reason = [], None
@@ -488,6 +519,21 @@ def _spec_text(pattern: Pattern, lines: tuple, module, offsets) -> str:
     return head + topology + table
 
 
+def _train_topology(spec: MechanismSpec) -> tuple:
+    """A spec's train as ``_Search.train``: reductions per line, (mesh kind, idlers) per step."""
+    meshes = spec.mechanism.meshes()
+    out = []
+    for j, (s, e) in enumerate(spec.pattern.columns, start=1):
+        line = [d for d in meshes if d["line"] == j]
+        out.append(((j, 0), sum(1 for d in line if d["segment"] == 0)))
+        for m in range(s, e):
+            step = [d for d in line if d["segment"] == m]
+            kind = "bevel+" if step[0]["kind"] == "bevel" and step[0]["sign"] > 0 else step[0]["kind"]
+            idlers = tuple("simple" if a["wheel_q"] == b["wheel_p"] else "compound" for a, b in zip(step, step[1:]))
+            out.append(((j, m), (kind, idlers)))
+    return tuple(out)
+
+
 def _check_target(pattern: Pattern, target) -> None:
     if target.shape != (pattern.dof, pattern.drives):
         raise InputError(f"the target is {target.shape[0]} x {target.shape[1]}, but pattern {pattern.name} is {pattern.dof} x {pattern.drives}")
@@ -502,7 +548,8 @@ def _check_target(pattern: Pattern, target) -> None:
 
 
 def realise(pattern: Pattern, target, teeth, max_stages: int = 3, tolerance=None, limit: int = 10,
-            module=None, offsets=None, internal: bool = True, budget: int = BUDGET) -> GearSearch:
+            module=None, offsets=None, internal: bool = True, budget: int = BUDGET,
+            train: MechanismSpec | None = None) -> GearSearch:
     """Gear trains of ``pattern`` whose structure matrix is ``target`` (Eq. 15 → 16).
 
     Parameters
@@ -525,6 +572,9 @@ def realise(pattern: Pattern, target, teeth, max_stages: int = 3, tolerance=None
         Allow an internal mesh for a positive one-stage step.
     budget : int
         Bound on the candidates per component (time and memory).
+    train : MechanismSpec, optional
+        Keep this spec's train (reductions, mesh kinds, idlers) and search
+        only its tooth numbers; its pattern must be ``pattern``.
 
     Returns
     -------
@@ -566,11 +616,13 @@ def realise(pattern: Pattern, target, teeth, max_stages: int = 3, tolerance=None
         if len(offsets) != pattern.dof - 1:
             raise InputError(f"offsets needs {pattern.dof - 1} entries (a_1..a_{pattern.dof - 1}), got {len(offsets)}")
     module = None if module is None else sympy.Rational(parse_number(module, "module"))
-    search = _Search(teeth, max_stages, module, limit, internal, budget)
+    if train is not None and train.pattern != pattern:
+        raise InputError(f"the train is of pattern {train.pattern.name}, not {pattern.name}")
+    search = _Search(teeth, max_stages, module, limit, internal, budget, None if train is None else _train_topology(train))
     lines = []
     for j, (s, e) in enumerate(pattern.columns, start=1):
         values = [target[i - 1, j - 1] for i in range(s, e + 1)]
-        options, why = _line_options(values, (s, e), tol, offsets, search)
+        options, why = _line_options(values, j, (s, e), tol, offsets, search)
         if not options:
             return GearSearch((), f"line {j} [{s}, {e}]: {why}")
         lines.append(options)

@@ -71,6 +71,22 @@ def test_eq_16_with_centre_distances_and_external_meshes_only():
         assert "internal" not in s.spec and "offsets = [50]" in s.spec
 
 
+def topology(text):
+    data = tomllib.loads(text)
+    return data["pattern"], data.get("line", [])
+
+
+def test_a_fixed_train_keeps_the_spec_topology():
+    arm = load_spec(ARM)
+    result = realise(arm.pattern, EQ16, range(10, 121), limit=3, module=arm.module, offsets=arm.offsets, train=arm)
+    check_solutions(result, EQ16, range(10, 121), 3)
+    for s in result.solutions:
+        assert topology(s.spec) == topology(ARM.read_text()) and s.gears == 18
+    assert result.solutions[0].largest <= max(arm.teeth.values())
+    wrong_sign = realise(arm.pattern, [[1, 1, 0], [1, 0, 24]], range(10, 121), train=arm)
+    assert "line 3" in wrong_sign.reason and "negative ratio here, the target a positive one" in wrong_sign.reason
+
+
 def test_an_allowed_set_of_teeth_is_respected():
     teeth = parse_teeth("12,15,16,20,24,48,64,96,120")
     result = realise(G2S2, EQ16, teeth, limit=4)

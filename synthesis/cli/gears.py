@@ -34,6 +34,7 @@ def register(commands) -> None:
     g.add_argument("--module", metavar="M", help="gear module, for the centre-distance check (with --offsets)")
     g.add_argument("--offsets", metavar="JSON", help="axis offsets a_1..a_(n-1), e.g. '[50]' (with --module)")
     g.add_argument("--no-internal", action="store_true", help="external meshes only (no internal gears)")
+    g.add_argument("--fixed-train", action="store_true", help="keep the --spec train (reductions, meshes, idlers); search its teeth only")
     g.add_argument("--budget", type=int, default=BUDGET, metavar="N", help=f"most candidates per component (default {BUDGET})")
     g.add_argument("--sweep", action="store_true", help="forward exploration of --spec over --vary wheels")
     g.add_argument("--vary", action="append", default=[], metavar="N5=40..80", help="a wheel and its tooth numbers (repeatable)")
@@ -54,6 +55,9 @@ def _run_search(args) -> int:
     if args.target is None:
         raise InputError("--target is required (or use --sweep)")
     module, offsets = args.module, None if args.offsets is None else parse_json(args.offsets, "--offsets")
+    spec = None
+    if args.fixed_train and not args.spec:
+        raise InputError("--fixed-train needs --spec FILE")
     if args.spec:
         spec = load_spec(args.spec)
         pattern = spec.pattern
@@ -66,6 +70,7 @@ def _run_search(args) -> int:
     result = realise(
         pattern, parse_matrix(args.target, "--target"), parse_teeth(args.teeth), args.max_stages,
         args.tolerance, args.limit, module, offsets, not args.no_internal, args.budget,
+        spec if args.fixed_train else None,
     )
     emit(to_json(result.to_dict()) if args.format == "json" else result.text(), args.out)
     return 0 if result.solutions else 1
