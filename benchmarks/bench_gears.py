@@ -2,11 +2,10 @@
 
 Run ``python benchmarks/bench_gears.py``.  For each case it prints the
 solutions found (or the reason), the best train's gears and largest tooth,
-the wall time and the peak Python heap (tracemalloc).  Each case starts from
-a fresh component cache.  Targets: every case under 5 s and 200 MiB on the
-2-core reference machine; a target that cannot be realised answers at once
-when a prime or the stage range rules it out, and within the budget
-otherwise.
+the wall time and the peak Python heap (tracemalloc, a second run).
+Targets: every case under 5 s and 200 MiB on the 2-core reference machine;
+a target that cannot be realised answers at once when a prime or the stage
+range rules it out, and within the budget otherwise.
 """
 
 from __future__ import annotations
@@ -16,7 +15,7 @@ import tracemalloc
 
 import sympy
 
-from synthesis.gears import _pieces, realise
+from synthesis.gears import realise
 from synthesis.patterns import pattern_from_name
 
 EQ16 = [[40.96, 40.96, 0], [5.12, 0, -24]]
@@ -28,7 +27,10 @@ CASES = [
     ("impossible: prime 127", "g2s-2", [[1, 1, 0], ["127/64", 0, 1]], {}),
     ("impossible: -5000 beyond 12^3", "g2s-2", [[1, 1, 0], [1, 0, -5000]], {}),
     ("tolerance 1e-4, sqrt(2) and sqrt(3)", "g2s-2", [[1, 1, 0], ["sqrt(2)", 0, "sqrt(3)"]], {"tolerance": "0.0001"}),
-    ("3-DOF g2se-1, Eq. 16-like reductions", "g2se-1", None, {}),
+    ("3-DOF g2se-6, Eq. 16-like reductions", "g2se-6", None, {}),
+    ("g3-2, two lines on one wheel of link 2", "g3-2", [[2, 3, 5], ["3/2", "7/3", 0]], {}),
+    ("3-DOF g2se-1, three lines on one wheel", "g2se-1",
+     [["1024/25", 6, 0, 0], ["128/25", "9/2", 3, 0], [8, "27/8", "7/2", -24]], {}),
 ]
 
 
@@ -39,11 +41,9 @@ def main() -> None:
         if target is None:
             target = [[sympy.Rational(1024, 25) if s <= i <= e else 0 for s, e in pattern.columns] for i in range(1, pattern.dof + 1)]
             target[-1][-1] = -24
-        _pieces.cache_clear()
         start = time.perf_counter()
         result = realise(pattern, target, range(10, 121), limit=10, **options)
         seconds = time.perf_counter() - start
-        _pieces.cache_clear()
         tracemalloc.start()  # a second run for the memory: tracemalloc slows the first
         realise(pattern, target, range(10, 121), limit=10, **options)
         _, peak = tracemalloc.get_traced_memory()

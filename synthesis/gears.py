@@ -50,10 +50,10 @@ box (Eq. 16, 17, 25).
 from __future__ import annotations
 
 import bisect
-import functools
+import heapq
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 import sympy
@@ -107,52 +107,77 @@ class _Budget(Exception):
     """The search budget of a component ran out."""
 
 
-def _levels(lo: Fraction, hi: Fraction, stages: int, teeth: tuple[int, ...], budget: int):
+class _Table:
+    """The f-multisets of the allowed teeth, level by level (largest tooth ascending), grown on demand.
+
+    Shared by every search of one :func:`realise` call: ``index`` maps a
+    product to its multisets, ``products`` are the distinct products,
+    sorted; ``counts[pos]`` is the number of multisets up to level pos.
+    """
+
+    def __init__(self, size: int, teeth: tuple[int, ...]):
+        self.size, self.teeth = size, teeth
+        self.levels: list[list[tuple]] = []
+        self.index: dict[int, list[tuple]] = {1: [()]} if size == 0 else {}
+        self.products: list[int] = sorted(self.index)
+        self.counts: list[int] = []
+
+    def level(self, pos: int) -> list[tuple]:
+        while len(self.levels) <= pos:
+            at, top = len(self.levels), self.teeth[len(self.levels)]
+            new = [low + (top,) * c for c in range(1, self.size + 1)
+                   for low in itertools.combinations_with_replacement(self.teeth[:at], self.size - c)]
+            fresh = sorted({math.prod(x) for x in new} - self.index.keys())
+            for x in new:
+                self.index.setdefault(math.prod(x), []).append(x)
+            self.products += fresh
+            self.products.sort()
+            self.levels.append(new)
+            self.counts.append((self.counts[-1] if self.counts else 0) + len(new))
+        return self.levels[pos]
+
+
+def _levels(lo: Fraction, hi: Fraction, stages: int, teeth: tuple[int, ...], budget: int,
+            fixed: int | None = None, tables: dict | None = None):
     """Per largest tooth M (ascending), the pairs (driven, driving) of f-multisets with ratio in [lo, hi].
 
     Integer arithmetic only: a driven product N needs a driving product D
-    with lo·D <= N <= hi·D (one dictionary look-up when lo = hi).  Raises
-    _Budget, after the levels already yielded, when ``budget`` runs out.
+    with lo·D <= N <= hi·D (one dictionary look-up when lo = hi).  With
+    ``fixed`` one driven tooth is that number (a wheel shared with other
+    lines).  ``tables`` holds the :class:`_Table` of each size, shared
+    between searches.  Raises _Budget, after the levels already yielded,
+    when ``budget`` runs out.
     """
-    index: dict[int, list[tuple]] = {}
-    products: list[int] = []
+    if fixed is not None:
+        lo, hi = lo / fixed, hi / fixed
+    tables = {} if tables is None else tables
+    sides = [tables.setdefault((size, teeth), _Table(size, teeth)) for size in (stages - (fixed is not None), stages)]
+    driven, driving = sides
     bounds = (lo.numerator, lo.denominator, hi.numerator, hi.denominator)
     inverse = (hi.denominator, hi.numerator, lo.denominator, lo.numerator)
     used = 0
     for pos, top in enumerate(teeth):
-        new = [low + (top,) * c for c in range(1, stages + 1)
-               for low in itertools.combinations_with_replacement(teeth[:pos], stages - c)]
-        used += len(new)
-        if used > budget:
-            raise _Budget(top)
-        sizes = [math.prod(x) for x in new]
-        fresh = sorted(set(sizes) - index.keys())
-        for x, n in zip(new, sizes):
-            index.setdefault(n, []).append(x)
-        if lo != hi:
-            products += fresh
-            products.sort()
+        new_x, new_y = driven.level(pos), driving.level(pos)
         found = []
-        for x, n in zip(new, sizes):  # driven: D in [N/hi, N/lo]
-            found += [(x, y) for d in _partners(n, inverse, index, products) for y in index[d]]
-        new_set = set(new)
-        for y, d in zip(new, sizes):  # driving: N in [lo·D, hi·D]
-            found += [(x, y) for n in _partners(d, bounds, index, products) for x in index[n] if x not in new_set]
+        for x in new_x:  # driven with largest tooth M: D in [N/hi, N/lo], driving largest <= M
+            found += [(x, y) for d in _partners(math.prod(x), inverse, driving) for y in driving.index[d] if y[-1] <= top]
+        for y in new_y:  # driving with largest tooth M: N in [lo·D, hi·D], driven largest < M
+            found += [(x, y) for n in _partners(math.prod(y), bounds, driven) for x in driven.index[n] if not x or x[-1] < top]
         used += len(found)
-        if used > budget:
+        if driven.counts[pos] + driving.counts[pos] + used > budget:
             raise _Budget(top)
-        yield top, found
+        yield top, found if fixed is None else [(tuple(sorted(x + (fixed,))), y) for x, y in found]
 
 
-def _partners(m: int, bounds: tuple, index: dict, products: list[int]) -> list[int]:
-    """The products p in ``index`` with m·a/b <= p <= m·c/d, ``bounds = (a, b, c, d)`` (d = 0: unbounded)."""
+def _partners(m: int, bounds: tuple, table: _Table) -> list[int]:
+    """The products p of ``table`` with m·a/b <= p <= m·c/d, ``bounds = (a, b, c, d)`` (d = 0: unbounded)."""
     a, b, c, d = bounds
     if a * d == b * c:
         p, r = divmod(m * a, b)
-        return [p] if not r and p in index else []
-    start = bisect.bisect_left(products, -(-m * a // b))
-    stop = bisect.bisect_right(products, m * c // d) if d else len(products)
-    return products[start:stop]
+        return [p] if not r and p in table.index else []
+    start = bisect.bisect_left(table.products, -(-m * a // b))
+    stop = bisect.bisect_right(table.products, m * c // d) if d else len(table.products)
+    return table.products[start:stop]
 
 
 def _prime_reason(ratio: Fraction, teeth: tuple[int, ...]) -> str | None:
@@ -216,13 +241,10 @@ _DIGITS = 10**30
 
 def _interval(x: sympy.Expr, tolerance: sympy.Expr) -> tuple[Fraction, Fraction]:
     """Rational bounds [lo, hi] ⊇ [|x| − tol, |x| + tol] ∩ [0, ∞), exact when both are rational."""
-    x = abs(x)
-    if x.is_Rational and tolerance.is_Rational:
-        return Fraction(int((x - tolerance).p), int((x - tolerance).q)) if x > tolerance else Fraction(0), \
-            Fraction(int((x + tolerance).p), int((x + tolerance).q))
-    lo = sympy.floor((x - tolerance) * _DIGITS)
-    hi = sympy.ceiling((x + tolerance) * _DIGITS)
-    return max(Fraction(int(lo), _DIGITS), Fraction(0)), Fraction(int(hi), _DIGITS)
+    low, high = abs(x) - tolerance, abs(x) + tolerance
+    if not (low.is_Rational and high.is_Rational):  # irrational: widen outward by 10^-30
+        low, high = sympy.floor(low * _DIGITS) / _DIGITS, sympy.ceiling(high * _DIGITS) / _DIGITS
+    return max(Fraction(int(low.p), int(low.q)), Fraction(0)), Fraction(int(high.p), int(high.q))
 
 
 # --- components: the motor reduction of a line, and each step of a line -------------------------
@@ -249,6 +271,7 @@ class _Search:
 
     ``train`` fixes the topology: ((drive, m), config) items, the number of
     reductions for m = 0, (mesh kind, idlers) for a step on link m.
+    ``tables`` holds the tooth multisets, built once for all the searches.
     """
 
     teeth: tuple
@@ -258,6 +281,7 @@ class _Search:
     internal: bool
     budget: int
     train: tuple | None = None
+    tables: dict = field(default_factory=dict, compare=False, hash=False)
 
 
 #: The sign of each mesh kind a spec names (:mod:`synthesis.spec`).
@@ -309,16 +333,23 @@ def _chain(stages: tuple, idlers: tuple, simple: int) -> tuple:
     return tuple(meshes) + ((current, stages[k][1]),)
 
 
-def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset) -> list[_Piece]:
+def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset, last: int | None = None) -> list[_Piece]:
+    """The trains of one factorisation; ``last``: the tooth of the step's final driven wheel."""
     f, kind, idlers, wheels = cfg
     ratio = Fraction(math.prod(driven), math.prod(driving))
     balanced = tuple((b, a) for a, b in _pairing(driven, driving))
     if kind == "reduction":
         return [_Piece(balanced, ratio, wheels)]
-    orders = sorted({tuple(zip(driving, p)) for p in itertools.permutations(driven)}) if offset is not None else [balanced]
+    if offset is not None:
+        orders = sorted({tuple(zip(driving, p)) for p in itertools.permutations(driven)})
+    elif last is not None:
+        k = max(i for i, (_, a) in enumerate(balanced) if a == last)
+        orders = [balanced[:k] + balanced[k + 1:] + balanced[k:k + 1]]
+    else:
+        orders = [balanced]
     out = []
     for stages in orders:
-        if kind == "internal" and stages[0][0] == stages[0][1]:
+        if (kind == "internal" and stages[0][0] == stages[0][1]) or (last is not None and stages[-1][1] != last):
             continue
         for simple in search.teeth if "simple" in idlers else search.teeth[:1]:
             meshes = _chain(stages, idlers, simple)
@@ -328,15 +359,21 @@ def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset) -
     return out
 
 
-@functools.lru_cache(maxsize=4096)
-def _pieces(lo: Fraction, hi: Fraction, sign: int, where: tuple, offset, search: _Search):
-    """The best ``limit`` trains of one component, and why there are none (or None)."""
+def _pieces(lo: Fraction, hi: Fraction, sign: int, where: tuple, offset, search: _Search, last: int | None = None):
+    """The best ``limit`` trains of one component, and why there are none (or None).
+
+    ``last``: the step's final driven wheel must have this many teeth;
+    then only the configuration with the fewest wheels that realises it is
+    kept (the search runs once per tooth number of the shared wheel).
+    """
     found: list[_Piece] = []
     why: list[str] = []
     configs = _configs(sign, where, search)
     for cfg in configs:
         if len(found) >= search.limit and cfg[3] > sorted(p.key for p in found)[search.limit - 1][0]:
             break
+        if last is not None and found and cfg[3] > found[0].wheels:
+            break  # a shared wheel's tooth T: only the fewest wheels that end on T (bounded time)
         f = cfg[0]
         if f == 0:
             if lo <= 1 <= hi:
@@ -350,9 +387,9 @@ def _pieces(lo: Fraction, hi: Fraction, sign: int, where: tuple, offset, search:
             return (), reason
         before = len(found)
         try:
-            for _, pairs in _levels(lo, hi, f, search.teeth, search.budget):
+            for _, pairs in _levels(lo, hi, f, search.teeth, search.budget, last, search.tables):
                 for x, y in sorted(pairs, key=_pair_key):  # one level: the least sum of teeth first
-                    found += _realise_pair(x, y, cfg, search, offset)
+                    found += _realise_pair(x, y, cfg, search, offset, last)
                     if len(found) - before >= search.limit:
                         break
                 if len(found) - before >= search.limit:
@@ -376,17 +413,29 @@ def _sign(x) -> int:
     return 1 if x > 0 else -1
 
 
-def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, search: _Search):
-    """The best trains (reduction piece, step pieces…) of one line, or ((), reason)."""
+def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, search: _Search,
+                  memo: dict, last: int | None = None):
+    """The best trains (reduction piece, step pieces…) of one line, or ((), reason).
+
+    A component asked again (the same interval, as for every reduction of
+    an exact target) is searched once (``memo``).  ``last``: the teeth of
+    the wheel the line's last step drives on link e.
+    """
     s, e = column
     tol = sympy.sympify(tolerance or 0)
+
+    def component(*key):
+        if key not in memo:
+            memo[key] = _pieces(*key[:5], search, *key[5:])
+        return memo[key]
 
     def extend(done: tuple, value: Fraction, m: int):
         if m == e:
             return [done], None
         target = values[m - s + 1]
         lo, hi = _interval(target / sympy.Rational(value.numerator, value.denominator), tol / sympy.Rational(value.numerator, value.denominator))
-        pieces, why = _pieces(lo, hi, _sign(target / values[m - s]), (drive, m), offsets[m - 1] if offsets else None, search)
+        pieces, why = component(lo, hi, _sign(target / values[m - s]), (drive, m), offsets[m - 1] if offsets else None,
+                                last if m == e - 1 else None)
         if not pieces:
             return [], f"step on link {m} (ratio A[{m + 1}]/A[{m}] = {exact_str(target / values[m - s])}): {why}"
         out, reason = [], None
@@ -396,7 +445,7 @@ def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, s
         return out, (None if out else reason)
 
     lo, hi = _interval(values[0], tol)
-    reductions, why = _pieces(lo, hi, _sign(values[0]), (drive, 0), None, search)
+    reductions, why = component(lo, hi, _sign(values[0]), (drive, 0), None)
     if not reductions:
         return (), f"motor reduction A[{s}] = {exact_str(values[0])}: {why}"
     options, reason = [], None
@@ -405,12 +454,22 @@ def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, s
         options += more
     if not options:
         return (), reason
-    return tuple(sorted(options, key=_line_key)[: search.limit]), None
+    return tuple(sorted(options, key=_key)[: search.limit]), None
 
 
-def _line_key(option: tuple):
-    keys = [p.key for p in option]
-    return (sum(k[0] for k in keys), max(k[1] for k in keys), sum(k[2] for k in keys), tuple(k[3] for k in keys))
+def _key(unit):
+    """Gears, then the largest tooth, then the parts' own keys in order.
+
+    A unit is a component's train, a line (its components), a group of
+    lines or a whole choice.  Each part of the key grows when any part of
+    the unit is replaced by a worse one, so the best of a product of sorted
+    lists is found by a best-first walk, and the best few of each list hold
+    the best few of the product.
+    """
+    if isinstance(unit, _Piece):
+        return unit.key
+    keys = [_key(u) for u in unit]
+    return (sum(k[0] for k in keys), max(k[1] for k in keys), tuple(keys))
 
 
 # --- solutions ------------------------------------------------------------------------------------
@@ -495,21 +554,31 @@ def _topology(pattern: Pattern, lines: tuple) -> str:
     return "\n".join(out) + "\n"
 
 
-@functools.lru_cache(maxsize=256)
 def _walk(topology: str) -> tuple:
-    """The meshes' wheel symbols (line, wheel_p, wheel_q) in the tooth-symbol rule's walk order."""
-    return tuple((d["line"], d["wheel_p"], d["wheel_q"]) for d in spec_from_text(topology).mechanism.meshes())
+    """The meshes' wheel symbols (wheel_p, wheel_q) in the tooth-symbol rule's walk order."""
+    return tuple((d["wheel_p"], d["wheel_q"]) for d in spec_from_text(topology).mechanism.meshes())
 
 
-def _spec_text(pattern: Pattern, lines: tuple, module, offsets) -> str:
+class _Shared(Exception):
+    """Two lines give one wheel (a wheel the construction shares between them) different teeth."""
+
+
+def _spec_text(pattern: Pattern, lines: tuple, module, offsets, walks: dict) -> str:
+    """The complete spec: the topology, then the teeth in the order of the construction's walk.
+
+    Raises _Shared when lines that share a wheel disagree on its teeth.
+    """
     topology = _topology(pattern, lines)
+    if topology not in walks:
+        walks[topology] = _walk(topology)
     teeth: dict[str, int] = {}
-    walk = iter(_walk(topology))
+    walk = iter(walks[topology])
     for option in lines:
         for p in option:
             for driving, driven in p.meshes:
-                _, wp, wq = next(walk)
-                teeth[wp], teeth[wq] = driving, driven
+                for wheel, tooth in zip(next(walk), (driving, driven)):
+                    if teeth.setdefault(wheel, tooth) != tooth:
+                        raise _Shared(wheel)
     head = f'name = "gear train for {pattern.name}"\n'
     if module is not None:
         head += f"module = {_decimal(module)}\n"
@@ -619,19 +688,98 @@ def realise(pattern: Pattern, target, teeth, max_stages: int = 3, tolerance=None
     if train is not None and train.pattern != pattern:
         raise InputError(f"the train is of pattern {train.pattern.name}, not {pattern.name}")
     search = _Search(teeth, max_stages, module, limit, internal, budget, None if train is None else _train_topology(train))
-    lines = []
-    for j, (s, e) in enumerate(pattern.columns, start=1):
-        values = [target[i - 1, j - 1] for i in range(s, e + 1)]
-        options, why = _line_options(values, j, (s, e), tol, offsets, search)
+    units, memo = [], {}
+    for drives in _units(pattern):
+        options, why = _unit_options(pattern, drives, target, tol, offsets, search, memo)
         if not options:
-            return GearSearch((), f"line {j} [{s}, {e}]: {why}")
-        lines.append(options)
-    combos = sorted(itertools.product(*lines), key=lambda c: _line_key(tuple(p for o in c for p in o)))
-    return GearSearch(tuple(_train(pattern, c, target, module, offsets) for c in combos[:limit]))
+            return GearSearch((), why)
+        units.append(options)
+    walks: dict[str, tuple] = {}
+    order = [j for drives in _units(pattern) for j in drives]
+
+    def build(choice):
+        lines = dict(zip(order, (line for unit in choice for line in unit)))
+        return _spec_text(pattern, tuple(lines[j] for j in range(1, pattern.drives + 1)), module, offsets, walks)
+
+    texts, shared = _best_combinations(units, limit, build)
+    if not texts:
+        return GearSearch((), f"the lines that share the wheel {shared} disagree on its teeth in all of the best {limit} trains")
+    return GearSearch(tuple(_train(text, target) for text in texts))
 
 
-def _train(pattern: Pattern, lines: tuple, target, module, offsets) -> GearTrain:
-    text = _spec_text(pattern, lines, module, offsets)
+def _units(pattern: Pattern) -> list[tuple]:
+    """The drives searched together: the lines whose last steps drive one wheel of link e (the
+    construction's ``L<e>:in``, shared), and each other line alone."""
+    ends: dict[int, list[int]] = {}
+    for j, (s, e) in enumerate(pattern.columns, start=1):
+        ends.setdefault(e if s < e else -j, []).append(j)
+    return sorted(tuple(drives) for drives in ends.values())
+
+
+def _unit_options(pattern: Pattern, drives: tuple, target, tol, offsets, search: _Search, memo: dict):
+    """The best options of a unit, each a tuple of line options (drive order), or ((), reason).
+
+    Lines sharing the wheel of link e are searched for each tooth number T
+    of that wheel, with their last steps ending on T, and merged by key.
+    """
+    def line(j, last=None):
+        s, e = pattern.columns[j - 1]
+        values = [target[i - 1, j - 1] for i in range(s, e + 1)]
+        options, why = _line_options(values, j, (s, e), tol, offsets, search, memo, last)
+        return options, f"line {j} [{s}, {e}]: {why}"
+
+    if len(drives) == 1:
+        options, why = line(drives[0])
+        return tuple((o,) for o in options), why
+    found, why = [], None
+    for tooth in search.teeth:
+        per_line = []
+        for j in drives:
+            options, why = line(j, tooth)
+            if not options:
+                break
+            per_line.append(options)
+        else:
+            found += _best_combinations(per_line, search.limit, lambda choice: choice)[0]
+    e = pattern.columns[drives[0] - 1][1]
+    reason = f"lines {', '.join(map(str, drives))} drive one wheel on link {e}, and no tooth number of it suits them all ({why})"
+    return tuple(sorted(found, key=_key)[: search.limit]), (None if found else reason)
+
+
+#: Most choices :func:`_best_combinations` looks at.
+CHOICES = 20_000
+
+
+def _best_combinations(lines: list, limit: int, build) -> tuple[list[str], str | None]:
+    """The specs of the ``limit`` best choices of one option per line that ``build`` accepts.
+
+    A best-first walk over the option indices: each line's options are
+    sorted and :func:`_key` grows with every index, so popping the
+    least key and pushing its successors visits the choices in order.  A
+    choice whose lines disagree on a shared wheel is skipped; the name of
+    the last such wheel is returned with the specs.
+    """
+    def key(index):
+        return _key(tuple(line[i] for line, i in zip(lines, index)))
+
+    start = (0,) * len(lines)
+    heap, seen, out, shared = [(key(start), start)], {start}, [], None
+    while heap and len(out) < limit and len(seen) <= CHOICES:
+        _, index = heapq.heappop(heap)
+        try:
+            out.append(build(tuple(line[i] for line, i in zip(lines, index))))
+        except _Shared as clash:
+            shared = clash.args[0]
+        for j in range(len(lines)):
+            succ = index[:j] + (index[j] + 1,) + index[j + 1:]
+            if succ[j] < len(lines[j]) and succ not in seen:
+                seen.add(succ)
+                heapq.heappush(heap, (key(succ), succ))
+    return out, shared
+
+
+def _train(text: str, target) -> GearTrain:
+    """A solution, re-evaluated through :mod:`synthesis.spec`: its A and its error."""
     spec = spec_from_text(text)
     A = spec.numeric_structure_matrix()
     error = max((abs(a - t) for a, t in zip(A, target)), key=lambda d: (d.evalf(30), sympy.srepr(d)))

@@ -15,13 +15,13 @@ from hypothesis import strategies as st
 from sympy import Rational as R
 
 from synthesis import InputError
-from synthesis.cli import main
-from synthesis.gears import parse_teeth, realise, stage_ratios, sweep
+from synthesis.gears import _best_combinations, _key, _Piece, parse_teeth, realise, stage_ratios, sweep
 from synthesis.kinematics import substitute_teeth
 from synthesis.patterns import pattern_from_name
 from synthesis.sizing import box_vertices, size_actuators
 from synthesis.spec import load_spec, spec_from_text
 from synthesis.statics import normalize_signs
+from test_cli_patterns import run_exit as run
 
 EQ16 = sympy.Matrix([[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]])
 G2S2 = pattern_from_name("g2s-2")
@@ -69,6 +69,32 @@ def test_eq_16_with_centre_distances_and_external_meshes_only():
     check_solutions(result, EQ16, range(10, 121), 3)
     for s in result.solutions:
         assert "internal" not in s.spec and "offsets = [50]" in s.spec
+
+
+def test_a_3_dof_target_is_realised_line_by_line():
+    pattern = pattern_from_name("g2se-1")
+    target = sympy.Matrix([[R(1024, 25), 6, 0, 0], [R(128, 25), R(9, 2), 3, 0], [8, R(27, 8), R(7, 2), -24]])
+    result = realise(pattern, target, range(10, 81), limit=4)
+    check_solutions(result, target, range(10, 81), 3)
+
+
+def test_lines_that_drive_one_wheel_agree_on_its_teeth():
+    # g3-2: lines 1 and 2 both end on the wheel L2:in, one tooth number for both
+    target = sympy.Matrix([[2, 3, 5], [R(3, 2), R(7, 3), 0]])
+    result = realise(pattern_from_name("g3-2"), target, range(10, 121), limit=3)
+    check_solutions(result, target, range(10, 121), 3)
+
+
+pieces = st.builds(lambda w, t: _Piece(((t, t),) * w, Fraction(1), 2 * w), st.integers(0, 3), st.integers(10, 14))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.lists(st.tuples(pieces, pieces), min_size=1, max_size=4), min_size=1, max_size=3), st.integers(1, 6))
+def test_the_best_combinations_are_those_of_a_full_sort(lines, limit):
+    lines = [sorted(options, key=_key) for options in lines]
+    full = sorted(itertools.product(*lines), key=_key)[:limit]
+    found, _ = _best_combinations(lines, limit, lambda choice: choice)
+    assert [_key(c) for c in found] == [_key(c) for c in full]
 
 
 def topology(text):
@@ -173,15 +199,6 @@ def test_sweep_matches_the_sizing_of_each_point():
         assert row.actuator_limits == tuple(expected)
     assert rows[1].teeth == {"N8": 10, "N6": 20}
     assert [r.structure_matrix for r in rows if r.teeth == {"N8": 12, "N6": 16}] == [EQ16]
-
-
-def run(capsys, *argv):
-    try:
-        status = main(list(argv))
-    except SystemExit as stop:
-        status = stop.code
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 def test_cli_json_contract(capsys):
