@@ -28,7 +28,15 @@ Choices where DESIGN.md is silent:
 
 * ``gears`` counts wheels (tooth numbers to cut): a compound gear counts two,
   a simple idler one.  Solutions are ranked by gears, then the largest tooth
-  number, then the sum of all tooth numbers, then the spec text.
+  number, then line by line (drive order) by each line's own ranking, and in
+  a line component by component (reduction first) by gears, largest tooth,
+  sum of teeth.  This key grows with every part, so keeping the best few of
+  each component and line and combining them best-first is exact.
+* The construction gives the lines whose last steps end on one link e a
+  single wheel fixed to that link (``L<e>:in``, one tooth symbol).  Those
+  lines are searched together, once per tooth number T of that wheel, their
+  last steps ending on T; per T only the fewest-wheel configuration of each
+  such step is kept.
 * The reduction stages of a line pair the largest driven wheel with the
   largest pinion (balanced stage ratios).
 * A simple idler gets the smallest allowed tooth number that fits.
@@ -832,7 +840,8 @@ def sweep(spec: MechanismSpec, vary: dict, box) -> tuple[SweepRow, ...]:
     """Vary chosen wheels of a spec; tabulate A, μ and the ratings for a torque box (Eq. 16, 17, 25).
 
     The ratings are the least actuator limits ξ̂ (Eq. 25) after the sign
-    normalisation (Eq. 17) for the box |τ_i| ≤ T_i.
+    normalisation (Eq. 17) for the box |τ_i| ≤ T_i.  The centre-distance fit
+    of the varied teeth is not checked here.
 
     Examples
     --------
