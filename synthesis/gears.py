@@ -77,6 +77,8 @@ __all__ = ["parse_teeth", "stage_ratios", "GearTrain", "GearSearch", "realise", 
 
 #: Default bound on the tooth multisets and candidate pairs of one component.
 BUDGET = 400_000
+#: Most allowed tooth numbers (a range or a set).
+MAX_TEETH = 1000
 
 
 def parse_teeth(text: str) -> tuple[int, ...]:
@@ -97,11 +99,15 @@ def parse_teeth(text: str) -> tuple[int, ...]:
     if ".." in text:
         if len(numbers) != 2 or numbers[0] > numbers[1]:
             raise InputError(f"teeth range {text} is empty: write LOW..HIGH with LOW <= HIGH")
+        if numbers[1] - numbers[0] >= MAX_TEETH:
+            raise InputError(f"at most {MAX_TEETH} allowed tooth numbers, got {numbers[1] - numbers[0] + 1}")
         teeth = tuple(range(numbers[0], numbers[1] + 1))
     else:
         teeth = tuple(sorted(set(numbers)))
     if teeth[0] < 1:
         raise InputError(f"tooth numbers must be positive integers, got {teeth[0]}")
+    if len(teeth) > MAX_TEETH:
+        raise InputError(f"at most {MAX_TEETH} allowed tooth numbers, got {len(teeth)}")
     return teeth
 
 
@@ -677,8 +683,8 @@ def realise(pattern: Pattern, target, teeth, max_stages: int = 3, tolerance=None
     target = parse_matrix(target if isinstance(target, str) else [list(row) for row in target], "target")
     _check_target(pattern, target)
     teeth = tuple(sorted(set(teeth)))
-    if not teeth or teeth[0] < 1:
-        raise InputError("the allowed tooth numbers must be positive integers")
+    if not teeth or teeth[0] < 1 or len(teeth) > MAX_TEETH:
+        raise InputError(f"the allowed tooth numbers must be 1..{MAX_TEETH} positive integers")
     if max_stages < 0 or limit < 1 or budget < 1:
         raise InputError("max_stages must be >= 0, limit and budget >= 1")
     tol = None if tolerance is None else parse_number(tolerance, "tolerance")

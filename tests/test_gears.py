@@ -222,6 +222,8 @@ def test_cli_no_train_is_status_1(capsys):
     (["--pattern", "g2s-2", "--target", "[[1,1,1],[1,0,1]]"], "needs a zero"),
     (["--pattern", "g2s-2", "--target", "[[1,1,0],[1,0,1]]", "--teeth", "50..10"], "is empty"),
     (["--pattern", "g2s-2", "--target", "[[1,1,0],[1,0,1]]", "--teeth", "ten"], "teeth must be"),
+    (["--pattern", "g2s-2", "--target", "[[1,1,0],[1,0,1]]", "--teeth", "1..1000000000"], "at most 1000"),
+    (["--pattern", "g2s-2", "--target", "[[1,1,0],[1,0,1]]", "--tolerance", "-1"], "tolerance"),
     (["--pattern", "g2s-2", "--target", "[[1,1,0],[1,0,1]]", "--module", "1"], "both module and offsets"),
     (["--pattern", "g9-9", "--target", "[[1]]"], "g9"),
     (["--sweep", "--spec", "examples/experimental-arm.toml", "--vary", "N99=10..12", "--box", "[1,1]"], "N99"),
