@@ -21,8 +21,8 @@ Signs: each reduction stage and each external mesh gives −1, an internal
 mesh +1 (:data:`synthesis.mechanism.MESH_SIGNS`).  A step of f stage ratios
 uses f − 1 compound idlers, and one simple idler when the sign needs it (a
 simple idler flips the sign and keeps the ratio); a positive one-stage step
-may instead be one internal mesh (``internal=True``).  Bevel meshes are not
-searched (planar trains).
+may instead be one internal mesh (``internal=True``).  Bevel meshes appear
+only when a spec's fixed train has them (``train=``).
 
 Choices where DESIGN.md is silent:
 
