@@ -35,6 +35,9 @@ the null vector changes no joint torque but keeps every drive pushing one way
 ``simulate``
     time-domain backlash simulation, conventional and redundant control
     (imported as ``synthesis.simulate``, not through this façade).
+``gears``
+    tooth numbers, stages and idlers that realise a target structure
+    matrix (complete mechanism specs, ranked); the forward sweep.
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
@@ -47,6 +50,7 @@ from .domain import TorqueDomain, closed_form, torque_domain
 from .dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion
 from .effector import end_effector_ratings, workspace_ratings
 from .failsafe import failsafe
+from .gears import GearSearch, GearTrain, realise, stage_ratios, sweep
 from .io import InputError
 from .kinematics import singular_drives, structure_matrix, substitute_teeth
 from .mechanism import Mechanism
@@ -107,4 +111,9 @@ __all__ = [
     "effector_terms",
     "end_effector_ratings",
     "workspace_ratings",
+    "GearSearch",
+    "GearTrain",
+    "realise",
+    "stage_ratios",
+    "sweep",
 ]
