@@ -36,7 +36,7 @@ def main() -> None:
     parser.add_argument("--points", type=int, default=40, help="grid points per joint for the 2R sweep")
     parser.add_argument("--points-3", type=int, default=12, help="grid points per joint for the spatial sweep")
     args = parser.parse_args()
-    arm_2r = arm_from_table(tomllib.loads((ROOT / "examples/experimental-arm-arm.toml").read_text())["arm"], "example")
+    arm_2r = arm_from_table(tomllib.loads((ROOT / "examples/experimental-arm.toml").read_text())["arm"], "example")
 
     print("arm       Lagrange (s)  pose                    Eq. 13 (s)  ratings (s)")
     for name, arm, A, poses in (

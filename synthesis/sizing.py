@@ -28,6 +28,7 @@ import csv
 import io
 import itertools
 from dataclasses import dataclass
+from pathlib import Path
 
 import sympy
 
@@ -45,6 +46,8 @@ __all__ = [
     "Binding",
     "Sizing",
     "size_actuators",
+    "Requirements",
+    "requirements_from_table",
 ]
 
 
@@ -379,3 +382,84 @@ def _programme(A, taus, objective):
             c, side, s = tight[0]
             binding.append(Binding(j + 1, c, side, taus[s - 1], s))
     return list(x), binding
+
+
+@dataclass(frozen=True)
+class Requirements:
+    """What a designer asks of the arm, from a spec's ``[requirements]`` table.
+
+    Attributes
+    ----------
+    torques : tuple of sympy.ImmutableMatrix
+        The required joint torques (a box's vertices, given vertices, or
+        samples); empty when the table gives none.
+    objective : str
+        ``total`` or ``max``, for k > n + 1.
+    pose, accel, vel : optional
+        End-effector requirements at a pose (Eq. 14): joint angles and the
+        magnitudes a_s and v_s; ``None`` when not given.
+    """
+
+    torques: tuple[sympy.ImmutableMatrix, ...] = ()
+    objective: str = "total"
+    pose: tuple | None = None
+    accel: sympy.Expr | None = None
+    vel: sympy.Expr | None = None
+
+
+_REQUIREMENTS = {"box", "vertices", "samples", "objective", "pose", "accel", "vel"}
+
+
+def requirements_from_table(table: dict, n: int, source: str = "<spec>", folder: Path | None = None) -> Requirements:
+    """Read a spec's ``[requirements]`` table strictly.
+
+    Keys: one of ``box = [T1, ..., Tn]`` (|τ_i| ≤ T_i), ``vertices = [[...],
+    ...]`` or ``samples = "file.csv"`` (relative to the spec's folder), an
+    optional ``objective = "total" | "max"``, and for end-effector sizing
+    ``pose = [q1, ...]``, ``accel = a_s``, ``vel = v_s``.  Decimal numbers
+    are read exactly (the TOML float 40.96 is 1024/25).
+
+    Examples
+    --------
+    >>> r = requirements_from_table({"box": [100, 50]}, 2)
+    >>> [list(t) for t in r.torques][:2]
+    [[-100, -50], [-100, 50]]
+    """
+    unknown = sorted(set(table) - _REQUIREMENTS)
+    if unknown:
+        raise InputError(f"{source}: unknown key [requirements].{unknown[0]} (known: {', '.join(sorted(_REQUIREMENTS))})")
+    given = [key for key in ("box", "vertices", "samples") if key in table]
+    if len(given) > 1:
+        raise InputError(f"{source}: [requirements] takes one of box, vertices, samples, not {' and '.join(given)}")
+
+    def numbers(value, what):
+        if not isinstance(value, list):
+            raise InputError(f"{source}: [requirements].{what} must be a list")
+        return [parse_number(x, f"{source}: [requirements].{what}") for x in value]
+
+    def numbers_list(value):
+        if not isinstance(value, list) or not all(isinstance(v, list) for v in value):
+            raise InputError(f"{source}: [requirements].vertices must be a list of torques")
+        return value
+
+    torques: list = []
+    if "box" in table:
+        box = numbers(table["box"], "box")
+        if len(box) != n or any(not t.is_number or t.is_negative for t in box):
+            raise InputError(f"{source}: [requirements].box needs {n} numbers at least 0")
+        torques = box_vertices(box)
+    elif "vertices" in table:
+        torques = [sympy.ImmutableMatrix(numbers(v, "vertices")) for v in numbers_list(table["vertices"])]
+        if not torques or any(len(t) != n for t in torques):
+            raise InputError(f"{source}: [requirements].vertices needs torques of {n} entries")
+    elif "samples" in table:
+        path = (folder or Path(".")) / str(table["samples"])
+        if not path.is_file():
+            raise InputError(f"{source}: [requirements].samples: no such file: {path}")
+        torques = read_samples(path.read_text(), n)
+    objective = table.get("objective", "total")
+    if objective not in ("total", "max"):
+        raise InputError(f"{source}: [requirements].objective must be total or max, got {objective!r}")
+    pose = tuple(numbers(table["pose"], "pose")) if "pose" in table else None
+    accel, vel = (parse_number(table[k], f"{source}: [requirements].{k}") if k in table else None for k in ("accel", "vel"))
+    return Requirements(tuple(torques), objective, pose, accel, vel)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import sympy
@@ -11,7 +12,9 @@ from ..domain import closed_form, facet_expression, torque_domain
 from ..failsafe import failsafe
 from ..io import InputError, exact_str, parse_json, parse_matrix, parse_number
 from ..plots import figure_bytes, plot_actuator_box, plot_domain
-from ..sizing import box_vertices, read_samples, size_actuators
+from ..dynamics import arm_from_table
+from ..sizing import Requirements, box_vertices, read_samples, requirements_from_table, size_actuators
+from ..spec import MechanismSpec, load_spec
 from ..statics import (
     normalize_signs,
     null_space,
@@ -21,6 +24,7 @@ from ..statics import (
 )
 from ..templating import render
 from ._common import add_output, emit, to_json
+from ._dynamics import add_end_effector_arguments, run_end_effector
 
 
 def register(commands) -> None:
@@ -63,15 +67,43 @@ def register(commands) -> None:
 
 
 def _add_matrix(parser) -> None:
-    parser.add_argument(
-        "--matrix", required=True, metavar="JSON",
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument(
+        "--matrix", metavar="JSON",
         help="the structure matrix A (n x k) as JSON rows; entries numbers or strings like \"1024/25\"",
+    )
+    source.add_argument(
+        "--spec", metavar="SPEC.toml",
+        help="a mechanism spec: its structure matrix (exact with its tooth numbers, else A(N))",
     )
 
 
-def read_matrix(value: str) -> sympy.ImmutableMatrix:
-    """The ``--matrix`` argument: a JSON matrix (the one place it is read)."""
-    return parse_matrix(value, "--matrix")
+def read_matrix(args) -> sympy.ImmutableMatrix:
+    """The structure matrix of ``--matrix`` (JSON) or ``--spec`` (the one place it is read)."""
+    if args.matrix is not None:
+        return parse_matrix(args.matrix, "--matrix")
+    return spec_matrix(load_spec(args.spec))
+
+
+def spec_matrix(spec: MechanismSpec) -> sympy.ImmutableMatrix:
+    """A spec's structure matrix in the motor senses of Eq. 17.
+
+    With all tooth numbers known, the exact numeric matrix, its columns
+    flipped so that the null vector is positive (k = n+1; the flipped drives
+    are named on stderr); else A(N) as the mechanism gives it.
+    """
+    symbolic = spec.structure_matrix()
+    if not all(s.name in spec.teeth for s in symbolic.free_symbols):
+        return symbolic
+    A = spec.numeric_structure_matrix()
+    if A.cols != A.rows + 1:
+        return A
+    normalized = normalize_signs(A)
+    if normalized.flipped_drives:
+        drives = ", ".join(map(str, normalized.flipped_drives))
+        print(f"{spec.source}: motor senses redefined so that the null vector is positive (Eq. 17): drive {drives}",
+              file=sys.stderr)
+    return normalized.structure_matrix
 
 
 def _vector(value: str | None, what: str, length: int | None = None):
@@ -171,7 +203,7 @@ def _statics_text(r: dict) -> str:
 
 
 def run_statics(args: argparse.Namespace) -> int:
-    A = read_matrix(args.matrix)
+    A = read_matrix(args)
     n, k = A.shape
     torque = _vector(args.torque, "--torque", n)
     preload = _vector(args.preload, "--preload")
@@ -211,7 +243,7 @@ def _statics_latex(A, r: dict) -> str:
 
 
 def run_domain(args: argparse.Namespace) -> int:
-    A = read_matrix(args.matrix)
+    A = read_matrix(args)
     n, k = A.shape
     limits = _limits(args.limits, k)
     box = _box(args.box, n) if args.box else None
@@ -247,18 +279,20 @@ def _box(value: str, n: int):
 
 
 def add_size_options(parser) -> None:
-    """The options of ``synthesis size``: the matrix and one required-domain mode."""
+    """The options of ``synthesis size``: the matrix, and the required joint torques
+    or the end-effector performance (Eq. 26–44, with a spec that has an ``[arm]``)."""
     _add_matrix(parser)
-    mode = parser.add_mutually_exclusive_group(required=True)
+    mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--box", metavar="JSON", help="the required box |tau_i| <= T_i, e.g. '[100, 50]'")
     mode.add_argument("--vertices", metavar="JSON", help="the required polytope by its vertices, a JSON list of torques")
     mode.add_argument("--samples", metavar="FILE.csv", help="sampled required torques, one row a sample (a header row is skipped)")
-    parser.add_argument("--objective", choices=["total", "max"], default="total",
-                        help="for k > n+1: least total or least largest rating (default total)")
+    parser.add_argument("--objective", choices=["total", "max"],
+                        help="for k > n+1: least total or least largest rating (default total, or the spec's)")
+    add_end_effector_arguments(parser)
 
 
-def required_torques(args, n: int) -> list:
-    """The required joint torques of the chosen mode."""
+def required_torques(args, n: int, requirements: Requirements | None = None) -> list:
+    """The required joint torques of the chosen mode, else the spec's ``[requirements]``."""
     if args.box is not None:
         return box_vertices(_box(args.box, n))
     if args.vertices is not None:
@@ -266,15 +300,32 @@ def required_torques(args, n: int) -> list:
         if V.cols != n:
             raise InputError(f"--vertices: each torque needs {n} entries, got {V.cols}")
         return [V.row(i).T for i in range(V.rows)]
-    path = Path(args.samples)
-    if not path.is_file():
-        raise InputError(f"--samples: no such file: {args.samples}")
-    return read_samples(path.read_text(), n)
+    if args.samples is not None:
+        path = Path(args.samples)
+        if not path.is_file():
+            raise InputError(f"--samples: no such file: {args.samples}")
+        return read_samples(path.read_text(), n)
+    if requirements is None or not requirements.torques:
+        raise InputError("give --box, --vertices or --samples (or a --spec whose [requirements] has one)")
+    return list(requirements.torques)
+
+
+def _requirements(spec: MechanismSpec | None, n: int) -> Requirements | None:
+    if spec is None:
+        return None
+    return requirements_from_table(spec.requirements, n, spec.source, Path(spec.source).parent)
 
 
 def run_size(args: argparse.Namespace) -> int:
-    A = read_matrix(args.matrix)
-    sizing = size_actuators(A, required_torques(args, A.rows), args.objective)
+    spec = load_spec(args.spec) if args.spec is not None else None
+    A = read_matrix(args)
+    if any(v is not None for v in (args.pose, args.accel, args.vel, args.over_workspace)):
+        if spec is None or not spec.arm:
+            raise InputError("end-effector sizing needs --spec with an [arm] table")
+        return run_end_effector(args, A, arm_from_table(spec.arm, spec.source))
+    requirements = _requirements(spec, A.rows)
+    objective = args.objective or (requirements.objective if requirements else "total")
+    sizing = size_actuators(A, required_torques(args, A.rows, requirements), objective)
     if args.format == "json":
         emit(to_json(sizing.to_dict()), args.out)
     elif args.format == "latex":

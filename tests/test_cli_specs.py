@@ -1,0 +1,66 @@
+"""The commands that take a mechanism spec: statics, domain, size, simulate."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from synthesis.cli import main
+from test_cli_patterns import run_exit
+
+EXAMPLE = str(Path(__file__).resolve().parents[1] / "examples" / "experimental-arm.toml")
+
+
+def test_domain_of_the_spec_is_eq_19(capsys):
+    status, out, err = run_exit(capsys, "domain", "--spec", EXAMPLE, "--format", "json")
+    assert status == 0 and "drive 2" in err  # Eq. 16 -> 17 flips motor 2
+    got = [(q["normal"], q["lower"], q["upper"]) for q in json.loads(out)["inequalities"]]
+    assert got == [([1, 0], "-1024*xi2/25", "1024*xi1/25"), ([0, 1], "-24*xi3", "128*xi1/25"),
+                   ([1, -8], "-1024*xi2/25", "192*xi3")]
+
+
+def test_size_reads_the_spec_requirements(capsys):
+    status, out, _ = run_exit(capsys, "size", "--spec", EXAMPLE, "--format", "json")
+    assert status == 0
+    assert json.loads(out)["actuator_limits"] == ["625/64", "3125/256", "125/48"]
+    status, out, _ = run_exit(capsys, "size", "--spec", EXAMPLE, "--box", "[200, 100]", "--format", "json")
+    assert json.loads(out)["actuator_limits"] == ["625/32", "3125/128", "125/24"]
+
+
+def test_size_end_effector_from_the_spec_arm(capsys):
+    status, out, _ = run_exit(capsys, "size", "--spec", EXAMPLE, "--pose", '[0, "pi/2"]', "--accel", "2",
+                              "--vel", "1/2", "--format", "json")
+    assert status == 0
+    drives = json.loads(out)["drives"]
+    assert [d["drive"] for d in drives] == [1, 2, 3]
+    for d in drives:
+        parts = sum(d[k]["float"] for k in ("acceleration", "velocity", "gravity"))
+        assert d["total"]["float"] == pytest.approx(parts)
+
+
+def test_statics_of_the_spec(capsys):
+    status, out, _ = run_exit(capsys, "statics", "--spec", EXAMPLE, "--format", "json")
+    assert status == 0 and json.loads(out)["null_space"] == [["75", "75", "16"]]
+
+
+def test_simulate_the_spec(capsys):
+    status, out, _ = run_exit(capsys, "simulate", EXAMPLE, "--controller", "redundant", "--format", "json",
+                              "--trajectory", '{"cycles": 1, "move_time": 0.3, "dwell": 0.1}')
+    assert status == 0
+    (sim,) = json.loads(out)["simulations"]
+    assert all(line["contact_losses"] == 0 for line in sim["lines"])
+
+
+@pytest.mark.parametrize(
+    "argv,words",
+    [
+        (["size", "--spec", "nowhere.toml", "--box", "[1, 1]"], "nowhere.toml"),
+        (["size", "--matrix", "[[1,-1,0],[1,0,-1]]", "--pose", "[0, 1]", "--accel", "1", "--vel", "1"], "[arm]"),
+        (["size", "--matrix", "[[1,-1,0],[1,0,-1]]"], "give --box"),
+        (["domain", "--matrix", "[[1,1,1]]", "--spec", EXAMPLE], "not allowed with"),
+        (["simulate", "nowhere.toml"], "nowhere.toml"),
+    ],
+)
+def test_bad_spec_input(capsys, argv, words):
+    status, out, err = run_exit(capsys, *argv)
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1 and words in err, err
