@@ -16,7 +16,7 @@ from synthesis.cli._common import add_output
 from synthesis.cli._dynamics import add_end_effector_arguments, run_end_effector
 from synthesis.dynamics import arm_from_table
 
-EXAMPLE = Path(__file__).parent.parent / "examples" / "experimental-arm-arm.toml"
+EXAMPLE = Path(__file__).parent.parent / "examples" / "experimental-arm.toml"
 EQ16 = sympy.Matrix([[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]])
 
 

@@ -137,7 +137,7 @@ def test_eq_16_and_17_from_the_experimental_arm():
          -n["N14"] * n["N16"] * n["N18"] / (n["N13"] * n["N15"] * n["N17"])],
     ])
     assert spec.structure_matrix() == eq15
-    assert spec.requirements == {"box": [100, 50]} and spec.arm == {}
+    assert spec.requirements["box"] == [100, 50] and spec.arm["type"] == "planar"
 
 
 def test_one_dof_train_of_fig_1():
