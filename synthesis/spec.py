@@ -33,7 +33,6 @@ the file.
 
 from __future__ import annotations
 
-import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -142,8 +141,12 @@ def spec_from_text(text: str, source: str = "<string>") -> MechanismSpec:
     pattern = _pattern(data, source)
     mechanism = basic_mechanism(pattern)
     lines = _get(data, "line", list, source, [])
+    seen: dict = {}
     for i, line in enumerate(lines, start=1):
         mechanism = _derive(mechanism, pattern, line, source, f"line[{i}]")
+        if line["drive"] in seen:
+            raise InputError(f"{source}: line[{i}].drive {line['drive']} repeats line[{seen[line['drive']]}]")
+        seen[line["drive"]] = i
     teeth = _teeth(data, mechanism, source)
     module = _positive(data, "module", source) if "module" in data else None
     offsets = _offsets(data, pattern, source)
@@ -221,7 +224,10 @@ def _derive(mechanism: Mechanism, pattern: Pattern, line, source: str, where: st
                 raise InputError(f"{where}.meshes: unknown kind {kind!r} (use {', '.join(_KINDS)})")
             mechanism = set_mesh_kind(mechanism, drive, segment, *_KINDS[kind])
         for idler in _get(line, "idlers", list, source, [], f"{where}."):
-            if not isinstance(idler, dict) or set(idler) - {"link", "kind"} or "link" not in idler:
+            if (
+                not isinstance(idler, dict) or set(idler) - {"link", "kind"}
+                or not isinstance(idler.get("link"), int) or isinstance(idler["link"], bool)
+            ):
                 raise InputError(f"{where}.idlers: each idler is a table {{ link = m, kind = \"simple\" }}")
             if not s <= idler["link"] < e:
                 raise InputError(f"{where}.idlers: line {drive} [{s}, {e}] has steps on links {s}..{e - 1}, not {idler['link']}")

@@ -27,7 +27,7 @@ def register(commands) -> None:
         "with the spec's tooth numbers also the exact numeric matrix (Eq. 16), its null vector and the sign "
         "normalisation (Eq. 17).",
     )
-    p.add_argument("source", metavar="NAME_OR_SPEC", help="a pattern name such as g2s-2, or a spec file (*.toml)")
+    p.add_argument("source", metavar="NAME_OR_SPEC", help="a pattern name such as g2s-2, or a spec file (a name ending in .toml, or any existing file)")
     add_output(p, ["text", "json", "latex", "dot"])
     p.set_defaults(func=run_mechanism)
 
@@ -58,7 +58,12 @@ def _matrices(spec: MechanismSpec) -> tuple:
 
 
 def report(spec: MechanismSpec) -> dict:
-    """The data of ``--format json``."""
+    """The data of ``--format json``.
+
+    >>> data = report(spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16'))
+    >>> data["structure_matrix"]["numeric"], data["null_vector"], data["normalized"]["flipped_drives"]
+    ([['1', '1', '0'], ['-1/4', '0', '1']], ['4', '-4', '1'], [2])
+    """
     symbolic, numeric, mu, normalized = _matrices(spec)
     data = {
         "name": spec.name or spec.pattern.name,
@@ -123,7 +128,7 @@ def _latex(spec: MechanismSpec) -> str:
         null_vector=tex(mu),
         normalized=normalized and tex(normalized.structure_matrix),
         normalized_null_vector=normalized and tex(normalized.null_vector),
-        flipped=normalized and ", ".join(map(str, normalized.flipped_drives)),
+        flipped=normalized.flipped_drives if normalized else (),
     )
 
 
