@@ -97,6 +97,14 @@ def _senses(mu: list) -> list[sympy.Expr]:
     ]
 
 
+def _ordered(a: sympy.Expr, b: sympy.Expr) -> tuple[sympy.Expr, sympy.Expr]:
+    """The lower and the upper of two bounds of opposite signs; Min and Max
+    (unevaluated: evaluating them is slow) where the signs are not known."""
+    if "-" in (_sign(a), _sign(b)) or "+" in (_sign(a), _sign(b)):
+        return (a, b) if _sign(a) == "-" or _sign(b) == "+" else (b, a)
+    return sympy.Min(a, b, evaluate=False), sympy.Max(a, b, evaluate=False)
+
+
 def _boundary(A: sympy.Matrix, mu: list | None) -> list[dict]:
     """The symbolic boundary of the available joint-torque domain.
 
@@ -116,8 +124,8 @@ def _boundary(A: sympy.Matrix, mu: list | None) -> list[dict]:
     for plane in closed_form(A):
         i, j = plane.omitted
         a, b = plane.bounds(limit_symbols(k))
-        a, b = sympy.factor_terms(sigma[i - 1] * a), sympy.factor_terms(sigma[j - 1] * b)
-        out.append(_inequality(plane.normal, sympy.Min(a, b), sympy.Max(a, b), omitted=[i, j]))
+        a, b = sigma[i - 1] * a, sigma[j - 1] * b
+        out.append(_inequality(plane.normal, *_ordered(a, b), omitted=[i, j]))
     return out
 
 
