@@ -47,7 +47,7 @@ from .sketch import sketch_svg
 from .statics import null_space, null_vector, unidirectional_controllability
 from .templating import render
 
-__all__ = ["catalog_entry", "build_catalog", "catalog_schema"]
+__all__ = ["catalog_entry", "build_catalog", "catalog_schema", "compile_latex", "render_dot"]
 
 #: Fixed dates, so that the PDFs of pdflatex and of Graphviz's cairo are the
 #: same bytes on every run.
@@ -217,7 +217,8 @@ class _Options:
     sketches: bool
 
 
-def _render(dot: str, fmt: str) -> bytes:
+def render_dot(dot: str, fmt: str) -> bytes:
+    """Render DOT text with Graphviz's `dot -T<fmt>`, reproducibly (fixed PDF dates)."""
     done = subprocess.run(
         ["dot", f"-T{fmt}"], input=dot.encode(), capture_output=True, env={**os.environ, **_REPRODUCIBLE}
     )
@@ -231,8 +232,8 @@ def _work(args: tuple[Pattern, _Options]) -> dict:
     """One entry with its rendered files (runs in a worker process)."""
     pattern, options = args
     entry = catalog_entry(pattern)
-    entry["graph_svg"] = _render(entry["dot"], "svg")
-    entry["graph_pdf"] = _render(entry["dot"], "pdf") if options.pdf else None
+    entry["graph_svg"] = render_dot(entry["dot"], "svg")
+    entry["graph_pdf"] = render_dot(entry["dot"], "pdf") if options.pdf else None
     if not options.sketches:
         entry["sketch"] = None
         entry["data"]["files"].pop("sketch")
