@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
-# The main job: set up, then build the catalogs under catalogs/.
+# The main job: set up, then build the catalogs and the example report under catalogs/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-for n in 2 3; do
-    for format in text json latex; do
-        ext=$format; [ "$format" = latex ] && ext=tex; [ "$format" = text ] && ext=txt
-        .venv/bin/synthesis enumerate --dof "$n" --format "$format" --out "catalogs/${n}dof/patterns.$ext"
-    done
-    echo "catalogs/${n}dof: $(.venv/bin/synthesis enumerate --dof "$n" --count | head -1)"
-done
+bin=.venv/bin/synthesis
+$bin catalog --dof 2 --out catalogs/2dof
+$bin catalog --dof 3 --out catalogs/3dof --jobs 2
+# 442 entries: the PDFs are left out to keep it practical (everything else is there).
+$bin catalog --dof 4 --out catalogs/4dof --jobs 2 --no-pdf
+$bin report examples/experimental-arm.toml --out catalogs/reports/experimental-arm

@@ -208,6 +208,10 @@ class TorqueDomain:
             lines += ["  (" + ", ".join(exact_str(x) for x in v) + ")" for v in self.vertices]
         return "\n".join(lines) + "\n"
 
+    def _repr_latex_(self) -> str:
+        """The inequalities in a notebook (MathJax reads ``align*``)."""
+        return "\n".join(line for line in self.latex().splitlines() if not line.startswith("%"))
+
     def latex(self) -> str:
         """The inequalities as a LaTeX ``align*`` fragment (needs amsmath)."""
         names = {x: rf"\hat{{\xi}}_{{{j}}}" for j, x in enumerate(limit_symbols(len(self.limits)), 1)}

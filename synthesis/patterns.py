@@ -168,6 +168,11 @@ class Pattern:
     def __str__(self) -> str:
         return f"{self.name}\n{self.table()}"
 
+    def _repr_latex_(self) -> str:
+        """The pattern in a notebook: its name and the ``#`` matrix."""
+        rows = r" \\ ".join(" & ".join(r"\#" if x else "0" for x in row) for row in self.rows)
+        return rf"$\text{{{self.name}}}:\ \begin{{bmatrix}}{rows}\end{{bmatrix}}$"
+
 
 @dataclass(frozen=True)
 class CheckResult:

@@ -139,3 +139,14 @@ def test_committed_catalogs_are_up_to_date(tmp_path, dof):
     fresh = build_catalog(dof, tmp_path / f"{dof}dof", jobs=2)
     committed = ROOT / "catalogs" / f"{dof}dof"
     assert digest(fresh) == digest(committed), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
+
+
+def test_notebook_representations():
+    from synthesis import basic_mechanism, pattern_from_name, torque_domain
+
+    p = pattern_from_name("g2s-2")
+    assert p._repr_latex_() == r"$\text{g2s-2}:\ \begin{bmatrix}\# & \# & 0 \\ \# & 0 & \#\end{bmatrix}$"
+    svg = basic_mechanism(p)._repr_svg_()
+    assert svg.startswith("<svg") and "A3" in svg
+    tex = torque_domain([[40, -40, 0], [5, 0, -24]])._repr_latex_()
+    assert tex.startswith(r"\begin{align*}") and r"\hat{\xi}_{1}" in tex and "%" not in tex
