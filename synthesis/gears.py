@@ -32,23 +32,23 @@ Choices where DESIGN.md is silent:
   a line component by component (reduction first) by gears, largest tooth,
   sum of teeth.  This key grows with every part, so keeping the best few of
   each component and line and combining them best-first is exact.
-* The construction gives the lines whose last steps end on one link e a
-  single wheel fixed to that link (``L<e>:in``, one tooth symbol).  Those
-  lines are searched together, once per tooth number T of that wheel, their
-  last steps ending on T; per T only the fewest-wheel configuration of each
-  such step is kept.
+* Every line has wheels of its own (:mod:`synthesis.construction`; lines
+  ending on one link e each fix their own wheel to it), so the lines are
+  searched independently and any choice of one option per line is a train.
 * The reduction stages of a line pair the largest driven wheel with the
   largest pinion (balanced stage ratios).
 * A simple idler gets the smallest allowed tooth number that fits.
 * With ``module`` and ``offsets`` every step (not the reductions, which sit on
   their own motor axes) must close its centre-distance polygon, as
-  :mod:`synthesis.spec` checks it.
+  :mod:`synthesis.spec` checks it; :func:`sweep` checks each point the same
+  way and reports the steps that do not fit.
 * With a ``tolerance`` every entry of the realised A is within it of the
   target (absolute error) and keeps the target's sign; the components of a
   line are chosen in order, each within the error left by the ones before.
 * The search is bounded by ``budget``: the tooth multisets built and the
   candidate pairs looked at per component.  A component that reaches it
-  stops at the largest tooth reached, and the answer says so.
+  stops at the largest tooth reached, and the answer says so (also
+  :func:`stage_ratios`, whose list is then only the best below that tooth).
 
 The forward exploration :func:`sweep` varies chosen wheels of a spec and
 tabulates A, the null vector and the actuator ratings for a required torque
@@ -132,8 +132,8 @@ class _Table:
     def __init__(self, size: int, teeth: tuple[int, ...]):
         self.size, self.teeth = size, teeth
         self.levels: list[list[tuple]] = []
-        self.index: dict[int, list[tuple]] = {1: [()]} if size == 0 else {}
-        self.products: list[int] = sorted(self.index)
+        self.index: dict[int, list[tuple]] = {}
+        self.products: list[int] = []
         self.counts: list[int] = []
 
     def level(self, pos: int) -> list[tuple]:
@@ -151,36 +151,30 @@ class _Table:
         return self.levels[pos]
 
 
-def _levels(lo: Fraction, hi: Fraction, stages: int, teeth: tuple[int, ...], budget: int,
-            fixed: int | None = None, tables: dict | None = None):
+def _levels(lo: Fraction, hi: Fraction, stages: int, teeth: tuple[int, ...], budget: int, tables: dict | None = None):
     """Per largest tooth M (ascending), the pairs (driven, driving) of f-multisets with ratio in [lo, hi].
 
     Integer arithmetic only: a driven product N needs a driving product D
-    with lo·D <= N <= hi·D (one dictionary look-up when lo = hi).  With
-    ``fixed`` one driven tooth is that number (a wheel shared with other
-    lines).  ``tables`` holds the :class:`_Table` of each size, shared
-    between searches.  Raises _Budget, after the levels already yielded,
-    when ``budget`` runs out.
+    with lo·D <= N <= hi·D (one dictionary look-up when lo = hi).
+    ``tables`` holds the :class:`_Table` of each size, shared between
+    searches.  Raises _Budget, after the levels already yielded, when the
+    multisets built and the pairs found exceed ``budget``.
     """
-    if fixed is not None:
-        lo, hi = lo / fixed, hi / fixed
     tables = {} if tables is None else tables
-    sides = [tables.setdefault((size, teeth), _Table(size, teeth)) for size in (stages - (fixed is not None), stages)]
-    driven, driving = sides
+    table = tables.setdefault((stages, teeth), _Table(stages, teeth))
     bounds = (lo.numerator, lo.denominator, hi.numerator, hi.denominator)
     inverse = (hi.denominator, hi.numerator, lo.denominator, lo.numerator)
     used = 0
     for pos, top in enumerate(teeth):
-        new_x, new_y = driven.level(pos), driving.level(pos)
         found = []
-        for x in new_x:  # driven with largest tooth M: D in [N/hi, N/lo], driving largest <= M
-            found += [(x, y) for d in _partners(math.prod(x), inverse, driving) for y in driving.index[d] if y[-1] <= top]
-        for y in new_y:  # driving with largest tooth M: N in [lo·D, hi·D], driven largest < M
-            found += [(x, y) for n in _partners(math.prod(y), bounds, driven) for x in driven.index[n] if not x or x[-1] < top]
+        for z in table.level(pos):  # z driven: D in [N/hi, N/lo], driving largest <= M;
+            # z driving: N in [lo·D, hi·D], driven largest < M
+            found += [(z, y) for d in _partners(math.prod(z), inverse, table) for y in table.index[d] if y[-1] <= top]
+            found += [(x, z) for n in _partners(math.prod(z), bounds, table) for x in table.index[n] if x[-1] < top]
         used += len(found)
-        if driven.counts[pos] + driving.counts[pos] + used > budget:
+        if table.counts[pos] + used > budget:
             raise _Budget(top)
-        yield top, found if fixed is None else [(tuple(sorted(x + (fixed,))), y) for x, y in found]
+        yield top, found
 
 
 def _partners(m: int, bounds: tuple, table: _Table) -> list[int]:
@@ -201,7 +195,7 @@ def _prime_reason(ratio: Fraction, teeth: tuple[int, ...]) -> str | None:
     return None
 
 
-def stage_ratios(ratio, stages: int, teeth, limit: int = 5, tolerance=0, budget: int = BUDGET) -> list[tuple]:
+def stage_ratios(ratio, stages: int, teeth, limit: int = 5, tolerance=0, budget: int = BUDGET) -> tuple[list[tuple], str | None]:
     """Split a ratio into ``stages`` stage ratios of tooth numbers, least largest tooth first.
 
     Parameters
@@ -215,31 +209,42 @@ def stage_ratios(ratio, stages: int, teeth, limit: int = 5, tolerance=0, budget:
         Stop after the level (largest tooth) at which ``limit`` are found.
     tolerance : number
         Allowed |Π a_i/b_i − ratio|; 0 for an exact factorisation.
+    budget : int
+        Bound on the tooth multisets built and the pairs looked at.
 
     Returns
     -------
-    list of tuple of (int, int)
+    trains : list of tuple of (int, int)
         Ranked by the largest tooth, then the sum of teeth; largest driven
         wheel paired with the largest driving one.
+    reason : str or None
+        None when ``trains`` is complete (the best ``limit``, or all there
+        are); else why it may not be: the budget ran out, and ``trains``
+        holds only the best below the largest tooth reached.
 
     Examples
     --------
     Eq. 16's reduction 40.96 = 1024/25 in two stages of 10..120 teeth:
 
     >>> stage_ratios(sympy.Rational(1024, 25), 2, range(10, 121), limit=2)
-    [((64, 10), (64, 10)), ((96, 15), (64, 10))]
+    ([((64, 10), (64, 10)), ((96, 15), (64, 10))], None)
+
+    A budget too small for three says so:
+
+    >>> stage_ratios(sympy.Rational(1024, 25), 2, range(10, 121), limit=3, budget=2000)
+    ([((64, 10), (64, 10))], 'the search budget of 2000 ran out at largest tooth 72')
     """
     teeth = tuple(sorted(set(teeth)))
     lo, hi = _interval(sympy.sympify(ratio), sympy.sympify(tolerance))
-    found = []
+    found, reason = [], None
     try:
         for _, pairs in _levels(lo, hi, stages, teeth, budget):
             found += [_pairing(x, y) for x, y in sorted(pairs, key=_pair_key)[:limit]]
             if len(found) >= limit:
                 break
-    except _Budget:
-        pass
-    return sorted(set(found), key=lambda s: (max(max(p) for p in s), sum(map(sum, s)), s))[:limit]
+    except _Budget as stop:
+        reason = f"the search budget of {budget} ran out at largest tooth {stop.args[0]}"
+    return sorted(set(found), key=lambda s: (max(max(p) for p in s), sum(map(sum, s)), s))[:limit], reason
 
 
 def _pair_key(pair: tuple) -> tuple:
@@ -347,23 +352,17 @@ def _chain(stages: tuple, idlers: tuple, simple: int) -> tuple:
     return tuple(meshes) + ((current, stages[k][1]),)
 
 
-def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset, last: int | None = None) -> list[_Piece]:
-    """The trains of one factorisation; ``last``: the tooth of the step's final driven wheel."""
+def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset) -> list[_Piece]:
+    """The trains of one factorisation: balanced, or with an offset the first stage order that fits."""
     f, kind, idlers, wheels = cfg
     ratio = Fraction(math.prod(driven), math.prod(driving))
     balanced = tuple((b, a) for a, b in _pairing(driven, driving))
     if kind == "reduction":
         return [_Piece(balanced, ratio, wheels)]
-    if offset is not None:
-        orders = sorted({tuple(zip(driving, p)) for p in itertools.permutations(driven)})
-    elif last is not None:
-        k = max(i for i, (_, a) in enumerate(balanced) if a == last)
-        orders = [balanced[:k] + balanced[k + 1:] + balanced[k:k + 1]]
-    else:
-        orders = [balanced]
+    orders = [balanced] if offset is None else sorted({tuple(zip(driving, p)) for p in itertools.permutations(driven)})
     out = []
     for stages in orders:
-        if (kind == "internal" and stages[0][0] == stages[0][1]) or (last is not None and stages[-1][1] != last):
+        if kind == "internal" and stages[0][0] == stages[0][1]:
             continue
         for simple in search.teeth if "simple" in idlers else search.teeth[:1]:
             meshes = _chain(stages, idlers, simple)
@@ -373,21 +372,14 @@ def _realise_pair(driven: tuple, driving: tuple, cfg, search: _Search, offset, l
     return out
 
 
-def _pieces(lo: Fraction, hi: Fraction, sign: int, where: tuple, offset, search: _Search, last: int | None = None):
-    """The best ``limit`` trains of one component, and why there are none (or None).
-
-    ``last``: the step's final driven wheel must have this many teeth;
-    then only the configuration with the fewest wheels that realises it is
-    kept (the search runs once per tooth number of the shared wheel).
-    """
+def _pieces(lo: Fraction, hi: Fraction, sign: int, where: tuple, offset, search: _Search):
+    """The best ``limit`` trains of one component, and why there are none (or None)."""
     found: list[_Piece] = []
     why: list[str] = []
     configs = _configs(sign, where, search)
     for cfg in configs:
         if len(found) >= search.limit and cfg[3] > sorted(p.key for p in found)[search.limit - 1][0]:
             break
-        if last is not None and found and cfg[3] > found[0].wheels:
-            break  # a shared wheel's tooth T: only the fewest wheels that end on T (bounded time)
         f = cfg[0]
         if f == 0:
             if lo <= 1 <= hi:
@@ -401,9 +393,9 @@ def _pieces(lo: Fraction, hi: Fraction, sign: int, where: tuple, offset, search:
             return (), reason
         before = len(found)
         try:
-            for _, pairs in _levels(lo, hi, f, search.teeth, search.budget, last, search.tables):
+            for _, pairs in _levels(lo, hi, f, search.teeth, search.budget, search.tables):
                 for x, y in sorted(pairs, key=_pair_key):  # one level: the least sum of teeth first
-                    found += _realise_pair(x, y, cfg, search, offset, last)
+                    found += _realise_pair(x, y, cfg, search, offset)
                     if len(found) - before >= search.limit:
                         break
                 if len(found) - before >= search.limit:
@@ -427,20 +419,18 @@ def _sign(x) -> int:
     return 1 if x > 0 else -1
 
 
-def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, search: _Search,
-                  memo: dict, last: int | None = None):
+def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, search: _Search, memo: dict):
     """The best trains (reduction piece, step pieces…) of one line, or ((), reason).
 
     A component asked again (the same interval, as for every reduction of
-    an exact target) is searched once (``memo``).  ``last``: the teeth of
-    the wheel the line's last step drives on link e.
+    an exact target) is searched once (``memo``).
     """
     s, e = column
     tol = sympy.sympify(tolerance or 0)
 
     def component(*key):
         if key not in memo:
-            memo[key] = _pieces(*key[:5], search, *key[5:])
+            memo[key] = _pieces(*key, search)
         return memo[key]
 
     def extend(done: tuple, value: Fraction, m: int):
@@ -448,8 +438,7 @@ def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, s
             return [done], None
         target = values[m - s + 1]
         lo, hi = _interval(target / sympy.Rational(value.numerator, value.denominator), tol / sympy.Rational(value.numerator, value.denominator))
-        pieces, why = component(lo, hi, _sign(target / values[m - s]), (drive, m), offsets[m - 1] if offsets else None,
-                                last if m == e - 1 else None)
+        pieces, why = component(lo, hi, _sign(target / values[m - s]), (drive, m), offsets[m - 1] if offsets else None)
         if not pieces:
             return [], f"step on link {m} (ratio A[{m + 1}]/A[{m}] = {exact_str(target / values[m - s])}): {why}"
         out, reason = [], None
@@ -474,8 +463,8 @@ def _line_options(values: list, drive: int, column: tuple, tolerance, offsets, s
 def _key(unit):
     """Gears, then the largest tooth, then the parts' own keys in order.
 
-    A unit is a component's train, a line (its components), a group of
-    lines or a whole choice.  Each part of the key grows when any part of
+    A unit is a component's train, a line (its components) or a whole
+    choice of lines.  Each part of the key grows when any part of
     the unit is replaced by a worse one, so the best of a product of sorted
     lists is found by a best-first walk, and the best few of each list hold
     the best few of the product.
@@ -573,26 +562,16 @@ def _walk(topology: str) -> tuple:
     return tuple((d["wheel_p"], d["wheel_q"]) for d in spec_from_text(topology).mechanism.meshes())
 
 
-class _Shared(Exception):
-    """Two lines give one wheel (a wheel the construction shares between them) different teeth."""
-
-
 def _spec_text(pattern: Pattern, lines: tuple, module, offsets, walks: dict) -> str:
     """The complete spec: the topology, then the teeth in the order of the construction's walk.
 
-    Raises _Shared when lines that share a wheel disagree on its teeth.
+    A simple idler's wheel is met twice (driven, then driving) and keeps its symbol.
     """
     topology = _topology(pattern, lines)
     if topology not in walks:
         walks[topology] = _walk(topology)
-    teeth: dict[str, int] = {}
-    walk = iter(walks[topology])
-    for option in lines:
-        for p in option:
-            for driving, driven in p.meshes:
-                for wheel, tooth in zip(next(walk), (driving, driven)):
-                    if teeth.setdefault(wheel, tooth) != tooth:
-                        raise _Shared(wheel)
+    meshes = (mesh for option in lines for p in option for mesh in p.meshes)
+    teeth = {wheel: tooth for mesh, wheels in zip(meshes, walks[topology], strict=True) for wheel, tooth in zip(wheels, mesh)}
     head = f'name = "gear train for {pattern.name}"\n'
     if module is not None:
         head += f"module = {_decimal(module)}\n"
@@ -602,15 +581,22 @@ def _spec_text(pattern: Pattern, lines: tuple, module, offsets, walks: dict) -> 
     return head + topology + table
 
 
+def _steps(spec: MechanismSpec) -> dict:
+    """The meshes of a spec by (drive, link m), m = 0 for the motor reduction, in walk order."""
+    out: dict[tuple, list] = {}
+    for d in spec.mechanism.meshes():
+        out.setdefault((d["line"], d["segment"]), []).append(d)
+    return out
+
+
 def _train_topology(spec: MechanismSpec) -> tuple:
     """A spec's train as ``_Search.train``: reductions per line, (mesh kind, idlers) per step."""
-    meshes = spec.mechanism.meshes()
+    steps = _steps(spec)
     out = []
     for j, (s, e) in enumerate(spec.pattern.columns, start=1):
-        line = [d for d in meshes if d["line"] == j]
-        out.append(((j, 0), sum(1 for d in line if d["segment"] == 0)))
+        out.append(((j, 0), len(steps.get((j, 0), []))))
         for m in range(s, e):
-            step = [d for d in line if d["segment"] == m]
+            step = steps[j, m]
             kind = "bevel+" if step[0]["kind"] == "bevel" and step[0]["sign"] > 0 else step[0]["kind"]
             idlers = tuple("simple" if a["wheel_q"] == b["wheel_p"] else "compound" for a, b in zip(step, step[1:]))
             out.append(((j, m), (kind, idlers)))
@@ -702,94 +688,39 @@ def realise(pattern: Pattern, target, teeth, max_stages: int = 3, tolerance=None
     if train is not None and train.pattern != pattern:
         raise InputError(f"the train is of pattern {train.pattern.name}, not {pattern.name}")
     search = _Search(teeth, max_stages, module, limit, internal, budget, None if train is None else _train_topology(train))
-    units, memo = [], {}
-    for drives in _units(pattern):
-        options, why = _unit_options(pattern, drives, target, tol, offsets, search, memo)
-        if not options:
-            return GearSearch((), why)
-        units.append(options)
-    walks: dict[str, tuple] = {}
-    order = [j for drives in _units(pattern) for j in drives]
-
-    def build(choice):
-        lines = dict(zip(order, (line for unit in choice for line in unit)))
-        return _spec_text(pattern, tuple(lines[j] for j in range(1, pattern.drives + 1)), module, offsets, walks)
-
-    texts, shared = _best_combinations(units, limit, build)
-    if not texts:
-        return GearSearch((), f"the lines that share the wheel {shared} disagree on its teeth in all of the best {limit} trains")
-    return GearSearch(tuple(_train(text, target) for text in texts))
-
-
-def _units(pattern: Pattern) -> list[tuple]:
-    """The drives searched together: the lines whose last steps drive one wheel of link e (the
-    construction's ``L<e>:in``, shared), and each other line alone."""
-    ends: dict[int, list[int]] = {}
+    lines, memo = [], {}
     for j, (s, e) in enumerate(pattern.columns, start=1):
-        ends.setdefault(e if s < e else -j, []).append(j)
-    return sorted(tuple(drives) for drives in ends.values())
-
-
-def _unit_options(pattern: Pattern, drives: tuple, target, tol, offsets, search: _Search, memo: dict):
-    """The best options of a unit, each a tuple of line options (drive order), or ((), reason).
-
-    Lines sharing the wheel of link e are searched for each tooth number T
-    of that wheel, with their last steps ending on T, and merged by key.
-    """
-    def line(j, last=None):
-        s, e = pattern.columns[j - 1]
         values = [target[i - 1, j - 1] for i in range(s, e + 1)]
-        options, why = _line_options(values, j, (s, e), tol, offsets, search, memo, last)
-        return options, f"line {j} [{s}, {e}]: {why}"
-
-    if len(drives) == 1:
-        options, why = line(drives[0])
-        return tuple((o,) for o in options), why
-    found, why = [], None
-    for tooth in search.teeth:
-        per_line = []
-        for j in drives:
-            options, why = line(j, tooth)
-            if not options:
-                break
-            per_line.append(options)
-        else:
-            found += _best_combinations(per_line, search.limit, lambda choice: choice)[0]
-    e = pattern.columns[drives[0] - 1][1]
-    reason = f"lines {', '.join(map(str, drives))} drive one wheel on link {e}, and no tooth number of it suits them all ({why})"
-    return tuple(sorted(found, key=_key)[: search.limit]), (None if found else reason)
+        options, why = _line_options(values, j, (s, e), tol, offsets, search, memo)
+        if not options:
+            return GearSearch((), f"line {j} [{s}, {e}]: {why}")
+        lines.append(options)
+    walks: dict[str, tuple] = {}
+    return GearSearch(tuple(_train(_spec_text(pattern, choice, module, offsets, walks), target)
+                            for choice in _best_combinations(lines, limit)))
 
 
-#: Most choices :func:`_best_combinations` looks at.
-CHOICES = 20_000
-
-
-def _best_combinations(lines: list, limit: int, build) -> tuple[list[str], str | None]:
-    """The specs of the ``limit`` best choices of one option per line that ``build`` accepts.
+def _best_combinations(lines: list, limit: int) -> list[tuple]:
+    """The ``limit`` best choices of one option per line, by :func:`_key`.
 
     A best-first walk over the option indices: each line's options are
-    sorted and :func:`_key` grows with every index, so popping the
-    least key and pushing its successors visits the choices in order.  A
-    choice whose lines disagree on a shared wheel is skipped; the name of
-    the last such wheel is returned with the specs.
+    sorted and :func:`_key` grows with every index, so popping the least
+    key and pushing its successors visits the choices in order.
     """
     def key(index):
         return _key(tuple(line[i] for line, i in zip(lines, index)))
 
     start = (0,) * len(lines)
-    heap, seen, out, shared = [(key(start), start)], {start}, [], None
-    while heap and len(out) < limit and len(seen) <= CHOICES:
+    heap, seen, out = [(key(start), start)], {start}, []
+    while heap and len(out) < limit:
         _, index = heapq.heappop(heap)
-        try:
-            out.append(build(tuple(line[i] for line, i in zip(lines, index))))
-        except _Shared as clash:
-            shared = clash.args[0]
+        out.append(tuple(line[i] for line, i in zip(lines, index)))
         for j in range(len(lines)):
             succ = index[:j] + (index[j] + 1,) + index[j + 1:]
             if succ[j] < len(lines[j]) and succ not in seen:
                 seen.add(succ)
                 heapq.heappush(heap, (key(succ), succ))
-    return out, shared
+    return out
 
 
 def _train(text: str, target) -> GearTrain:
@@ -820,6 +751,8 @@ class SweepRow:
 
     ``actuator_limits`` is None (and ``note`` says why) when the drives of
     that A cannot all be loaded, e.g. a singular pattern for unlucky teeth.
+    ``fits`` is None when the spec has no module and offsets, else whether
+    every step fits its link (``note`` names the steps that do not).
     """
 
     teeth: dict
@@ -827,6 +760,7 @@ class SweepRow:
     null_vector: sympy.ImmutableMatrix
     actuator_limits: tuple | None
     note: str = ""
+    fits: bool | None = None
 
     def to_dict(self) -> dict:
         return {
@@ -834,6 +768,7 @@ class SweepRow:
             "structure_matrix": [[exact_str(x) for x in row] for row in self.structure_matrix.tolist()],
             "null_vector": [exact_str(x) for x in self.null_vector],
             "actuator_limits": None if self.actuator_limits is None else [exact_str(x) for x in self.actuator_limits],
+            **({"fits": self.fits} if self.fits is not None else {}),
             **({"note": self.note} if self.note else {}),
         }
 
@@ -846,8 +781,10 @@ def sweep(spec: MechanismSpec, vary: dict, box) -> tuple[SweepRow, ...]:
     """Vary chosen wheels of a spec; tabulate A, μ and the ratings for a torque box (Eq. 16, 17, 25).
 
     The ratings are the least actuator limits ξ̂ (Eq. 25) after the sign
-    normalisation (Eq. 17) for the box |τ_i| ≤ T_i.  The centre-distance fit
-    of the varied teeth is not checked here.
+    normalisation (Eq. 17) for the box |τ_i| ≤ T_i.  When the spec has a
+    module and offsets, each point's steps are checked against them as
+    :mod:`synthesis.spec` does (``fits``); a point that does not fit is
+    still tabulated.
 
     Examples
     --------
@@ -857,6 +794,11 @@ def sweep(spec: MechanismSpec, vary: dict, box) -> tuple[SweepRow, ...]:
     >>> arm = load_spec(Path(synthesis.__file__).parents[1] / "examples" / "experimental-arm.toml")
     >>> [(r.teeth, list(r.null_vector), r.actuator_limits) for r in sweep(arm, {"N8": (12, 24)}, [100, 50])]
     [({'N8': 12}, [75, -75, 16], (625/64, 3125/256, 125/48)), ({'N8': 24}, [75, -75, 32], (625/128, 1875/256, 25/8))]
+
+    The idler wheel N6 = 80 makes the idler too large for the 50 mm offset:
+
+    >>> [(r.fits, r.note) for r in sweep(arm, {"N6": (16, 80)}, [100, 50])]
+    [(True, ''), (False, 'line 1 does not fit link 1 (offset 50, module 1)')]
     """
     unknown = [w for w in vary if w not in spec.teeth and w not in {s.name for s in spec.structure_matrix().free_symbols}]
     if unknown:
@@ -872,11 +814,25 @@ def sweep(spec: MechanismSpec, vary: dict, box) -> tuple[SweepRow, ...]:
         A = substitute_teeth(symbolic, {**spec.teeth, **chosen})
         mu = null_vector(A)
         try:
-            limits, note = tuple(size_actuators(normalize_signs(A).structure_matrix, corners).actuator_limits), ""
+            limits, notes = tuple(size_actuators(normalize_signs(A).structure_matrix, corners).actuator_limits), []
         except InputError as err:
-            limits, note = None, str(err)
-        rows.append(SweepRow(chosen, A, mu, limits, note))
+            limits, notes = None, [str(err)]
+        misfits = _misfits(spec, {**spec.teeth, **chosen})
+        fits = None if misfits is None else not misfits
+        rows.append(SweepRow(chosen, A, mu, limits, "; ".join(notes + (misfits or [])), fits))
     return tuple(rows)
+
+
+def _misfits(spec: MechanismSpec, teeth: dict) -> list[str] | None:
+    """The steps whose centre distances cannot span their link's offset; None without module and offsets."""
+    if spec.module is None or spec.offsets is None:
+        return None
+    out = []
+    for (j, m), step in sorted(_steps(spec).items()):
+        pairs = [(teeth[d["wheel_p"]], teeth[d["wheel_q"]]) for d in step]
+        if m and not _fits(pairs, step[0]["kind"], spec.module, spec.offsets[m - 1]):
+            out.append(f"line {j} does not fit link {m} (offset {spec.offsets[m - 1]}, module {spec.module})")
+    return out
 
 
 def _direction(mu) -> list[float]:

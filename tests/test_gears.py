@@ -17,7 +17,8 @@ from sympy import Rational as R
 from synthesis import InputError
 from synthesis.gears import _best_combinations, _key, _Piece, parse_teeth, realise, stage_ratios, sweep
 from synthesis.kinematics import substitute_teeth
-from synthesis.patterns import pattern_from_name
+from synthesis.mechanism import wheels
+from synthesis.patterns import admissible_patterns, pattern_from_name
 from synthesis.sizing import box_vertices, size_actuators
 from synthesis.spec import load_spec, spec_from_text
 from synthesis.statics import normalize_signs
@@ -72,17 +73,41 @@ def test_eq_16_with_centre_distances_and_external_meshes_only():
 
 
 def test_a_3_dof_target_is_realised_line_by_line():
-    pattern = pattern_from_name("g2se-1")
+    pattern = pattern_from_name("g2se-1")  # lines 1, 2, 3 end on link 3, each on a wheel of its own
     target = sympy.Matrix([[R(1024, 25), 6, 0, 0], [R(128, 25), R(9, 2), 3, 0], [8, R(27, 8), R(7, 2), -24]])
     result = realise(pattern, target, range(10, 81), limit=4)
     check_solutions(result, target, range(10, 81), 3)
 
 
-def test_lines_that_drive_one_wheel_agree_on_its_teeth():
-    # g3-2: lines 1 and 2 both end on the wheel L2:in, one tooth number for both
-    target = sympy.Matrix([[2, 3, 5], [R(3, 2), R(7, 3), 0]])
-    result = realise(pattern_from_name("g3-2"), target, range(10, 121), limit=3)
-    check_solutions(result, target, range(10, 121), 3)
+def test_lines_ending_on_one_link_get_their_own_teeth():
+    # g3-2: lines 1 and 2 both end on link 2, each on a wheel of its own
+    target = sympy.Matrix([[1, 1, 1], [R(-11, 10), R(-13, 10), 0]])
+    result = realise(pattern_from_name("g3-2"), target, (10, 11, 13), limit=3)
+    check_solutions(result, target, (10, 11, 13), 3)
+    best = spec_from_text(result.solutions[0].spec)
+    assert len(best.teeth) == 4  # one external mesh per line, nothing else
+    on_link_2 = [best.teeth[w] for w, body in wheels(best.mechanism).items() if body == "L2"]
+    assert sorted(on_link_2) == [11, 13]
+
+
+PATTERNS = [p.name for n in (2, 3) for p in admissible_patterns(n)]
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.sampled_from(PATTERNS), st.data())
+def test_a_train_is_beaten_or_matched_by_the_best_for_its_own_matrix(name, data):
+    """Random reductions and teeth on the basic mechanism: the search finds its A with no more gears."""
+    pattern = pattern_from_name(name)
+    text = f'pattern = "{name}"\n' + "".join(
+        f"[[line]]\ndrive = {j}\nreductions = {r}\n"
+        for j, r in enumerate(data.draw(st.lists(st.integers(0, 2), min_size=pattern.drives, max_size=pattern.drives)), start=1) if r)
+    spec = spec_from_text(text)
+    teeth = {w: data.draw(st.integers(10, 30), label=w) for w in wheels(spec.mechanism)}
+    target = substitute_teeth(spec.structure_matrix(), teeth)
+    result = realise(pattern, target, range(10, 31), max_stages=2, limit=2)
+    check_solutions(result, target, range(10, 31), 2)
+    best = result.solutions[0]
+    assert (best.gears, best.largest) <= (len(teeth), max(teeth.values(), default=0))
 
 
 pieces = st.builds(lambda w, t: _Piece(((t, t),) * w, Fraction(1), 2 * w), st.integers(0, 3), st.integers(10, 14))
@@ -93,7 +118,7 @@ pieces = st.builds(lambda w, t: _Piece(((t, t),) * w, Fraction(1), 2 * w), st.in
 def test_the_best_combinations_are_those_of_a_full_sort(lines, limit):
     lines = [sorted(options, key=_key) for options in lines]
     full = sorted(itertools.product(*lines), key=_key)[:limit]
-    found, _ = _best_combinations(lines, limit, lambda choice: choice)
+    found = _best_combinations(lines, limit)
     assert [_key(c) for c in found] == [_key(c) for c in full]
 
 
@@ -133,8 +158,9 @@ def brute_force_best(ratio, stages, teeth):
 @pytest.mark.parametrize("ratio, stages", [(Fraction(21, 4), 2), (Fraction(35, 6), 2), (Fraction(9, 20), 1), (Fraction(7, 2), 3)])
 def test_stage_ratios_agree_with_brute_force(ratio, stages):
     teeth = range(10, 21) if stages == 3 else range(10, 36)
-    found = stage_ratios(sympy.Rational(ratio.numerator, ratio.denominator), stages, teeth, limit=3)
+    found, why = stage_ratios(sympy.Rational(ratio.numerator, ratio.denominator), stages, teeth, limit=3)
     best = brute_force_best(ratio, stages, teeth)
+    assert why is None
     if best is None:
         assert found == []
         return
@@ -147,9 +173,20 @@ def test_stage_ratios_agree_with_brute_force(ratio, stages):
 @given(st.lists(st.tuples(st.integers(10, 40), st.integers(10, 40)), min_size=1, max_size=2))
 def test_a_product_of_stage_ratios_is_found_again(stages):
     ratio = math.prod(Fraction(a, b) for a, b in stages)
-    found = stage_ratios(sympy.Rational(ratio.numerator, ratio.denominator), len(stages), range(10, 41), limit=1)
-    assert found and math.prod(Fraction(a, b) for a, b in found[0]) == ratio
+    found, why = stage_ratios(sympy.Rational(ratio.numerator, ratio.denominator), len(stages), range(10, 41), limit=1)
+    assert why is None and found and math.prod(Fraction(a, b) for a, b in found[0]) == ratio
     assert max(max(p) for p in found[0]) <= max(max(p) for p in stages)
+
+
+@pytest.mark.parametrize("budget", [500, 2000, 3000, 4000])
+def test_stage_ratios_say_when_the_budget_cut_them_short(budget):
+    full, why = stage_ratios(R(1024, 25), 2, range(10, 121), limit=3)
+    assert why is None and len(full) == 3
+    part, why = stage_ratios(R(1024, 25), 2, range(10, 121), limit=3, budget=budget)
+    assert part == full[: len(part)]  # the best below the largest tooth reached
+    assert (why is None) == (part == full)
+    if why:
+        assert f"budget of {budget} ran out" in why
 
 
 def test_a_prime_too_large_for_any_tooth_is_the_reason():
@@ -201,6 +238,24 @@ def test_sweep_matches_the_sizing_of_each_point():
     assert [r.structure_matrix for r in rows if r.teeth == {"N8": 12, "N6": 16}] == [EQ16]
 
 
+def test_sweep_checks_centre_distances_as_the_spec_does():
+    arm = load_spec(ARM)
+    rows = sweep(arm, {"N6": tuple(range(60, 81, 2))}, [100, 50])
+    for row in rows:
+        text = ARM.read_text().replace("N6 = 16", f"N6 = {row.teeth['N6']}")
+        try:
+            spec_from_text(text)
+            accepted = True
+        except InputError as err:
+            accepted = False
+            assert "does not fit link 1" in str(err)
+        assert row.fits == accepted and ("does not fit link 1" in row.note) == (not accepted)
+    # the idler's two centre distances (64 + N6)/2 and 18 span the 50 mm offset up to N6 = 72
+    assert [r.teeth["N6"] for r in rows if r.fits] == list(range(60, 73, 2))
+    no_geometry = spec_from_text('pattern = "g2s-2"\n[teeth]\nN1 = 64\nN2 = 16')
+    assert {r.fits for r in sweep(no_geometry, {"N2": (12, 80)}, [1, 1])} == {None}
+
+
 def test_cli_json_contract(capsys):
     status, out, _ = run(capsys, "gears", "--pattern", "g2s-2", "--target", "[[40.96,40.96,0],[5.12,0,-24]]",
                          "--teeth", "10..120", "--limit", "2", "--format", "json")
@@ -239,7 +294,8 @@ def test_cli_sweep_outputs_are_deterministic(capsys, tmp_path):
     args = ["gears", "--sweep", "--spec", str(ARM), "--vary", "N8=10..13", "--box", "[100,50]"]
     status, out, _ = run(capsys, *args, "--format", "csv")
     assert status == 0
-    assert out.splitlines()[0].startswith("N8,A11") and "12,1024/25,1024/25,0,128/25,0,-24,75,-75,16,625/64" in out
+    assert out.splitlines()[0].startswith("N8,A11") and out.splitlines()[0].endswith(",fits")
+    assert "12,1024/25,1024/25,0,128/25,0,-24,75,-75,16,625/64,3125/256,125/48,yes" in out
     svgs = []
     for name in ("a.svg", "b.svg"):
         assert run(capsys, *args, "--format", "svg", "--out", str(tmp_path / name))[0] == 0

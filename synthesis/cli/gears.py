@@ -22,7 +22,8 @@ def register(commands) -> None:
         "reduction and steps are factorised into stage ratios of allowed tooth numbers, the sign set by "
         "reductions, idlers and internal meshes. Solutions are complete mechanism specs (TOML), ranked by "
         "the number of gears, then the largest gear. Exit status 1 when no train exists within the bounds. "
-        "With --sweep: vary wheels of a spec and tabulate or plot A, the null vector and the ratings.",
+        "With --sweep: vary wheels of a spec and tabulate or plot A, the null vector and the ratings "
+        "(and, when the spec has a module and offsets, whether each point's steps fit them).",
     )
     g.add_argument("--pattern", metavar="NAME", help="the pattern, e.g. g2s-2")
     g.add_argument("--spec", metavar="FILE", help="a mechanism spec: its pattern, module and offsets (search), or the train to sweep")
@@ -98,11 +99,13 @@ def _table(rows, fmt: str) -> str:
     n, k = rows[0].structure_matrix.shape
     head = list(rows[0].teeth) + [f"A{i}{j}" for i in range(1, n + 1) for j in range(1, k + 1)]
     head += [f"mu{j}" for j in range(1, k + 1)] + [f"xi_hat{j}" for j in range(1, k + 1)]
+    checked = rows[0].fits is not None  # the spec has a module and offsets
+    head += ["fits"] * checked
     body = []
     for r in rows:
         limits = [exact_str(x) for x in r.actuator_limits] if r.actuator_limits else ["-"] * k
         body.append([str(v) for v in r.teeth.values()] + [exact_str(x) for x in r.structure_matrix]
-                    + [exact_str(x) for x in r.null_vector] + limits)
+                    + [exact_str(x) for x in r.null_vector] + limits + [["no", "yes"][bool(r.fits)]] * checked)
     if fmt == "csv":
         buf = io.StringIO()
         csv.writer(buf, lineterminator="\n").writerows([head] + body)
