@@ -28,8 +28,8 @@ CASES = [
     ("impossible: -5000 beyond 12^3", "g2s-2", [[1, 1, 0], [1, 0, -5000]], {}),
     ("tolerance 1e-4, sqrt(2) and sqrt(3)", "g2s-2", [[1, 1, 0], ["sqrt(2)", 0, "sqrt(3)"]], {"tolerance": "0.0001"}),
     ("3-DOF g2se-6, Eq. 16-like reductions", "g2se-6", None, {}),
-    ("g3-2, two lines on one wheel of link 2", "g3-2", [[2, 3, 5], ["3/2", "7/3", 0]], {}),
-    ("3-DOF g2se-1, three lines on one wheel", "g2se-1",
+    ("g3-2, two lines ending on link 2", "g3-2", [[2, 3, 5], ["3/2", "7/3", 0]], {}),
+    ("3-DOF g2se-1, three lines ending on link 3", "g2se-1",
      [["1024/25", 6, 0, 0], ["128/25", "9/2", 3, 0], [8, "27/8", "7/2", -24]], {}),
 ]
 
