@@ -844,7 +844,8 @@ def plot_sweep(rows: tuple):
     """The designer's trade-off view of :func:`sweep`: ratings and null vector against the first varied wheel.
 
     One curve per drive, and per combination of the other varied wheels;
-    points whose drives cannot all be loaded are left out of the ratings.
+    points whose drives cannot all be loaded are left out of the ratings,
+    those whose steps do not fit the spec's offsets are crossed out.
     The null vector is drawn as its direction μ/max|μ_j| (its primitive
     integer form jumps with the tooth numbers' common factors).
 
@@ -870,6 +871,9 @@ def plot_sweep(rows: tuple):
             loaded = [(xi, float(row.actuator_limits[j])) for xi, row in zip(x, group) if row.actuator_limits is not None]
             ax_limits.plot([p for p, _ in loaded], [v for _, v in loaded], marker="o", label=f"drive {j + 1}{tag}")
             ax_mu.plot(x, [_direction(row.null_vector)[j] for row in group], marker="o", label=f"mu_{j + 1}{tag}")
+    misfits = [(row.teeth[wheels[0]], float(v)) for row in rows if row.fits is False and row.actuator_limits for v in row.actuator_limits]
+    if misfits:
+        ax_limits.plot(*zip(*misfits), linestyle="none", marker="x", markersize=10, color="black", label="does not fit the offsets")
     ax_limits.set_ylabel("rating xi_hat_j")
     ax_mu.set_ylabel("null vector mu_j / max |mu|")
     ax_mu.set_xlabel(f"teeth {wheels[0]}")

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from sympy import Rational as R
 
 from synthesis import InputError
-from synthesis.gears import _best_combinations, _key, _Piece, parse_teeth, realise, stage_ratios, sweep
+from synthesis.gears import _best_combinations, _key, _Piece, parse_teeth, plot_sweep, realise, stage_ratios, sweep
 from synthesis.kinematics import substitute_teeth
 from synthesis.mechanism import wheels
 from synthesis.patterns import admissible_patterns, pattern_from_name
@@ -252,6 +252,8 @@ def test_sweep_checks_centre_distances_as_the_spec_does():
         assert row.fits == accepted and ("does not fit link 1" in row.note) == (not accepted)
     # the idler's two centre distances (64 + N6)/2 and 18 span the 50 mm offset up to N6 = 72
     assert [r.teeth["N6"] for r in rows if r.fits] == list(range(60, 73, 2))
+    crosses = [line for line in plot_sweep(rows).axes[0].lines if line.get_label() == "does not fit the offsets"]
+    assert len(crosses) == 1 and sorted(set(crosses[0].get_xdata())) == list(range(74, 81, 2))
     no_geometry = spec_from_text('pattern = "g2s-2"\n[teeth]\nN1 = 64\nN2 = 16')
     assert {r.fits for r in sweep(no_geometry, {"N2": (12, 80)}, [1, 1])} == {None}
 
