@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..io import InputError
 from ..spec import load_spec
 from ._simulate import add_simulate_arguments, run_simulate
 
@@ -28,4 +29,8 @@ def register(commands) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    return run_simulate(args, load_spec(args.spec).numeric_structure_matrix())
+    A = load_spec(args.spec).numeric_structure_matrix()
+    try:
+        return run_simulate(args, A)
+    except RuntimeError as err:  # the integrator gave up: say so in one line
+        raise InputError(f"{err}; try other --parameters") from None
