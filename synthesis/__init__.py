@@ -44,27 +44,74 @@ the null vector changes no joint torque but keeps every drive pushing one way
 ['g3-1', 'g3-2', 'g2s-1', 'g2s-2']
 """
 
-from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind, transmission_line
-from .diagrams import to_dot
-from .domain import TorqueDomain, closed_form, torque_domain
-from .dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion
-from .effector import end_effector_ratings, workspace_ratings
-from .failsafe import failsafe
-from .gears import GearSearch, GearTrain, realise, stage_ratios, sweep
-from .io import InputError
-from .kinematics import singular_drives, structure_matrix, substitute_teeth
-from .mechanism import Mechanism
-from .patterns import CheckResult, Pattern, admissible_patterns, check_pattern, count_patterns, pattern_from_name
-from .sizing import box_vertices, read_samples, size_actuators
-from .spec import MechanismSpec, load_spec, spec_from_text
-from .statics import (
-    normalize_signs,
-    null_space,
-    null_vector,
-    pseudo_inverse,
-    solve_torques,
-    unidirectional_controllability,
-)
+import importlib
+
+# The façade loads each stage on first use (PEP 562), so that a command or an
+# ``import synthesis`` pays only for the stages it touches.
+_EXPORTS = {
+    "add_idler": "construction",
+    "add_reduction": "construction",
+    "basic_mechanism": "construction",
+    "set_mesh_kind": "construction",
+    "transmission_line": "construction",
+    "to_dot": "diagrams",
+    "TorqueDomain": "domain",
+    "closed_form": "domain",
+    "torque_domain": "domain",
+    "Arm": "dynamics",
+    "Link": "dynamics",
+    "arm_from_table": "dynamics",
+    "effector_terms": "dynamics",
+    "equations_of_motion": "dynamics",
+    "end_effector_ratings": "effector",
+    "workspace_ratings": "effector",
+    "GearSearch": "gears",
+    "GearTrain": "gears",
+    "realise": "gears",
+    "stage_ratios": "gears",
+    "sweep": "gears",
+    "InputError": "io",
+    "singular_drives": "kinematics",
+    "structure_matrix": "kinematics",
+    "substitute_teeth": "kinematics",
+    "Mechanism": "mechanism",
+    "CheckResult": "patterns",
+    "Pattern": "patterns",
+    "admissible_patterns": "patterns",
+    "check_pattern": "patterns",
+    "count_patterns": "patterns",
+    "pattern_from_name": "patterns",
+    "box_vertices": "sizing",
+    "read_samples": "sizing",
+    "size_actuators": "sizing",
+    "MechanismSpec": "spec",
+    "load_spec": "spec",
+    "spec_from_text": "spec",
+    "normalize_signs": "statics",
+    "null_space": "statics",
+    "null_vector": "statics",
+    "pseudo_inverse": "statics",
+    "solve_torques": "statics",
+    "unidirectional_controllability": "statics",
+}
+
+
+# The module synthesis.failsafe and its function share a name: import the
+# function now, or the first import of the module would shadow it.
+from .failsafe import failsafe  # noqa: E402
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'synthesis' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))
+
 
 __all__ = [
     "InputError",

@@ -116,3 +116,15 @@ def test_console_script_and_module():
         assert done.returncode == 0 and "4 admissible patterns" in done.stdout
     done = subprocess.run([script, "enumerate", "--help"], capture_output=True, text=True)
     assert done.returncode == 0 and "--format" in done.stdout
+
+
+def test_every_command_module_is_listed():
+    import pkgutil
+
+    import synthesis.cli as cli
+
+    modules = {m.name for m in pkgutil.iter_modules(cli.__path__) if not m.name.startswith("_")}
+    assert set(cli.COMMANDS.values()) == modules
+    parser = cli.build_parser()
+    choices = parser._subparsers._group_actions[0].choices
+    assert set(choices) == set(cli.COMMANDS)

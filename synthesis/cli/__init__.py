@@ -1,8 +1,9 @@
 """The ``synthesis`` command: a thin layer over the Python API.
 
 Every sub-command lives in a module of this package that defines
-``register(subparsers)``; the modules are found at start-up, so a new stage
-adds its command without touching this file.  Bad input (an
+``register(subparsers)``.  A run imports only the module of its command
+(:data:`COMMANDS`), so that ``synthesis enumerate`` does not wait for
+matplotlib and scipy; ``synthesis --help`` imports them all.  Bad input (an
 :class:`~synthesis.io.InputError` or a malformed argument) prints one line on
 stderr and exits with status 2.
 """
@@ -11,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import pkgutil
 import sys
 
 from ..io import InputError
@@ -26,22 +26,39 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+#: Each command and the module of this package that registers it.
+COMMANDS = {
+    "enumerate": "patterns",
+    "check": "patterns",
+    "mechanism": "mechanism",
+    "statics": "statics",
+    "domain": "statics",
+    "size": "statics",
+    "catalog": "catalog",
+    "report": "report",
+    "gears": "gears",
+    "simulate": "simulate",
+}
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser; with ``command``, only that command's module is loaded."""
     parser = _Parser(
         prog="synthesis",
         description="Synthesis of redundant-drive, backlash-free, gear-coupled robotic mechanisms.",
     )
     commands = parser.add_subparsers(title="commands", metavar="COMMAND", dest="command", parser_class=_Parser)
     commands.required = True
-    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if not info.name.startswith("_"):
-            importlib.import_module(f"{__name__}.{info.name}").register(commands)
+    modules = [COMMANDS[command]] if command in COMMANDS else list(dict.fromkeys(COMMANDS.values()))
+    for name in modules:
+        importlib.import_module(f"{__name__}.{name}").register(commands)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    parser = build_parser(next((a for a in argv if not a.startswith("-")), None))
     args = parser.parse_args(argv)
     try:
         return args.func(args) or 0
