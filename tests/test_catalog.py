@@ -97,10 +97,10 @@ def test_builds_are_byte_identical_for_any_jobs(tmp_path, two_dof):
 def test_interrupted_run_leaves_the_earlier_catalog(tmp_path):
     target = build_catalog(2, tmp_path / "cat", pdf=False)
     before = digest(target)
-    proc = subprocess.Popen([sys.executable, "-m", "synthesis", "catalog", "--dof", "3", "--out", str(target)],
+    proc = subprocess.Popen([sys.executable, "-m", "synthesis", "catalog", "--dof", "4", "--out", str(target)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     time.sleep(2.5)
-    assert proc.poll() is None, "the 3-DOF build should still be running"
+    assert proc.poll() is None, "the 4-DOF build (minutes) should still be running"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert digest(target) == before
