@@ -45,10 +45,16 @@ rigid-model inertia including the reflected motors.
   normalisation of Eq. 17.
 
 The mesh torque is f_j = ξ_j − J_j φ̈_j, not ξ_j: the allocation keeps the
-motor torques at ξ_min or more, and the meshes stay loaded as long as ξ_min,j
-also exceeds the motors' inertia torque J_j |(Bθ̈)_j| (at the arm side about
-J·|θ̈| = 0.01·θ̈ N·m with the defaults).  A faster move unloads them; the
-tests show both sides of that condition.
+motor torques at ξ_min or more, and the meshes stay loaded while the line
+torques do not undershoot by more than ξ_min.  They can: the motor inertia
+on the line stiffness is a lightly damped mode (√(K/J) ≈ 447 rad/s, damping
+ratio ≈ 0.22 with the defaults), excited where the least-λ allocation kinks
+(the drive at the preload changes) and at the jerk steps that end each
+quintic move.  A fast move (0.5 rad in 0.15 s) then unloads the meshes at
+ξ_min = 0.5 N·m, not at 2 N·m; stiffer or better damped lines shrink the
+undershoot.  Allocating the line torques instead and feeding the motor
+inertia forward was tried and barely helps (the undershoot falls from 0.24 to
+0.13 N·m), so it is not used; active damping of that mode is not modelled.
 
 Outputs (:class:`Simulation`): the tracking error over time, the contact
 losses per line (δ_j leaves the contact side for the dead zone), the impact

@@ -74,9 +74,9 @@ def test_redundant_tracks_and_repeats_better(arm_runs, train_runs):
     assert len(c.end_positions) == 2 and c.repeatability[0] < Parameters().backlash
 
 
-def test_a_preload_below_the_motor_inertia_torque_lets_the_meshes_unload():
-    # ξ ≥ ξ_min holds, but the mesh torque is ξ − Jφ̈: a 0.5 rad move in 0.15 s needs
-    # J·θ̈ ≈ 0.01 · 128 = 1.3 N·m > ξ_min = 0.5 N·m (module docstring), and contact is lost
+def test_a_preload_below_the_line_torque_undershoot_lets_the_meshes_unload():
+    # ξ ≥ ξ_min holds, but the mesh torque ξ − Jφ̈ rings on the line's compliance: a 0.5 rad
+    # move in 0.15 s undershoots by more than ξ_min = 0.5 N·m (module docstring), and contact is lost
     fast = bidirectional_moves([0.0], [0.5], cycles=1, move_time=0.15, dwell=0.05)
     assert sum(simulate(TRAIN, "redundant", fast, samples=200).contact_losses) > 0
     strong = simulate(TRAIN, "redundant", fast, parameters=Parameters(preload=2.0), samples=200)
