@@ -318,7 +318,7 @@ def _requirements(spec: MechanismSpec | None, n: int) -> Requirements | None:
 
 def run_size(args: argparse.Namespace) -> int:
     spec = load_spec(args.spec) if args.spec is not None else None
-    A = read_matrix(args)
+    A = parse_matrix(args.matrix, "--matrix") if spec is None else spec_matrix(spec)
     if any(v is not None for v in (args.pose, args.accel, args.vel, args.over_workspace)):
         if spec is None or not spec.arm:
             raise InputError("end-effector sizing needs --spec with an [arm] table")
