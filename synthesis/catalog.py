@@ -40,7 +40,7 @@ import sympy
 from .construction import basic_mechanism
 from .diagrams import to_dot
 from .domain import closed_form, limit_symbols, torque_domain
-from .io import InputError, atomic_directory, exact_str
+from .io import InputError, atomic_directory, exact_rows, exact_str
 from .kinematics import structure_matrix
 from .patterns import Pattern, admissible_patterns, family_latex
 from .sketch import sketch_svg
@@ -62,10 +62,6 @@ def _sign(x: sympy.Expr) -> str:
     if x.is_zero:
         return "0"
     return "?"
-
-
-def _rows(A: sympy.Matrix) -> list[list[str]]:
-    return [[exact_str(x) for x in A.row(i)] for i in range(A.rows)]
 
 
 def _inequality(normal, lower, upper, **extra) -> dict:
@@ -175,7 +171,7 @@ def catalog_entry(pattern: Pattern) -> dict:
     n, k = A.shape
     data = pattern.to_dict()
     data["index"] = pattern.index
-    data["structure_matrix"] = _rows(A)
+    data["structure_matrix"] = exact_rows(A)
     data["structure_matrix_latex"] = sympy.latex(A, mat_str="bmatrix", mat_delim="")
     if k == n + 1:
         mu = list(null_vector(A))

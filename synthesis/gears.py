@@ -66,7 +66,7 @@ from fractions import Fraction
 
 import sympy
 
-from .io import InputError, exact_str, parse_matrix, parse_number
+from .io import InputError, exact_rows, exact_str, parse_matrix, parse_number
 from .kinematics import substitute_teeth
 from .patterns import Pattern
 from .sizing import box_vertices, size_actuators
@@ -765,7 +765,7 @@ class SweepRow:
     def to_dict(self) -> dict:
         return {
             "teeth": self.teeth,
-            "structure_matrix": [[exact_str(x) for x in row] for row in self.structure_matrix.tolist()],
+            "structure_matrix": exact_rows(self.structure_matrix),
             "null_vector": [exact_str(x) for x in self.null_vector],
             "actuator_limits": None if self.actuator_limits is None else [exact_str(x) for x in self.actuator_limits],
             **({"fits": self.fits} if self.fits is not None else {}),

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import sympy
 
-__all__ = ["InputError", "parse_json", "parse_number", "parse_matrix", "exact_str", "atomic_open", "atomic_directory", "atomic_write"]
+__all__ = ["InputError", "parse_json", "parse_number", "parse_matrix", "exact_str", "exact_rows", "atomic_open", "atomic_directory", "atomic_write"]
 
 
 class InputError(ValueError):
@@ -97,6 +97,15 @@ def exact_str(value) -> str:
     ('1024/25', '-24')
     """
     return str(sympy.sympify(value))
+
+
+def exact_rows(matrix) -> list[list[str]]:
+    """A matrix as rows of :func:`exact_str` strings (the JSON form of every stage).
+
+    >>> exact_rows([[sympy.Rational(1024, 25), 0], [sympy.Symbol("N1") / 2, -24]])
+    [['1024/25', '0'], ['N1/2', '-24']]
+    """
+    return [[exact_str(x) for x in row] for row in sympy.Matrix(matrix).tolist()]
 
 
 @contextlib.contextmanager

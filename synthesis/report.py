@@ -30,7 +30,7 @@ from .domain import torque_domain
 from .dynamics import arm_from_table, effector_terms, equations_of_motion
 from .effector import derivation_latex, end_effector_ratings
 from .failsafe import failsafe
-from .io import InputError, atomic_directory, exact_str
+from .io import InputError, atomic_directory, exact_rows, exact_str
 from .kinematics import singular_drives
 from .plots import figure_bytes, plot_actuator_box, plot_domain
 from .sizing import requirements_from_table, size_actuators
@@ -44,10 +44,6 @@ __all__ = ["report_data", "build_report"]
 
 def _latex(M) -> str:
     return sympy.latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")
-
-
-def _rows(M) -> list[list[str]]:
-    return [[exact_str(x) for x in M.row(i)] for i in range(M.rows)]
 
 
 def report_data(spec: MechanismSpec) -> dict:
@@ -90,13 +86,13 @@ def report_data(spec: MechanismSpec) -> dict:
     return {
         "title": spec.name or spec.pattern.name,
         "pattern": spec.pattern,
-        "symbolic": _rows(symbolic),
+        "symbolic": exact_rows(symbolic),
         "symbolic_latex": _latex(symbolic),
-        "numeric": _rows(A),
+        "numeric": exact_rows(A),
         "numeric_latex": _latex(A),
         "null_vector": [exact_str(m) for m in null_vector(A)],
         "flipped": list(normalized.flipped_drives),
-        "normalized": _rows(An),
+        "normalized": exact_rows(An),
         "normalized_latex": _latex(An),
         "normalized_null_vector": [exact_str(m) for m in normalized.null_vector],
         "singular": list(singular_drives(A)),
@@ -109,7 +105,7 @@ def report_data(spec: MechanismSpec) -> dict:
     }
 
 
-def _failsafe_rows(data: dict) -> list[dict]:
+def _failsafeexact_rows(data: dict) -> list[dict]:
     return [
         {"drive": x.drive, "remaining": ", ".join(map(str, x.drives)),
          "reachable": "yes" if x.every_torque_reachable else "no",
@@ -155,7 +151,7 @@ def build_report(spec_path, out, templates=None, pdf: bool = True) -> Path:
         context = {
             **data,
             "pictures": sorted(pictures),
-            "failsafe_rows": _failsafe_rows(data),
+            "failsafe_rows": _failsafeexact_rows(data),
             "domain_text": data["domain"].text(),
             "domain_latex": data["domain"].latex(),
             "sizing_text": data["sizing"].text() if data["sizing"] else None,

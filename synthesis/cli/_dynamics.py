@@ -33,8 +33,6 @@ from __future__ import annotations
 
 import argparse
 
-import sympy
-
 from ..dynamics import Arm, effector_terms, equations_of_motion
 from ..effector import (
     Ratings,
@@ -46,7 +44,7 @@ from ..effector import (
     weight_matrix,
     workspace_ratings,
 )
-from ..io import InputError, exact_str, parse_json, parse_number
+from ..io import InputError, exact_rows, exact_str, parse_json, parse_number
 from ..statics import normalize_signs
 from ._common import Progress, emit, to_json
 
@@ -74,16 +72,12 @@ def _term(t: Term) -> dict:
     return {"exact": None if t.exact is None else exact_str(t.exact), "float": t.value}
 
 
-def _strings(m) -> list:
-    return [[exact_str(x) for x in row] for row in sympy.Matrix(m).tolist()]
-
-
 def _common_dict(accel, vel, W_a, W_v, A, flipped) -> dict:
     return {
         "accel": exact_str(accel),
         "vel": exact_str(vel),
-        "weights": {"accel": _strings(W_a), "vel": _strings(W_v)},
-        "structure_matrix": _strings(A),
+        "weights": {"accel": exact_rows(W_a), "vel": exact_rows(W_v)},
+        "structure_matrix": exact_rows(A),
         "flipped_drives": list(flipped),
     }
 
@@ -98,7 +92,7 @@ def ratings_dict(r: Ratings) -> dict:
                 "omits": [f.other, f.drive],
                 "weights": [exact_str(x) for x in f.weights],
                 "F": [exact_str(x) for x in f.F],
-                "H": _strings(f.H),
+                "H": exact_rows(f.H),
                 "g": exact_str(f.g),
                 "acceleration": _term(f.acceleration),
                 "velocity": _term(f.velocity),

@@ -44,7 +44,7 @@ import argparse
 
 import numpy as np
 
-from ..io import InputError, exact_str, parse_json
+from ..io import InputError, exact_rows, parse_json
 from ..plots import figure_bytes
 from ..simulate import Parameters, bidirectional_moves, plot_simulations, simulate
 from ._common import add_output, emit, to_json
@@ -116,7 +116,7 @@ def _summary(s) -> dict:
     ]
     return {
         "controller": s.controller,
-        "structure_matrix": [[exact_str(x) for x in s.structure_matrix.row(i)] for i in range(s.structure_matrix.rows)],
+        "structure_matrix": exact_rows(s.structure_matrix),
         "max_tracking_error": [_g(x) for x in np.abs(err).max(1)],
         "rms_tracking_error": [_g(x) for x in np.sqrt((err**2).mean(1))],
         "lines": lines,
@@ -153,7 +153,7 @@ def run_simulate(args: argparse.Namespace, A) -> int:
     if len(sims) == 2:
         ratio = [_g(c / r) if r > 0 else None for c, r in zip(sims[0].repeatability, sims[1].repeatability)]
     data = {
-        "structure_matrix": [[exact_str(x) for x in A.row(i)] for i in range(n)],
+        "structure_matrix": exact_rows(A),
         "parameters": {k: _g(v) for k, v in vars(parameters).items()},
         "trajectory": {"waypoints": [list(w) for w in trajectory.waypoints], "move_time": trajectory.move_time,
                        "dwell": trajectory.dwell, "duration": _g(trajectory.duration)},

@@ -9,7 +9,7 @@ from pathlib import Path
 import sympy
 
 from ..diagrams import to_dot
-from ..io import InputError, exact_str
+from ..io import InputError, exact_rows, exact_str
 from ..kinematics import singular_drives
 from ..mechanism import graph_dict
 from ..spec import MechanismSpec, load_spec, spec_from_text
@@ -36,10 +36,6 @@ def _read(source: str) -> MechanismSpec:
     if source.endswith(".toml") or Path(source).is_file():
         return load_spec(source)
     return spec_from_text(f"pattern = {json.dumps(source)}", source)
-
-
-def _rows(A) -> list[list[str]]:
-    return [[exact_str(x) for x in A.row(i)] for i in range(A.rows)]
 
 
 def _matrices(spec: MechanismSpec) -> tuple:
@@ -70,17 +66,17 @@ def report(spec: MechanismSpec) -> dict:
         "pattern_name": spec.pattern.name,
         "columns": [list(c) for c in spec.pattern.columns],
         "pattern": [list(r) for r in spec.pattern.rows],
-        "structure_matrix": {"symbolic": _rows(symbolic)},
+        "structure_matrix": {"symbolic": exact_rows(symbolic)},
         "singular_without_drives": None if numeric is None else list(singular_drives(numeric)),
         "null_vector": None if mu is None else [exact_str(x) for x in mu],
         "normalized": None,
         "graph": graph_dict(spec.mechanism, spec.teeth),
     }
     if numeric is not None:
-        data["structure_matrix"]["numeric"] = _rows(numeric)
+        data["structure_matrix"]["numeric"] = exact_rows(numeric)
     if normalized is not None:
         data["normalized"] = {
-            "structure_matrix": _rows(normalized.structure_matrix),
+            "structure_matrix": exact_rows(normalized.structure_matrix),
             "null_vector": [exact_str(x) for x in normalized.null_vector],
             "flipped_drives": list(normalized.flipped_drives),
         }

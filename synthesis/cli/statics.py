@@ -10,7 +10,7 @@ import sympy
 
 from ..domain import closed_form, facet_expression, torque_domain
 from ..failsafe import failsafe
-from ..io import InputError, exact_str, parse_json, parse_matrix, parse_number
+from ..io import InputError, exact_rows, exact_str, parse_json, parse_matrix, parse_number
 from ..plots import figure_bytes, plot_actuator_box, plot_domain
 from ..dynamics import arm_from_table
 from ..sizing import Requirements, box_vertices, read_samples, requirements_from_table, size_actuators
@@ -126,10 +126,6 @@ def _limits(value: str | None, k: int):
     return limits
 
 
-def _rows(M) -> list[list[str]]:
-    return [[exact_str(x) for x in M.row(i)] for i in range(M.rows)]
-
-
 def _flat(M) -> list[str]:
     return [exact_str(x) for x in M]
 
@@ -141,7 +137,7 @@ def statics_report(A, torque=None, preload=0, limits=None) -> dict:
     """The data of ``synthesis statics`` as plain JSON values."""
     n, k = A.shape
     control = unidirectional_controllability(A)
-    report = {"shape": [n, k], "structure_matrix": _rows(A), "null_space": _rows(null_space(A).T)}
+    report = {"shape": [n, k], "structure_matrix": exact_rows(A), "null_space": exact_rows(null_space(A).T)}
     report["controllable"] = control.controllable
     report["dead_drives"] = list(control.dead_drives)
     work = A
@@ -149,9 +145,9 @@ def statics_report(A, torque=None, preload=0, limits=None) -> dict:
         norm = normalize_signs(A)
         work = norm.structure_matrix
         report["flipped_drives"] = list(norm.flipped_drives)
-        report["normalized_matrix"] = _rows(work)
+        report["normalized_matrix"] = exact_rows(work)
         report["normalized_null_vector"] = _flat(norm.null_vector)
-    report["pseudo_inverse"] = _rows(pseudo_inverse(work))
+    report["pseudo_inverse"] = exact_rows(pseudo_inverse(work))
     if torque is not None:
         if not control.controllable:
             raise InputError(f"not unidirectionally controllable: drive {control.dead_drives[0]} cannot be biased")
