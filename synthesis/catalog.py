@@ -44,7 +44,8 @@ from .io import InputError, atomic_directory, exact_rows, exact_str
 from .kinematics import structure_matrix
 from .patterns import Pattern, admissible_patterns, family_latex
 from .sketch import sketch_svg
-from .statics import null_space, null_vector, unidirectional_controllability
+from .failsafe import failsafe
+from .statics import null_space, null_vector
 from .templating import render
 
 __all__ = ["catalog_entry", "build_catalog", "catalog_schema", "compile_latex", "render_dot"]
@@ -101,21 +102,20 @@ def _ordered(a: sympy.Expr, b: sympy.Expr) -> tuple[sympy.Expr, sympy.Expr]:
     return sympy.Min(a, b, evaluate=False), sympy.Max(a, b, evaluate=False)
 
 
-def _boundary(A: sympy.Matrix, mu: list | None) -> list[dict]:
+def _boundary(A: sympy.Matrix, sigma: list | None) -> list[dict]:
     """The symbolic boundary of the available joint-torque domain.
 
     For k = n+1, Eq. 23 with the motor senses of Eq. 17 (μ > 0): on the
     hyperplane that omits drives i and j, c·τ lies between σ_i (c·A_i) ξ̂_i
-    and σ_j (c·A_j) ξ̂_j, one bound negative and one positive (σ from
-    :func:`_senses`); where their signs depend on the tooth numbers the
+    and σ_j (c·A_j) ξ̂_j, one bound negative and one positive (``sigma``,
+    from :func:`_senses`); where their signs depend on the tooth numbers the
     bounds are written with Min and Max.  For k > n+1, every facet of D̂ in
     the senses of the basic mechanism.
     """
-    n, k = A.shape
-    if mu is None:
+    k = A.cols
+    if sigma is None:
         return [_inequality(q.normal, q.lower, q.upper, spanning=list(q.spanning))
                 for q in torque_domain(A).inequalities]
-    sigma = _senses(mu)
     out = []
     for plane in closed_form(A):
         i, j = plane.omitted
@@ -125,19 +125,11 @@ def _boundary(A: sympy.Matrix, mu: list | None) -> list[dict]:
     return out
 
 
-def _failsafe(A: sympy.Matrix, pattern: Pattern) -> dict:
-    """Sec. 7 for a basic mechanism: what losing each drive leaves.
-
-    Every torque stays reachable (R2 holds for the pattern, so the remaining
-    n columns are generically non-singular); backlash control survives only
-    where the remaining columns still have a null vector free of zeros, which
-    needs k ≥ n + 2.
-    """
-    n, k = A.shape
-    survives = []
-    for j in range(k):
-        rest = A[:, [s for s in range(k) if s != j]]
-        survives.append(k - 1 > n and unidirectional_controllability(rest).controllable)
+def _failsafe(A: sympy.Matrix) -> dict:
+    """Sec. 7 for a basic mechanism (:func:`synthesis.failsafe.failsafe`):
+    what losing each drive leaves, as the catalog states it."""
+    lost = failsafe(A, domains=False)
+    survives = [x.backlash_control for x in lost]
     if not any(survives):
         note = ("losing any one drive leaves every joint torque reachable with the other drives "
                 "used in both senses, but backlash control is lost")
@@ -145,7 +137,8 @@ def _failsafe(A: sympy.Matrix, pattern: Pattern) -> dict:
         kept = ", ".join(str(j + 1) for j, s in enumerate(survives) if s)
         note = (f"losing any one drive leaves every joint torque reachable; backlash control "
                 f"survives the loss of drive(s) {kept}")
-    return {"every_torque_reachable": True, "backlash_control_survives": survives, "note": note}
+    reachable = all(x.every_torque_reachable for x in lost)  # R2: the remaining n columns keep rank n
+    return {"every_torque_reachable": reachable, "backlash_control_survives": survives, "note": note}
 
 
 def catalog_entry(pattern: Pattern) -> dict:
@@ -173,19 +166,21 @@ def catalog_entry(pattern: Pattern) -> dict:
     data["index"] = pattern.index
     data["structure_matrix"] = exact_rows(A)
     data["structure_matrix_latex"] = sympy.latex(A, mat_str="bmatrix", mat_delim="")
+    sigma = None
     if k == n + 1:
         mu = list(null_vector(A))
+        sigma = _senses(mu)
+        data.update(
+            null_vector=[exact_str(m) for m in mu],
+            null_vector_signs=[_sign(m) for m in mu],
+            senses=[exact_str(sympy.sign(m)) if x.is_Symbol else exact_str(x) for m, x in zip(mu, sigma)],
+            senses_latex=[sympy.latex(x) for x in sigma],
+        )
     else:
-        mu = None
-        data["null_space_dimension"] = null_space(A).cols
-    data["null_vector"] = None if mu is None else [exact_str(m) for m in mu]
-    data["null_vector_signs"] = None if mu is None else [_sign(m) for m in mu]
-    data["senses"] = None if mu is None else [
-        exact_str(sympy.sign(m)) if x.is_Symbol else exact_str(x) for m, x in zip(mu, _senses(mu))
-    ]
-    data["senses_latex"] = None if mu is None else [sympy.latex(x) for x in _senses(mu)]
-    data["boundary"] = _boundary(A, mu)
-    data["failsafe"] = _failsafe(A, pattern)
+        data.update(null_space_dimension=null_space(A).cols, null_vector=None, null_vector_signs=None,
+                    senses=None, senses_latex=None)
+    data["boundary"] = _boundary(A, sigma)
+    data["failsafe"] = _failsafe(A)
     data["files"] = {
         "dot": f"graphs/{pattern.name}.dot",
         "graph": f"graphs/{pattern.name}.svg",

@@ -59,7 +59,7 @@ class LostDrive:
         }
 
 
-def failsafe(A, limits=None) -> tuple[LostDrive, ...]:
+def failsafe(A, limits=None, domains: bool = True) -> tuple[LostDrive, ...]:
     """For each drive in turn, the arm with that drive lost (Sec. 7).
 
     Parameters
@@ -67,6 +67,9 @@ def failsafe(A, limits=None) -> tuple[LostDrive, ...]:
     A : matrix-like, n × k
     limits : sequence of k numbers, optional
         ξ̂ of all k drives; the lost drive's entry is dropped.
+    domains : bool
+        Work out the both-senses domains (``domain`` is None without them;
+        the symbolic ones of a catalog are costly and not needed there).
 
     Examples
     --------
@@ -87,7 +90,7 @@ def failsafe(A, limits=None) -> tuple[LostDrive, ...]:
         rest = sympy.ImmutableMatrix(A[:, keep])
         full = rest.free_symbols or rest.rank() == n
         domain = None
-        if full:
+        if full and domains:
             sub = None if limits is None else [list(limits)[s] for s in keep]
             domain = torque_domain(rest, sub, both_senses=True)
         control = bool(full) and k - 1 > n and unidirectional_controllability(rest).controllable
