@@ -445,9 +445,12 @@ def requirements_from_table(table: dict, n: int, source: str = "<spec>", folder:
     torques: list = []
     if "box" in table:
         box = numbers(table["box"], "box")
-        if len(box) != n or any(not t.is_number or t.is_negative for t in box):
+        if len(box) != n:
             raise InputError(f"{source}: [requirements].box needs {n} numbers at least 0")
-        torques = box_vertices(box)
+        try:
+            torques = box_vertices(box)  # which checks every bound is a number at least 0
+        except InputError as err:
+            raise InputError(f"{source}: [requirements].{err}") from None
     elif "vertices" in table:
         torques = [sympy.ImmutableMatrix(numbers(v, "vertices")) for v in numbers_list(table["vertices"])]
         if not torques or any(len(t) != n for t in torques):

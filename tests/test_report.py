@@ -51,3 +51,16 @@ def test_report_bad_input(tmp_path, capsys):
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "box needs 2 numbers" in err
     assert not (tmp_path / "r").exists()
+
+
+def test_requirements_box_is_checked_once_by_box_vertices():
+    from synthesis import InputError
+    from synthesis.sizing import requirements_from_table
+
+    for box, words in (([100], "box needs 2 numbers"), ([100, -5], "box entry 2 must be a number at least 0")):
+        try:
+            requirements_from_table({"box": box}, 2, "s.toml")
+        except InputError as err:
+            assert str(err).startswith("s.toml: [requirements].") and words in str(err), err
+        else:
+            raise AssertionError(f"{box} was accepted")
