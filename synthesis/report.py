@@ -66,7 +66,7 @@ def report_data(spec: MechanismSpec) -> dict:
     ['1', '3/2', '3']
     """
     symbolic = spec.structure_matrix()
-    A = spec.numeric_structure_matrix()
+    A = spec.numeric_structure_matrix(symbolic)
     n, k = A.shape
     if k != n + 1:
         raise InputError(f"{spec.source}: the report covers k = n + 1 drives; this mechanism has n = {n}, k = {k}")

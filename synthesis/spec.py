@@ -95,12 +95,27 @@ class MechanismSpec:
         """A(N), symbolic in the tooth numbers (Eq. 15)."""
         return structure_matrix(self.mechanism)
 
-    def numeric_structure_matrix(self) -> sympy.ImmutableMatrix:
-        """A with the tooth numbers put in, exact (Eq. 16); InputError when some are missing."""
+    def numeric_structure_matrix(self, symbolic: sympy.Matrix | None = None) -> sympy.ImmutableMatrix:
+        """A with the tooth numbers put in, exact (Eq. 16); InputError when some are missing.
+
+        ``symbolic`` is A(N) when the caller has it already (saves solving the circuits again).
+        """
         try:
-            return substitute_teeth(self.structure_matrix(), self.teeth)
+            return substitute_teeth(self.structure_matrix() if symbolic is None else symbolic, self.teeth)
         except InputError as err:
             raise InputError(f"{self.source}: {err}") from None
+
+    def known_structure_matrix(self) -> tuple[sympy.ImmutableMatrix, sympy.ImmutableMatrix | None]:
+        """A(N), and its exact value when every tooth number is given (else None).
+
+        >>> symbolic, numeric = spec_from_text('pattern = "g2s-2"').known_structure_matrix()
+        >>> numeric is None, sorted(map(str, symbolic.free_symbols))
+        (True, ['N1', 'N2'])
+        """
+        symbolic = self.structure_matrix()
+        if not all(s.name in self.teeth for s in symbolic.free_symbols):
+            return symbolic, None
+        return symbolic, self.numeric_structure_matrix(symbolic)
 
 
 def load_spec(path) -> MechanismSpec:

@@ -40,17 +40,16 @@ def _read(source: str) -> MechanismSpec:
 
 def _matrices(spec: MechanismSpec) -> tuple:
     """A(N); A with the teeth (``None`` unless all are known); μ and Eq. 17 where determined."""
-    symbolic = spec.structure_matrix()
-    known = all(s.name in spec.teeth for s in symbolic.free_symbols)
-    A = spec.numeric_structure_matrix() if known else symbolic
+    symbolic, numeric = spec.known_structure_matrix()
+    A = symbolic if numeric is None else numeric
     if A.cols != A.rows + 1:
-        return symbolic, A if known else None, None, None
+        return symbolic, numeric, None, None
     mu = null_vector(A)
     try:
         normalized = normalize_signs(A, mu)
     except InputError:
         normalized = None
-    return symbolic, A if known else None, mu, normalized
+    return symbolic, numeric, mu, normalized
 
 
 def report(spec: MechanismSpec) -> dict:

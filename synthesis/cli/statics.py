@@ -92,10 +92,9 @@ def spec_matrix(spec: MechanismSpec) -> sympy.ImmutableMatrix:
     flipped so that the null vector is positive (k = n+1; the flipped drives
     are named on stderr); else A(N) as the mechanism gives it.
     """
-    symbolic = spec.structure_matrix()
-    if not all(s.name in spec.teeth for s in symbolic.free_symbols):
+    symbolic, A = spec.known_structure_matrix()
+    if A is None:
         return symbolic
-    A = spec.numeric_structure_matrix()
     if A.cols != A.rows + 1:
         return A
     normalized = normalize_signs(A)
