@@ -33,7 +33,7 @@ from pathlib import Path
 import sympy
 
 from .domain import _cofactor_normal, _primitive, facet_expression, hyperplanes
-from .io import InputError, exact_str, parse_number
+from .io import InputError, exact_str, parse_matrix, parse_number
 from .statics import _as_matrix, _column, _require_controllable, _solver, exact_linprog, null_vector
 from .templating import render
 
@@ -42,6 +42,7 @@ __all__ = [
     "facet_normal",
     "drive_bounds",
     "box_vertices",
+    "vertex_torques",
     "read_samples",
     "Binding",
     "Sizing",
@@ -138,6 +139,18 @@ def drive_bounds(A) -> list[DriveBound]:
                 )
             bounds.append(DriveBound(j, i, sympy.ImmutableMatrix([_simplify(x / along) for x in c])))
     return bounds
+
+
+def vertex_torques(rows, n: int, what: str = "vertices") -> list[sympy.ImmutableMatrix]:
+    """Required torques given one a row (JSON text or lists), each with n entries.
+
+    >>> [list(t) for t in vertex_torques("[[1, 2.5], [0, -3]]", 2)]
+    [[1, 5/2], [0, -3]]
+    """
+    V = parse_matrix(rows, what)
+    if V.cols != n:
+        raise InputError(f"{what}: each torque needs {n} entries, got {V.cols}")
+    return [V.row(i).T for i in range(V.rows)]
 
 
 def box_vertices(box) -> list[sympy.ImmutableMatrix]:
@@ -437,11 +450,6 @@ def requirements_from_table(table: dict, n: int, source: str = "<spec>", folder:
             raise InputError(f"{source}: [requirements].{what} must be a list")
         return [parse_number(x, f"{source}: [requirements].{what}") for x in value]
 
-    def numbers_list(value):
-        if not isinstance(value, list) or not all(isinstance(v, list) for v in value):
-            raise InputError(f"{source}: [requirements].vertices must be a list of torques")
-        return value
-
     torques: list = []
     if "box" in table:
         box = numbers(table["box"], "box")
@@ -452,9 +460,7 @@ def requirements_from_table(table: dict, n: int, source: str = "<spec>", folder:
         except InputError as err:
             raise InputError(f"{source}: [requirements].{err}") from None
     elif "vertices" in table:
-        torques = [sympy.ImmutableMatrix(numbers(v, "vertices")) for v in numbers_list(table["vertices"])]
-        if not torques or any(len(t) != n for t in torques):
-            raise InputError(f"{source}: [requirements].vertices needs torques of {n} entries")
+        torques = vertex_torques(table["vertices"], n, f"{source}: [requirements].vertices")
     elif "samples" in table:
         path = (folder or Path(".")) / str(table["samples"])
         if not path.is_file():

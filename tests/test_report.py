@@ -53,14 +53,17 @@ def test_report_bad_input(tmp_path, capsys):
     assert not (tmp_path / "r").exists()
 
 
-def test_requirements_box_is_checked_once_by_box_vertices():
+def test_requirements_are_checked_by_the_shared_readers():
     from synthesis import InputError
     from synthesis.sizing import requirements_from_table
 
-    for box, words in (([100], "box needs 2 numbers"), ([100, -5], "box entry 2 must be a number at least 0")):
+    for table, words in (({"box": [100]}, "box needs 2 numbers"),
+                         ({"box": [100, -5]}, "box entry 2 must be a number at least 0"),
+                         ({"vertices": [[1, 2], [3]]}, "ragged rows"),
+                         ({"vertices": [[1, 2, 3]]}, "each torque needs 2 entries")):
         try:
-            requirements_from_table({"box": box}, 2, "s.toml")
+            requirements_from_table(table, 2, "s.toml")
         except InputError as err:
-            assert str(err).startswith("s.toml: [requirements].") and words in str(err), err
+            assert "s.toml: [requirements]." in str(err) and words in str(err), err
         else:
-            raise AssertionError(f"{box} was accepted")
+            raise AssertionError(f"{table} was accepted")

@@ -13,7 +13,14 @@ from ..failsafe import failsafe
 from ..io import InputError, exact_rows, exact_str, parse_json, parse_matrix, parse_number
 from ..plots import figure_bytes, plot_actuator_box, plot_domain
 from ..dynamics import arm_from_table
-from ..sizing import Requirements, box_vertices, read_samples, requirements_from_table, size_actuators
+from ..sizing import (
+    Requirements,
+    box_vertices,
+    read_samples,
+    requirements_from_table,
+    size_actuators,
+    vertex_torques,
+)
 from ..spec import MechanismSpec, load_spec
 from ..statics import (
     normalize_signs,
@@ -291,10 +298,7 @@ def required_torques(args, n: int, requirements: Requirements | None = None) -> 
     if args.box is not None:
         return box_vertices(_box(args.box, n))
     if args.vertices is not None:
-        V = parse_matrix(args.vertices, "--vertices")
-        if V.cols != n:
-            raise InputError(f"--vertices: each torque needs {n} entries, got {V.cols}")
-        return [V.row(i).T for i in range(V.rows)]
+        return vertex_torques(args.vertices, n, "--vertices")
     if args.samples is not None:
         path = Path(args.samples)
         if not path.is_file():
