@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up, then run the whole test suite (unit tests, doctests, properties).
+# Set up, then run the whole test suite (unit tests, doctests, properties, slow tests included).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-exec .venv/bin/python -m pytest "$@"
+# -m "" lifts the default "not slow" filter of pyproject.toml: CI runs every test.
+exec .venv/bin/python -m pytest -m "" "$@"
