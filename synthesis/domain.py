@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import sympy
 
 from .io import InputError, exact_str
+from .minors import minor_form, name_latex
 from .statics import _as_matrix, _broadcast, _det, _dm, _tidy
 from .templating import render
 
@@ -43,6 +44,7 @@ __all__ = [
     "hyperplanes",
     "torque_domain",
     "BoundaryPlane",
+    "ClosedForm",
     "closed_form",
 ]
 
@@ -319,56 +321,123 @@ def _vertices(A, xi, planes, both_senses):
 
 @dataclass(frozen=True)
 class BoundaryPlane:
-    """One boundary hyperplane of Eq. 23 for k = n + 1, in closed form.
+    """One boundary hyperplane of Eq. 23 in closed form, in full and by named minors.
 
-    With drives i and j left out, c·τ lies between the two values
-    (c·A_i) ξ̂_i and (c·A_j) ξ̂_j, whose coefficients are ± the maximal minors
-    |A without column j| and |A without column i| (Eq. 23–24): one is
-    positive and one negative when μ > 0.
+    With the drives in ``omitted`` left out of its spanning set, c·τ lies
+    between Σ min(0, c·A_j) ξ̂_j and Σ max(0, c·A_j) ξ̂_j over those drives.
+    For k = n + 1 that is the pair (i, j): c·τ lies between (c·A_i) ξ̂_i and
+    (c·A_j) ξ̂_j, whose coefficients are ± the maximal minors |A_j| and |A_i|
+    (Eq. 23–24); one is positive and one negative when μ > 0.
 
     Attributes
     ----------
     omitted : tuple of int
-        The 1-based pair (i, j), i < j.
+        The 1-based drives that bound the hyperplane; (i, j), i < j, for k = n + 1.
     normal : sympy.ImmutableMatrix
-        c_r = (−1)^(r+1) |A_ij without row r| (Eq. 22).
+        c_r = (−1)^(r+1) |A^r_ij| (Eq. 22), in full.
     coefficients : tuple of sympy.Expr
-        (c·A_i, c·A_j).
+        c·A_j for the omitted drives, in full.
+    named_normal, named_coefficients : tuple of sympy.Expr
+        The same by the names of :attr:`ClosedForm.definitions`.
     """
 
-    omitted: tuple[int, int]
+    omitted: tuple[int, ...]
     normal: sympy.ImmutableMatrix
-    coefficients: tuple[sympy.Expr, sympy.Expr]
+    coefficients: tuple[sympy.Expr, ...]
+    named_normal: tuple[sympy.Expr, ...] = ()
+    named_coefficients: tuple[sympy.Expr, ...] = ()
 
-    def bounds(self, limits=None) -> tuple[sympy.Expr, sympy.Expr]:
-        """The two values c·A_i ξ̂_i and c·A_j ξ̂_j that c·τ lies between."""
+    def bounds(self, limits=None, *, named: bool = False) -> tuple[sympy.Expr, ...]:
+        """The values (c·A_j) ξ̂_j of the omitted drives; for k = n + 1 c·τ lies between the two."""
         xi = limits or limit_symbols(max(self.omitted))
-        i, j = self.omitted
-        return self.coefficients[0] * xi[i - 1], self.coefficients[1] * xi[j - 1]
+        coefficients = self.named_coefficients if named else self.coefficients
+        return tuple(d * xi[j - 1] for d, j in zip(coefficients, self.omitted))
 
-    def latex(self) -> str:
-        r"""``c^T \tau`` between the two bounds, as LaTeX."""
-        i, j = self.omitted
-        lhs = sympy.latex(facet_expression(self.normal, _tau_symbols(len(self.normal))))
-        a, b = (sympy.latex(x) for x in self.coefficients)
-        pair = rf"\left({a}\right)\hat\xi_{{{i}}},\ \left({b}\right)\hat\xi_{{{j}}}"
-        return rf"\min\left({pair}\right) \le {lhs} \le \max\left({pair}\right)"
+    def expression(self, *, named: bool = False, torques=None) -> sympy.Expr:
+        """cᵀτ, in full or by name."""
+        return facet_expression(list(self.named_normal if named else self.normal), torques)
+
+    def latex(self, *, named: bool = False) -> str:
+        r"""``c^T \tau`` between its bounds, as LaTeX (by name with ``named``)."""
+        normal = self.named_normal if named else self.normal
+        lhs = sympy.latex(facet_expression(list(normal), _tau_symbols(len(normal))), symbol_names=_latex_names(normal))
+        terms = [
+            (sympy.latex(d, symbol_names=_latex_names([d])), j)
+            for d, j in zip(self.named_coefficients if named else self.coefficients, self.omitted)
+        ]
+        if len(terms) == 2:
+            pair = r",\ ".join(rf"\left({d}\right)\hat\xi_{{{j}}}" for d, j in terms)
+            return rf"\min\left({pair}\right) \le {lhs} \le \max\left({pair}\right)"
+        low = " + ".join(rf"\min\left(0, {d}\right)\hat\xi_{{{j}}}" for d, j in terms)
+        high = " + ".join(rf"\max\left(0, {d}\right)\hat\xi_{{{j}}}" for d, j in terms)
+        return rf"{low} \le {lhs} \le {high}"
 
     def to_dict(self) -> dict:
-        """The JSON form: the omitted pair, the normal and the two coefficients as strings."""
+        """The JSON form: the omitted drives, the normal, the coefficients and bounds, in full and by name."""
         return {
             "omitted": list(self.omitted),
             "normal": [exact_str(x) for x in self.normal],
             "coefficients": [exact_str(x) for x in self.coefficients],
             "bounds": [exact_str(x) for x in self.bounds()],
+            "normal_named": [exact_str(x) for x in self.named_normal],
+            "coefficients_named": [exact_str(x) for x in self.named_coefficients],
+            "bounds_named": [exact_str(x) for x in self.bounds(named=True)],
         }
 
 
-def closed_form(A) -> tuple[BoundaryPlane, ...]:
-    """The n(n+1)/2 boundary hyperplanes of Eq. 22–24 for an n × (n+1) A.
+def _latex_names(exprs) -> dict:
+    return {x: name_latex(x) for e in exprs for x in sympy.sympify(e).free_symbols}
 
-    Works for a symbolic A (entries a_ij or tooth ratios): every normal entry
-    and coefficient is a sub-matrix determinant, factored.
+
+@dataclass(frozen=True)
+class ClosedForm:
+    """The boundary hyperplanes of D̂ of a symbolic A with the minors they share, by name.
+
+    A sequence of :class:`BoundaryPlane` (``len``, indexing, iteration), with
+    the ``definitions`` (name → expression) their named forms use.
+    """
+
+    planes: tuple[BoundaryPlane, ...]
+    definitions: dict
+
+    def __len__(self) -> int:
+        return len(self.planes)
+
+    def __iter__(self):
+        return iter(self.planes)
+
+    def __getitem__(self, index):
+        return self.planes[index]
+
+    def to_dict(self) -> dict:
+        """``{"definitions": {name: expression}, "planes": [...]}``, exact strings."""
+        return {"definitions": {str(s): exact_str(x) for s, x in self.definitions.items()},
+                "planes": [p.to_dict() for p in self.planes]}
+
+    def to_text(self) -> str:
+        """One hyperplane a line by name, then the "where" block of the definitions."""
+        lines = []
+        for p in self.planes:
+            values = ", ".join(sympy.sstr(b) for b in p.bounds(named=True))
+            lines.append(f"omitting drives {p.omitted}: {sympy.sstr(p.expression(named=True))} between {values}")
+        if self.definitions:
+            lines.append("where")
+            lines += [f"  {s} = {sympy.sstr(x)}" for s, x in self.definitions.items()]
+        return "\n".join(lines) + "\n"
+
+    def to_latex(self) -> str:
+        """The hyperplanes by name and their definitions, as a LaTeX fragment (amsmath)."""
+        where = [(name_latex(s), sympy.latex(x, symbol_names=_latex_names([x]))) for s, x in self.definitions.items()]
+        return render("closed_form.tex", rows=[p.latex(named=True) for p in self.planes], where=where)
+
+
+def closed_form(A) -> ClosedForm:
+    """The boundary hyperplanes of Eq. 22–24 for a symbolic n × k A, by named minors.
+
+    Every normal entry is an (n−1)×(n−1) minor and every coefficient c·A_j an
+    n × n minor (:func:`synthesis.minors.minor_form`): numbers and monomials
+    are written out, other minors are named once and shared.  For k = n + 1
+    there are n(n+1)/2 hyperplanes, one per omitted pair (i, j).
 
     Examples
     --------
@@ -376,16 +445,22 @@ def closed_form(A) -> tuple[BoundaryPlane, ...]:
     >>> p = closed_form(a)[0]
     >>> p.omitted, list(p.normal), p.coefficients
     ((1, 2), [a23, -a13], (a11*a23 - a13*a21, a12*a23 - a13*a22))
+    >>> p.named_coefficients, closed_form(a).definitions[p.named_coefficients[0]]
+    ((D2, D1), a11*a23 - a13*a21)
     """
     A = sympy.ImmutableMatrix(A)
     n, k = A.shape
-    if k != n + 1:
-        raise InputError(f"the closed form of Eq. 23 needs k = n + 1 drives; this matrix has n = {n}, k = {k}")
-    out = []
-    for i, j in itertools.combinations(range(k), 2):
-        keep = [s for s in range(k) if s not in (i, j)]
-        c = _cofactor_normal(A[:, keep])
-        # c·a = det[A_S | a] up to the sign (−1)^(n+1) of moving a to the last column
-        coeff = tuple((-1) ** (n + 1) * _det(A[:, keep + [s]]) for s in (i, j))
-        out.append(BoundaryPlane((i + 1, j + 1), sympy.ImmutableMatrix(c), coeff))
-    return tuple(out)
+    if k < n + 1:
+        raise InputError(f"the closed form of Eq. 23 needs k >= n + 1 drives; this matrix has n = {n}, k = {k}")
+    form = minor_form(A)
+    planes = tuple(
+        BoundaryPlane(
+            p.omitted,
+            sympy.ImmutableMatrix([form.expand(c) for c in p.normal]),
+            tuple(form.expand(d) for d in p.coefficients),
+            p.normal,
+            p.coefficients,
+        )
+        for p in form.planes
+    )
+    return ClosedForm(planes, form.definitions)

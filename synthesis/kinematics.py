@@ -9,11 +9,28 @@ they can be solved one at a time: a mesh with a single unknown left is
 solved and substituted into the rest, the output end of every line first.
 Whatever is left (a train that is not a chain) goes to
 :func:`sympy.linsolve`.  The inputs φ = B θ give B(N) and A(N) = Bᵀ (Eq. 4–5).
+
+Stage ratios (DESIGN.md §9): every gear stage of line j gets a ratio
+ρ_{j,s} = N_driven / N_driving, s = 1, 2, … from the motor outward.  A
+motor reduction and each mesh of a compound idler are stages of their own;
+a simple idler does not make one (its wheel cancels).  Each circuit
+equation depends on its mesh's ratio only, so A(N) is A(ρ) with every ratio
+put back, and A(ρ) is a signed product of ratios entry by entry.
+
+References
+----------
+Chang & Tsai (1993), Eq. 4–5 (φ = Bθ, A = Bᵀ) and Eq. 15 (A in tooth numbers).
+
+See Also
+--------
+synthesis.construction : the mechanisms whose A this computes.
+synthesis.statics, synthesis.minors : what is done with A next.
 """
 
 from __future__ import annotations
 
 import functools
+from dataclasses import dataclass
 
 import sympy
 
@@ -26,6 +43,9 @@ __all__ = [
     "circuit_equations",
     "input_relations",
     "structure_matrix",
+    "StageRatio",
+    "stage_ratios",
+    "structure_matrix_ratios",
     "substitute_teeth",
     "singular_drives",
 ]
@@ -197,6 +217,101 @@ def structure_matrix(mechanism: Mechanism) -> sympy.ImmutableMatrix:
     """
     forms = _input_forms(mechanism)
     return sympy.ImmutableMatrix([[_entry(f.get(t, 0)) for f in forms] for t in joint_angles(mechanism.dof)])
+
+
+@dataclass(frozen=True)
+class StageRatio:
+    """One gear stage of a transmission line and its ratio ρ_{j,s}.
+
+    Attributes
+    ----------
+    line, stage : int
+        j (the drive) and s (1 at the motor).
+    driving, driven : str
+        The tooth symbols of the stage's first and last wheel.
+    idlers : tuple of str
+        The wheels of simple idlers inside the stage (they cancel).
+    """
+
+    line: int
+    stage: int
+    driving: str
+    driven: str
+    idlers: tuple[str, ...] = ()
+
+    @property
+    def symbol(self) -> sympy.Symbol:
+        """``rho<j>_<s>``, a positive symbol."""
+        return sympy.Symbol(f"rho{self.line}_{self.stage}", positive=True)
+
+    @property
+    def teeth(self) -> sympy.Expr:
+        """N_driven / N_driving."""
+        return tooth_symbol(self.driven) / tooth_symbol(self.driving)
+
+    @property
+    def latex(self) -> str:
+        r"""``\rho_{j,s}``."""
+        return rf"\rho_{{{self.line},{self.stage}}}"
+
+
+def stage_ratios(mechanism: Mechanism) -> tuple[StageRatio, ...]:
+    """The gear stages of every line, drive by drive, from the motor outward.
+
+    Examples
+    --------
+    >>> from synthesis.construction import add_idler, add_reduction, transmission_line
+    >>> stage_ratios(add_reduction(transmission_line((1, 2)), 1))
+    (StageRatio(line=1, stage=1, driving='N1', driven='N2', idlers=()), StageRatio(line=1, stage=2, driving='N3', driven='N4', idlers=()))
+    >>> [(r.symbol, r.teeth) for r in stage_ratios(add_idler(transmission_line((1, 2)), 1, 1))]
+    [(rho1_1, N3/N1)]
+    """
+    out: list[StageRatio] = []
+    stage: list[dict] = []
+
+    def close() -> None:
+        if stage:
+            inner = tuple(d["wheel_q"] for d in stage[:-1])
+            s = sum(1 for r in out if r.line == stage[0]["line"]) + 1
+            out.append(StageRatio(stage[0]["line"], s, stage[0]["wheel_p"], stage[-1]["wheel_q"], inner))
+        stage.clear()
+
+    for d in mechanism.meshes():
+        if not (stage and stage[-1]["line"] == d["line"] and stage[-1]["wheel_q"] == d["wheel_p"]):
+            close()
+        stage.append(d)
+    close()
+    return tuple(out)
+
+
+def structure_matrix_ratios(mechanism: Mechanism, A: sympy.Matrix | None = None) -> sympy.ImmutableMatrix:
+    """A in the stage ratios: every entry a signed product of ρ_{j,s}.
+
+    Each driving wheel is put to 1 and each driven wheel to its ratio (a
+    simple idler's wheel to 1), which leaves A unchanged because every
+    circuit equation depends on its mesh's ratio only.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    A : sympy.Matrix, optional
+        Its :func:`structure_matrix`, when already computed.
+
+    Examples
+    --------
+    >>> from synthesis.construction import basic_mechanism
+    >>> from synthesis.patterns import pattern_from_name
+    >>> structure_matrix_ratios(basic_mechanism(pattern_from_name("g2s-2")))
+    Matrix([
+    [      1, 1, 0],
+    [-rho1_1, 0, 1]])
+    """
+    A = structure_matrix(mechanism) if A is None else A
+    put = {}
+    for r in stage_ratios(mechanism):
+        put.update({tooth_symbol(w): sympy.Integer(1) for w in (r.driving, *r.idlers)})
+        put[tooth_symbol(r.driven)] = r.symbol
+    return sympy.ImmutableMatrix(A.xreplace(put).applyfunc(_entry))
 
 
 def substitute_teeth(A: sympy.Matrix, teeth: dict[str, int]) -> sympy.ImmutableMatrix:

@@ -1,0 +1,250 @@
+"""The minors of a structure matrix by name: the compact form of Eq. 22–25.
+
+Every boundary hyperplane of the available joint-torque domain D̂ is spanned
+by a set S of n − 1 columns of A.  Its normal's coefficients are the
+(n−1)×(n−1) minors of A_S (the cofactors of Eq. 22), and c·A_j is, up to
+sign, the n × n minor of the columns S ∪ {j} (Eq. 23–24).  For k = n + 1 the
+hyperplane that leaves out drives i and j has
+
+    c_r = (−1)^(r+1) |A^r_ij|,   c·A_i = ±|A_j|,   c·A_j = ±|A_i|,
+
+with |A_j| the maximal minor without column j, and μ_j ∝ (−1)^(j+1) |A_j|
+(Cramer's rule) gives the drive's sign σ_j (DESIGN.md §9).
+
+Naming rules (the choices where DESIGN.md is silent):
+
+* a minor that is a number or a signed monomial (a product of powers of
+  symbols) is written out: sparse patterns keep their short form, and a
+  numeric A (the experimental arm, Eq. 19) gets no names at all;
+* any other minor gets a name when first met: ``D<j>`` for |A_j| and
+  ``M<r>_<ij>`` for |A^r_ij| when k = n + 1; ``D_<T>`` and ``M<r>_<S>`` by
+  the kept columns T, S when k > n + 1 (indices joined, by ``_`` when k ≥ 10);
+* equal minors share the first name, a minor equal to minus a named one is
+  written ``-name``, and zero minors vanish;
+* a definition is the expanded minor with its monomial content pulled out
+  (:func:`sympy.factor_terms`; a full factorisation is too slow at the
+  scale of the 4-DOF catalog).
+
+References
+----------
+Chang & Tsai (1993), Eq. 11 (μ), Eq. 19 (n = 2), Eq. 22–25 (the facets of D̂
+by the minors of A).
+
+See Also
+--------
+synthesis.kinematics : A in stage ratios (:func:`structure_matrix_ratios`).
+synthesis.domain : the same hyperplanes, numerically and in full.
+synthesis.catalog : the minor form of every catalog entry.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import sympy
+from sympy.polys.matrices import DomainMatrix
+
+__all__ = ["NamedPlane", "MinorForm", "minor_form", "expand_names", "name_latex"]
+
+
+def _index(columns, k: int) -> str:
+    return ("_" if k >= 10 else "").join(str(c + 1) for c in columns)
+
+
+class _Namer:
+    """The names given so far: polynomial → name, in the order they were met."""
+
+    def __init__(self, ring):
+        self.ring = ring
+        self.names: dict = {}
+        self.definitions: dict[sympy.Symbol, sympy.Expr] = {}
+
+    def name(self, value, label: str) -> sympy.Expr:
+        """The minor as written: a number, a monomial, ``name`` or ``-name``."""
+        if not value:
+            return sympy.Integer(0)
+        expr = self.ring.to_sympy(value)
+        if not isinstance(expr, sympy.Add):
+            return expr
+        for sign in (1, -1):
+            if sign * value in self.names:
+                return sign * self.names[sign * value]
+        symbol = sympy.Symbol(label)
+        self.names[value] = symbol
+        self.definitions[symbol] = sympy.factor_terms(expr)
+        return symbol
+
+
+@dataclass(frozen=True)
+class NamedPlane:
+    """One boundary hyperplane of D̂ with its minors by name.
+
+    Attributes
+    ----------
+    spanning : tuple of int
+        The 1-based drives S whose columns span it (c·A_j = 0).
+    omitted : tuple of int
+        The other drives, those that bound it.
+    normal : tuple of sympy.Expr
+        c, entries numbers, monomials or names.
+    coefficients : tuple of sympy.Expr
+        c·A_j for the omitted drives, in their order.
+    """
+
+    spanning: tuple[int, ...]
+    omitted: tuple[int, ...]
+    normal: tuple[sympy.Expr, ...]
+    coefficients: tuple[sympy.Expr, ...]
+
+
+@dataclass(frozen=True)
+class MinorForm:
+    """The boundary hyperplanes of D̂ of a symbolic A, by named minors.
+
+    Attributes
+    ----------
+    planes : tuple of NamedPlane
+        For k = n + 1 one per omitted pair (i, j), lexicographically; for
+        k > n + 1 one per spanning set S that spans a hyperplane.
+    maximal : tuple of sympy.Expr
+        |A_j| for k = n + 1 (by name), else empty.
+    definitions : dict
+        name → definition, in the order the names were met.
+    """
+
+    planes: tuple[NamedPlane, ...]
+    maximal: tuple[sympy.Expr, ...]
+    definitions: dict
+
+    def expand(self, expr: sympy.Expr) -> sympy.Expr:
+        """``expr`` with every name replaced by its definition."""
+        return expand_names(expr, self.definitions)
+
+    def null_vector(self) -> tuple[sympy.Expr, ...]:
+        """μ_j = (−1)^(j+1) |A_j| (Cramer's rule), by name; k = n + 1 only."""
+        return tuple((-1) ** j * d for j, d in enumerate(self.maximal))
+
+
+def expand_names(expr, definitions: dict) -> sympy.Expr:
+    """Replace names by their definitions, repeatedly, until none is left.
+
+    >>> a, b, D1 = sympy.symbols("a b D1")
+    >>> expand_names(2 * D1, {D1: a - b})
+    2*a - 2*b
+    """
+    expr = sympy.sympify(expr)
+    names = set(definitions)
+    for _ in range(len(definitions) + 1):
+        if not expr.free_symbols & names:
+            return expr
+        expr = expr.xreplace(definitions)
+    raise ValueError("the definitions refer to each other in a cycle")
+
+
+def name_latex(name: sympy.Symbol) -> str:
+    r"""The LaTeX of a name: ``\rho_{j,s}``, ``\Delta_{j}``, ``\Delta^{(r)}_{ij}``, ``\sigma_{j}``, ``\hat{\xi}_{j}``.
+
+    >>> name_latex(sympy.Symbol("M2_13")), name_latex(sympy.Symbol("rho1_2"))
+    ('\\Delta^{(2)}_{13}', '\\rho_{1,2}')
+    """
+    text = str(name)
+    if text.startswith("rho"):
+        j, s = text[3:].split("_", 1)
+        return rf"\rho_{{{j},{s}}}"
+    if text.startswith("D"):
+        return rf"\Delta_{{{text[1:].lstrip('_')}}}"
+    if text.startswith("M"):
+        r, cols = text[1:].split("_", 1)
+        return rf"\Delta^{{({r})}}_{{{cols}}}"
+    if text.startswith("sigma"):
+        return rf"\sigma_{{{text[5:]}}}"
+    if text.startswith("xi"):
+        return rf"\hat{{\xi}}_{{{text[2:]}}}"
+    return sympy.latex(name)
+
+
+def minor_form(A) -> MinorForm:
+    """The hyperplanes of D̂ = {Aξ : 0 ≤ ξ ≤ ξ̂} by named minors (Eq. 22–25).
+
+    Parameters
+    ----------
+    A : matrix-like, n × k, k ≥ n + 1, entries polynomials in their symbols
+        (for example in stage ratios) or numbers.
+
+    Returns
+    -------
+    MinorForm
+
+    Examples
+    --------
+    >>> a = sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23"))
+    >>> f = minor_form(a)
+    >>> f.planes[0].normal, f.planes[0].coefficients, f.maximal
+    ((a23, -a13), (D2, D1), (D1, D2, D3))
+    >>> f.definitions[sympy.Symbol("D1")]
+    a12*a23 - a13*a22
+    """
+    A = sympy.Matrix(A)
+    n, k = A.shape
+    dm = DomainMatrix.from_Matrix(A)
+    ring, rows = dm.domain, dm.to_list()
+    namer = _Namer(ring)
+    cache: dict = {}
+
+    def det(rs: tuple, cs: tuple):
+        """The minor of rows rs and columns cs, by Laplace along the first row (memoised)."""
+        if not rs:
+            return ring.one
+        key = (rs, cs)
+        if key not in cache:
+            total = ring.zero
+            for t, c in enumerate(cs):
+                if rows[rs[0]][c]:
+                    total += (-1) ** t * rows[rs[0]][c] * det(rs[1:], cs[:t] + cs[t + 1:])
+            cache[key] = total
+        return cache[key]
+
+    all_rows = tuple(range(n))
+    maximal = ()
+    if k == n + 1:
+        maximal = tuple(namer.name(det(all_rows, tuple(c for c in range(k) if c != j)), f"D{j + 1}") for j in range(k))
+    planes, seen = [], []
+    order = sorted(itertools.combinations(range(k), n - 1), key=lambda S: [j for j in range(k) if j not in S])
+    for S in order:
+        out = tuple(j for j in range(k) if j not in S)
+        cof = [(-1) ** r * det(all_rows[:r] + all_rows[r + 1:], S) for r in range(n)]
+        if not any(cof):
+            continue
+        # c·A_j = Σ_r c_r a_rj, computed in the ring (an (n)×(n) minor up to sign)
+        along = [sum((cof[r] * rows[r][j] for r in range(n)), ring.zero) for j in range(k)]
+        if k > n + 1:
+            if any(_parallel(cof, other) for other in seen):
+                continue
+            seen.append(cof)
+        label = _index(out, k) if k == n + 1 else _index(S, k)
+        normal = tuple(namer.name(c * (-1) ** r, f"M{r + 1}_{label}") * (-1) ** r for r, c in enumerate(cof))
+        coefficients = tuple(_coefficient(namer, along[j], S, j, n, k) for j in out)
+        spanning = tuple(j + 1 for j in range(k) if not along[j])
+        planes.append(NamedPlane(spanning, tuple(j + 1 for j in out), normal, coefficients))
+    return MinorForm(tuple(planes), maximal, dict(namer.definitions))
+
+
+def _parallel(a: list, b: list) -> bool:
+    """Whether two normals differ by a non-zero number only (the same inequality, scaled)."""
+    fa, fb = next(c for c in a if c), next(c for c in b if c)
+    if any(bool(x) != bool(y) for x, y in zip(a, b)) or (hasattr(fa, "LC") and fa * fb.LC != fb * fa.LC):
+        return False
+    return all(x * fb == y * fa for x, y in zip(a, b))
+
+
+def _coefficient(namer: _Namer, value, S: tuple, j: int, n: int, k: int) -> sympy.Expr:
+    """c·A_j by name: (−1)^(n+1) det[A_S | A_j], a maximal minor (k = n + 1) or the minor of S ∪ {j}."""
+    T = tuple(sorted(S + (j,)))
+    if k == n + 1:
+        label = f"D{next(c for c in range(k) if c not in T) + 1}"
+    else:
+        label = f"D_{_index(T, k)}"
+    # the named minor is det A_T; c·A_j = sign · det A_T
+    sign = (-1) ** (n + 1) * (-1) ** sum(1 for s in S if s > j)
+    return sign * namer.name(sign * value, label)
