@@ -30,25 +30,29 @@ import os
 import re
 import shutil
 import subprocess
+import sys
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Callable
 
 import sympy
+from sympy.printing.latex import LatexPrinter
 
 from .construction import basic_mechanism
 from .diagrams import to_dot
-from .domain import closed_form, limit_symbols, torque_domain
+from .domain import limit_symbols
 from .io import InputError, atomic_directory, exact_rows, exact_str
-from .kinematics import structure_matrix
+from .kinematics import stage_ratios, structure_matrix, structure_matrix_ratios
+from .minors import MinorForm, expand_names, minor_form, name_latex
 from .patterns import Pattern, admissible_patterns, family_latex
 from .sketch import sketch_svg
 from .failsafe import failsafe
-from .statics import null_space, null_vector
+from .statics import null_space
 from .templating import render
 
-__all__ = ["catalog_entry", "build_catalog", "catalog_schema", "compile_latex", "render_dot"]
+__all__ = ["catalog_entry", "build_catalog", "catalog_schema", "compile_latex", "render_dot", "least_coupled",
+           "where_lines"]
 
 #: Fixed dates, so that the PDFs of pdflatex and of Graphviz's cairo are the
 #: same bytes on every run.
@@ -65,22 +69,60 @@ def _sign(x: sympy.Expr) -> str:
     return "?"
 
 
+def _latex(x: sympy.Expr) -> str:
+    return sympy.latex(x, symbol_names={s: name_latex(s) for s in x.free_symbols})
+
+
+#: Visible characters of a displayed line of catalog.tex (10 pt, A4, 2 cm margins).
+LINE_WIDTH = 80
+
+
+def _visible(tex: str) -> int:
+    return len(re.sub(r"\\[a-zA-Z]+|[{}_^ ]", "", tex))
+
+
+def where_lines(expr: sympy.Expr, width: int = LINE_WIDTH) -> list[str]:
+    """A definition's LaTeX in lines of at most ``width`` visible characters, broken before a + or −.
+
+    >>> a, b, c = sympy.symbols("a b c")
+    >>> where_lines(a * (b + c), width=3)
+    ['a (b', '+ c)']
+    """
+    printer = LatexPrinter({"symbol_names": {s: name_latex(s) for s in expr.free_symbols}})
+    inner = next((f for f in sympy.Mul.make_args(expr) if isinstance(f, sympy.Add)), None)
+    if inner is None or _visible(printer.doprint(expr)) <= width:
+        return [printer.doprint(expr)]
+    outside = sympy.Mul(*(f for f in sympy.Mul.make_args(expr) if f is not inner))
+    head = "" if outside == 1 else ("-" if outside == -1 else printer.doprint(outside) + " ")
+    pieces = []
+    for t in printer._as_ordered_terms(inner):
+        negative = t.could_extract_minus_sign()
+        pieces.append(("- " if negative else "+ ") + printer.doprint(-t if negative else t))
+    pieces[0] = head + "(" + pieces[0].removeprefix("+ ")
+    pieces[-1] += ")"
+    lines = [pieces[0]]
+    for piece in pieces[1:]:
+        if _visible(lines[-1] + piece) > width:
+            lines.append(piece)
+        else:
+            lines[-1] += " " + piece
+    return lines
+
+
 def _inequality(normal, lower, upper, **extra) -> dict:
-    """One boundary inequality, as sympy strings and as LaTeX."""
+    """One boundary inequality by named minors, as sympy strings and as LaTeX."""
     tau = sympy.symbols(f"tau_1:{len(normal) + 1}")
     expression = sum(c * t for c, t in zip(normal, tau))
     plain = {t: sympy.Symbol(str(t).replace("_", "")) for t in tau}
-    names = {x: rf"\hat{{\xi}}_{{{str(x)[2:]}}}" for x in (lower.free_symbols | upper.free_symbols) if str(x).startswith("xi")}
-    names.update({x: rf"\sigma_{{{str(x)[5:]}}}" for x in (lower.free_symbols | upper.free_symbols) if str(x).startswith("sigma")})
     return {
         **extra,
         "normal": [exact_str(c) for c in normal],
-        "expression": exact_str(expression.subs(plain)),
+        "expression": exact_str(expression.xreplace(plain)),
         "lower": exact_str(lower),
         "upper": exact_str(upper),
-        "expression_latex": sympy.latex(expression),
-        "lower_latex": sympy.latex(lower, symbol_names=names),
-        "upper_latex": sympy.latex(upper, symbol_names=names),
+        "expression_latex": _latex(expression),
+        "lower_latex": _latex(lower),
+        "upper_latex": _latex(upper),
     }
 
 
@@ -94,16 +136,40 @@ def _senses(mu: list) -> list[sympy.Expr]:
     ]
 
 
-def _ordered(a: sympy.Expr, b: sympy.Expr) -> tuple[sympy.Expr, sympy.Expr]:
-    """The lower and the upper of two bounds of opposite signs; Min and Max
-    (unevaluated: evaluating them is slow) where the signs are not known."""
-    if "-" in (_sign(a), _sign(b)) or "+" in (_sign(a), _sign(b)):
-        return (a, b) if _sign(a) == "-" or _sign(b) == "+" else (b, a)
+def _ordered(a: sympy.Expr, b: sympy.Expr, sa: str, sb: str) -> tuple[sympy.Expr, sympy.Expr]:
+    """The lower and the upper of two bounds of opposite signs (``sa``, ``sb``
+    their signs); Min and Max (unevaluated) where the signs are not known."""
+    if "-" in (sa, sb) or "+" in (sa, sb):
+        return (a, b) if sa == "-" or sb == "+" else (b, a)
     return sympy.Min(a, b, evaluate=False), sympy.Max(a, b, evaluate=False)
 
 
-def _boundary(A: sympy.Matrix, sigma: list | None) -> list[dict]:
-    """The symbolic boundary of the available joint-torque domain.
+def _facet_bound(terms: list, pick: str) -> sympy.Expr:
+    """Σ_j min(0, d_j) ξ̂_j (``pick="-"``) or Σ_j max(0, d_j) ξ̂_j, d_j by name with known signs."""
+    out = sympy.Integer(0)
+    for d, sign, xi in terms:
+        if sign == pick:
+            out += d * xi
+        elif sign == "?":
+            out += (sympy.Min if pick == "-" else sympy.Max)(0, d, evaluate=False) * xi
+    return out
+
+
+def _first_sign(normal: tuple, definitions: dict) -> int:
+    """−1 when the first non-zero normal entry, in tooth numbers, reads negative (the
+    sign rule of :func:`synthesis.domain.hyperplanes`), else 1."""
+    first = next(x for x in normal if x != 0)
+    if first.is_number:
+        return -1 if first.is_negative else 1
+    full = expand_names(first, definitions)
+    if full.is_positive is not None:
+        return 1 if full.is_positive else -1
+    full = sympy.factor_terms(sympy.cancel(full))
+    return -1 if full.could_extract_minus_sign() else 1
+
+
+def _boundary(form: MinorForm, definitions: dict, k: int, sigma: list | None) -> list[dict]:
+    """The symbolic boundary of the available joint-torque domain, by named minors.
 
     For k = n+1, Eq. 23 with the motor senses of Eq. 17 (μ > 0): on the
     hyperplane that omits drives i and j, c·τ lies between σ_i (c·A_i) ξ̂_i
@@ -112,16 +178,19 @@ def _boundary(A: sympy.Matrix, sigma: list | None) -> list[dict]:
     bounds are written with Min and Max.  For k > n+1, every facet of D̂ in
     the senses of the basic mechanism.
     """
-    k = A.cols
-    if sigma is None:
-        return [_inequality(q.normal, q.lower, q.upper, spanning=list(q.spanning))
-                for q in torque_domain(A).inequalities]
+    xi = limit_symbols(k)
+    sign = lambda x: _sign(form.expand(x))  # noqa: E731 - the sign of a named minor, from its ratios
     out = []
-    for plane in closed_form(A):
-        i, j = plane.omitted
-        a, b = plane.bounds(limit_symbols(k))
-        a, b = sigma[i - 1] * a, sigma[j - 1] * b
-        out.append(_inequality(plane.normal, *_ordered(a, b), omitted=[i, j]))
+    for plane in form.planes:
+        if sigma is None:
+            flip = _first_sign(plane.normal, definitions)
+            terms = [(flip * d, sign(flip * d), xi[j - 1]) for d, j in zip(plane.coefficients, plane.omitted)]
+            out.append(_inequality([flip * c for c in plane.normal], _facet_bound(terms, "-"),
+                                   _facet_bound(terms, "+"), spanning=list(plane.spanning)))
+            continue
+        (i, j), (di, dj) = plane.omitted, plane.coefficients
+        a, b = sigma[i - 1] * di * xi[i - 1], sigma[j - 1] * dj * xi[j - 1]
+        out.append(_inequality(plane.normal, *_ordered(a, b, sign(a), sign(b)), omitted=[i, j]))
     return out
 
 
@@ -131,11 +200,11 @@ def _failsafe(A: sympy.Matrix) -> dict:
     lost = failsafe(A, domains=False)
     survives = [x.backlash_control for x in lost]
     if not any(survives):
-        note = ("losing any one drive leaves every joint torque reachable with the other drives "
+        note = ("Losing any one drive leaves every joint torque reachable with the other drives "
                 "used in both senses, but backlash control is lost")
     else:
         kept = ", ".join(str(j + 1) for j, s in enumerate(survives) if s)
-        note = (f"losing any one drive leaves every joint torque reachable; backlash control "
+        note = (f"Losing any one drive leaves every joint torque reachable; backlash control "
                 f"survives the loss of drive(s) {kept}")
     reachable = all(x.every_torque_reachable for x in lost)  # R2: the remaining n columns keep rank n
     return {"every_torque_reachable": reachable, "backlash_control_survives": survives, "note": note}
@@ -148,39 +217,58 @@ def catalog_entry(pattern: Pattern) -> dict:
     -------
     dict
         ``data`` (the JSON entry: the enumeration fields plus
-        ``structure_matrix``, ``structure_matrix_latex``, ``null_vector``,
-        ``null_vector_signs``, ``boundary``, ``failsafe``, ``files``) and
-        ``dot`` and ``sketch`` (the texts of the two drawings).
+        ``structure_matrix`` (tooth numbers), ``structure_matrix_ratios``,
+        their LaTeX, ``definitions`` (stage ratios and named minors, each
+        with its LaTeX), ``null_vector``, ``null_vector_signs``, ``senses``,
+        ``boundary``, ``failsafe``, ``gear_wheels``,
+        ``motors_on_moving_links``, ``files``) and ``dot`` and ``sketch``
+        (the texts of the two drawings).
 
     Examples
     --------
     >>> from synthesis.patterns import pattern_from_name
     >>> e = catalog_entry(pattern_from_name("g2s-2"))["data"]
-    >>> e["structure_matrix"], e["null_vector_signs"]
-    ([['1', '1', '0'], ['-N2/N1', '0', '1']], ['+', '-', '+'])
+    >>> e["structure_matrix"], e["structure_matrix_ratios"], e["null_vector_signs"]
+    ([['1', '1', '0'], ['-N2/N1', '0', '1']], [['1', '1', '0'], ['-rho1_1', '0', '1']], ['+', '-', '+'])
+    >>> e["definitions"]
+    {'rho1_1': 'N2/N1'}
     """
     mechanism = basic_mechanism(pattern)
     A = structure_matrix(mechanism)
+    ratios = stage_ratios(mechanism)
+    R = structure_matrix_ratios(mechanism, A)
+    form = minor_form(R)
     n, k = A.shape
+    definitions = {r.symbol: r.teeth for r in ratios} | form.definitions
     data = pattern.to_dict()
     data["index"] = pattern.index
     data["structure_matrix"] = exact_rows(A)
     data["structure_matrix_latex"] = sympy.latex(A, mat_str="bmatrix", mat_delim="")
+    data["structure_matrix_ratios"] = exact_rows(R)
+    data["structure_matrix_ratios_latex"] = sympy.latex(
+        R, mat_str="bmatrix", mat_delim="", symbol_names={r.symbol: r.latex for r in ratios})
+    data["definitions"] = {str(x): exact_str(v) for x, v in definitions.items()}
+    data["definitions_latex"] = {str(x): [name_latex(x), _latex(v)] for x, v in definitions.items()}
+    data["gear_wheels"] = len({w for d in mechanism.meshes() for w in (d["wheel_p"], d["wheel_q"])})
+    data["motors_on_moving_links"] = sum(1 for mount, _ in mechanism.actuators if mount != "L0")
     sigma = None
     if k == n + 1:
-        mu = list(null_vector(A))
-        sigma = _senses(mu)
+        mu = list(form.null_vector())
+        first = _first_sign(mu, definitions)  # the sign rule of statics.null_vector
+        mu = [first * m for m in mu]
+        signs = [_sign(form.expand(m)) for m in mu]
+        sigma = _senses([form.expand(m) for m in mu])
         data.update(
             null_vector=[exact_str(m) for m in mu],
-            null_vector_signs=[_sign(m) for m in mu],
+            null_vector_signs=signs,
             senses=[exact_str(sympy.sign(m)) if x.is_Symbol else exact_str(x) for m, x in zip(mu, sigma)],
             senses_latex=[sympy.latex(x) for x in sigma],
         )
     else:
-        data.update(null_space_dimension=null_space(A).cols, null_vector=None, null_vector_signs=None,
+        data.update(null_space_dimension=null_space(R).cols, null_vector=None, null_vector_signs=None,
                     senses=None, senses_latex=None)
-    data["boundary"] = _boundary(A, sigma)
-    data["failsafe"] = _failsafe(A)
+    data["boundary"] = _boundary(form, definitions, k, sigma)
+    data["failsafe"] = _failsafe(R)
     data["files"] = {
         "dot": f"graphs/{pattern.name}.dot",
         "graph": f"graphs/{pattern.name}.svg",
@@ -302,28 +390,60 @@ def build_catalog(
         families: dict[str, int] = {}
         for e in entries:
             families[e["family"]] = families.get(e["family"], 0) + 1
+        least = least_coupled(entries)
+        for e in entries:
+            e["least_coupled"] = e["name"] in least
         catalog = {"dof": n, "drives": k, "count": len(entries), "families": families, "entries": entries}
         (tmp / "catalog.json").write_text(json.dumps(catalog, indent=1, ensure_ascii=False) + "\n")
         context = {"dof": n, "drives": k, "entries": entries, "families": families,
                    "family_latex": {e["family"]: family_latex(e["actuators_per_axis"]) for e in entries},
-                   "pdf_graphs": options.pdf}
+                   "pdf_graphs": options.pdf,
+                   "least": {f: [e["name"] for e in entries if e["family"] == f and e["least_coupled"]] for f in families},
+                   "where": {e["name"]: _where(e) for e in entries}}
         (tmp / "index.md").write_text(render("catalog.md", templates, **context))
         (tmp / "catalog.tex").write_text(render("catalog.tex", templates, **context))
         if options.pdf:
-            compile_latex(tmp / "catalog.tex")
+            compile_latex(tmp / "catalog.tex", runs=1)
     return out
 
 
-def compile_latex(tex: Path) -> Path:
+def _where(entry: dict) -> list[tuple[str, list[str]]]:
+    """The "where" block of an entry: each name's LaTeX and its definition in lines."""
+    symbols = {name: sympy.Symbol(name, positive=name.startswith(("N", "rho"))) for name in entry["definitions"]}
+    out = []
+    for name, text in entry["definitions"].items():
+        expr = sympy.sympify(text, locals=symbols)
+        out.append((entry["definitions_latex"][name][0], where_lines(expr)))
+    return out
+
+
+def least_coupled(entries: list[dict]) -> set[str]:
+    """The least-coupled patterns of each family (Fig. 6): fewest non-zeros, then
+    fewest gear wheels, then fewest motors carried by moving links.
+
+    >>> sorted(least_coupled([{"name": "a-1", "family": "a", "nonzeros": 4, "gear_wheels": 2, "motors_on_moving_links": 0},
+    ...                       {"name": "a-2", "family": "a", "nonzeros": 5, "gear_wheels": 2, "motors_on_moving_links": 0}]))
+    ['a-1']
+    """
+    key = lambda e: (e["nonzeros"], e["gear_wheels"], e["motors_on_moving_links"])  # noqa: E731
+    best: dict[str, tuple] = {}
+    for e in entries:
+        best[e["family"]] = min(best.get(e["family"], key(e)), key(e))
+    return {e["name"] for e in entries if key(e) == best[e["family"]]}
+
+
+def compile_latex(tex: Path, *, runs: int = 2) -> Path:
     """Compile a standalone LaTeX file with pdflatex, reproducibly.
 
-    Runs twice (for references), in the file's folder, with fixed dates;
-    removes the auxiliary files; raises RuntimeError with the log's first
-    error when the compilation fails.
+    Runs ``runs`` times (twice for references), in the file's folder, with
+    fixed dates; says on stderr how many lines are too wide for the page
+    (overfull boxes: nothing is scaled down to fit); removes the auxiliary
+    files; raises RuntimeError with the log's first error when the
+    compilation fails.
     """
     tex = Path(tex)
     env = {**os.environ, **_REPRODUCIBLE}
-    for _ in range(2):
+    for _ in range(runs):
         done = subprocess.run(
             ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex.name],
             cwd=tex.parent, capture_output=True, text=True, env=env,
@@ -331,6 +451,10 @@ def compile_latex(tex: Path) -> Path:
         if done.returncode != 0:
             error = next((line for line in done.stdout.splitlines() if line.startswith("!")), "unknown error")
             raise RuntimeError(f"pdflatex failed on {tex.name}: {error}")
+    overfull = re.findall(r"^Overfull \\hbox \((.*?)pt too wide\)", done.stdout, flags=re.M)
+    if overfull:
+        print(f"{tex.name}: {len(overfull)} line(s) wider than the page, up to {max(map(float, overfull)):g} pt: "
+              "they are not scaled down", file=sys.stderr)
     for suffix in (".aux", ".log", ".out", ".toc"):
         tex.with_suffix(suffix).unlink(missing_ok=True)
     return tex.with_suffix(".pdf")

@@ -72,8 +72,20 @@ class _Namer:
                 return sign * self.names[sign * value]
         symbol = sympy.Symbol(label)
         self.names[value] = symbol
-        self.definitions[symbol] = sympy.factor_terms(expr)
+        self.definitions[symbol] = self.factored(value, expr)
         return symbol
+
+    def factored(self, value, expr: sympy.Expr) -> sympy.Expr:
+        """The minor with its monomial and numeric content pulled out."""
+        if not hasattr(value, "monoms"):
+            return sympy.factor_terms(expr)
+        terms = value.terms()
+        monomial = tuple(min(m[i] for m, _ in terms) for i in range(value.ring.ngens))
+        rest = value.ring.from_dict({tuple(e - g for e, g in zip(m, monomial)): c for m, c in terms})
+        content, rest = rest.primitive()
+        outside = [value.ring.domain.to_sympy(content)] if content != 1 else []
+        outside += [g ** e for g, e in zip(value.ring.symbols, monomial) if e]
+        return sympy.Mul(*outside, self.ring.to_sympy(rest), evaluate=False) if outside else expr
 
 
 @dataclass(frozen=True)

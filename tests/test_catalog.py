@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import jsonschema
@@ -43,8 +44,18 @@ def test_catalog_json_validates_and_holds_table_1(two_dof):
     assert eq15["structure_matrix"] == [["1", "1", "0"], ["-N2/N1", "0", "1"]]
     assert eq15["null_vector_signs"] == ["+", "-", "+"] and eq15["senses"] == ["1", "-1", "1"]
     for e in data["entries"]:
-        for key in ("dot", "graph", "sketch"):
-            assert (two_dof / e["files"][key]).stat().st_size > 200
+        dot = (two_dof / e["files"]["dot"]).read_text()
+        assert dot.startswith("graph") or dot.startswith("strict graph") or "graph" in dot.split("{")[0]
+        for key in ("graph", "sketch"):
+            root = ET.parse(two_dof / e["files"][key]).getroot()
+            assert root.tag.endswith("svg")
+            texts = "".join(t.text or "" for t in root.iter() if t.tag.endswith("text"))
+            assert "A1" in texts or "L0" in texts, (e["name"], key)
+    # Fig. 6 by hand from Table 1: fewest non-zeros in each family
+    assert [e["name"] for e in data["entries"] if e["least_coupled"]] == ["g3-2", "g2s-2"]
+    assert [e["nonzeros"] for e in data["entries"]] == [sum(map(sum, e["pattern"])) for e in data["entries"]] == [6, 5, 5, 4]
+    assert eq15["structure_matrix_ratios"] == [["1", "1", "0"], ["-rho1_1", "0", "1"]]
+    assert eq15["definitions"] == {"rho1_1": "N2/N1"}
 
 
 def test_symbolic_boundary_agrees_with_the_corner_images(two_dof):
@@ -55,11 +66,19 @@ def test_symbolic_boundary_agrees_with_the_corner_images(two_dof):
     data = json.loads((two_dof / "catalog.json").read_text())
     rnd = random.Random(7)
     for e in data["entries"]:
-        names = {}
-        parse = lambda text: sympy.sympify(text, locals=names)  # noqa: E731
+        names = {name: sympy.Symbol(name) for name in e["definitions"]}
+        defs = {}
+
+        def parse(text):
+            x = sympy.sympify(text, locals=names)
+            while x.free_symbols & set(defs):
+                x = x.xreplace(defs)
+            return x
+
         A = sympy.Matrix([[sympy.sympify(x) for x in row] for row in e["structure_matrix"]])
         symbols = sorted(A.free_symbols, key=str)
         names.update({str(s): sympy.Symbol(str(s), positive=True) for s in symbols})
+        defs.update({names[k]: sympy.sympify(v, locals=names) for k, v in e["definitions"].items()})
         for _ in range(4):
             values = {names[str(s)]: rnd.randint(10, 120) for s in symbols}
             limits = [rnd.randint(1, 9) for _ in range(A.cols)]
@@ -81,12 +100,27 @@ def test_symbolic_boundary_agrees_with_the_corner_images(two_dof):
                 assert min(at) == lower and max(at) == upper, (e["name"], q["expression"])
 
 
+def test_no_formula_is_scaled_down(tmp_path, capsys):
+    out = build_catalog(2, tmp_path / "c")
+    tex = (out / "catalog.tex").read_text()
+    assert "resizebox" not in tex and "scalebox" not in tex
+    assert "wider than the page" not in capsys.readouterr().err
+    # and a build that has to overflow says so on stderr
+    (tmp_path / "wide.tex").write_text("\\documentclass{article}\\begin{document}\n\\[" + "x+" * 200 + "x\\]\n\\end{document}\n")
+    compile_latex(tmp_path / "wide.tex", runs=1)
+    assert "1 line(s) wider than the page" in capsys.readouterr().err
+
+
 def test_latex_compiles_and_graphs_render(two_dof):
     assert (two_dof / "catalog.pdf").read_bytes().startswith(b"%PDF")
     assert b"<svg" in (two_dof / "graphs" / "g2s-2.svg").read_bytes()
     assert (two_dof / "graphs" / "g2s-2.pdf").read_bytes().startswith(b"%PDF")
     md = (two_dof / "index.md").read_text()
     assert "## g2s-2" in md and "![sketch of g2s-2](sketches/g2s-2.svg)" in md
+    assert "rho1_1 = N2/N1" in md and "| g2s | g2s-2 | 2 |" in md
+    tex = (two_dof / "catalog.tex").read_text()
+    assert r"\rho_{1,1} &= \frac{N_{2}}{N_{1}}" in tex
+    assert "Losing any one drive" in tex
 
 
 def test_builds_are_byte_identical_for_any_jobs(tmp_path, two_dof):
@@ -99,8 +133,12 @@ def test_interrupted_run_leaves_the_earlier_catalog(tmp_path):
     before = digest(target)
     proc = subprocess.Popen([sys.executable, "-m", "synthesis", "catalog", "--dof", "4", "--out", str(target)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    time.sleep(2.5)
-    assert proc.poll() is None, "the 4-DOF build (minutes) should still be running"
+    # synchronise on an event: the build has written its first file into its temporary folder
+    written = []
+    while not written and proc.poll() is None:
+        written = [p for t in tmp_path.glob(".cat.*.tmp") for p in (t / "graphs").glob("*")]
+        time.sleep(0.01)
+    assert written and proc.poll() is None, "the build should be midway, with a file written"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert digest(target) == before

@@ -1,0 +1,89 @@
+"""The minor form of Eq. 22-25: named minors substitute back to the full bounds exactly."""
+
+import random
+
+import pytest
+import sympy
+from sympy import Rational as R
+
+from synthesis.construction import basic_mechanism
+from synthesis.domain import closed_form, torque_domain
+from synthesis.kinematics import stage_ratios, structure_matrix, structure_matrix_ratios
+from synthesis.minors import expand_names, minor_form
+from synthesis.patterns import admissible_patterns
+
+EQ17 = sympy.Matrix([[R(1024, 25), R(-1024, 25), 0], [R(128, 25), 0, -24]])
+
+
+def _sample(n, k, count, seed):
+    patterns = list(admissible_patterns(n, k))
+    return random.Random(seed).sample(patterns, min(count, len(patterns)))
+
+
+def _teeth(form, mechanism, x):
+    """A named expression in tooth numbers: names, then ratios, substituted."""
+    return expand_names(x, form.definitions | {r.symbol: r.teeth for r in stage_ratios(mechanism)})
+
+
+@pytest.mark.parametrize("n", [2, 3, 4])
+def test_named_minors_substitute_back_to_the_determinants_in_tooth_numbers(n):
+    # independent: sympy's own Matrix.det of the sub-matrices of A(N)
+    k = n + 1
+    for pattern in _sample(n, k, 3 if n == 4 else 6, n):
+        m = basic_mechanism(pattern)
+        A = structure_matrix(m)
+        form = minor_form(structure_matrix_ratios(m, A))
+        assert all(str(s).isidentifier() for s in form.definitions)
+        for j, d in enumerate(form.maximal):
+            expected = A[:, [c for c in range(k) if c != j]].det(method="berkowitz")
+            assert sympy.cancel(_teeth(form, m, d) - expected) == 0
+        for plane in form.planes:
+            i, j = (x - 1 for x in plane.omitted)
+            keep = [c for c in range(k) if c not in (i, j)]
+            for r, c in enumerate(plane.normal):
+                minor = A[[q for q in range(n) if q != r], keep].det(method="berkowitz") if n > 1 else 1
+                assert sympy.cancel(_teeth(form, m, c) - (-1) ** r * minor) == 0
+            normal = sympy.Matrix([_teeth(form, m, c) for c in plane.normal])
+            for col, d in zip((i, j), plane.coefficients):
+                assert sympy.cancel(_teeth(form, m, d) - (normal.T * A[:, col])[0]) == 0
+                assert sympy.cancel((normal.T * A[:, [c for c in keep]])) == sympy.zeros(1, len(keep))
+
+
+@pytest.mark.parametrize("n", [2, 3])
+def test_k_above_n_plus_1_gives_the_hyperplanes_of_the_full_domain(n):
+    for pattern in _sample(n, n + 2, 4, 10 + n):
+        m = basic_mechanism(pattern)
+        A = structure_matrix(m)
+        form = minor_form(structure_matrix_ratios(m, A))
+        ours = [sympy.Matrix([_teeth(form, m, c) for c in p.normal]) for p in form.planes]
+        theirs = [q.normal for q in torque_domain(A).inequalities]
+        assert len(ours) == len(theirs)
+        parallel = lambda c, d: sympy.cancel(c * d.T - d * c.T) == sympy.zeros(n, n)  # noqa: E731
+        for c in theirs:  # the same hyperplanes, as often (a normal scaled by a ratio is kept, as there)
+            assert sum(parallel(c, d) for d in ours) == sum(parallel(c, d) for d in theirs) >= 1
+
+
+def test_eq_19_reads_as_in_the_paper():
+    form = closed_form(EQ17)
+    assert form.definitions == {}
+    rows = [(p.omitted, list(p.named_normal), p.bounds(named=True)) for p in form]
+    xi1, xi2, xi3 = sympy.symbols("xi1:4", positive=True)
+    # omitting (1, 2): 24 tau1 ... scaled by the cofactor -24; the paper's Eq. 19 after dividing it out
+    scaled = [(o, [x / next(y for y in c if y) for x in c], sorted(b / next(y for y in c if y) for b in bs))
+              for o, c, bs in rows]
+    assert sorted((c, sorted(map(str, b))) for _, c, b in scaled) == sorted([
+        ([1, -8], sorted(["-1024*xi2/25", "192*xi3"])),
+        ([1, 0], sorted(["-1024*xi2/25", "1024*xi1/25"])),
+        ([0, 1], sorted(["-24*xi3", "128*xi1/25"])),
+    ])
+    text = torque_domain(EQ17).text()
+    assert "-1024*xi2/25 <= tau1 - 8*tau2 <= 192*xi3" in text
+
+
+def test_equal_minors_share_a_name_and_zero_minors_vanish():
+    a, b, c = sympy.symbols("a b c")
+    form = minor_form(sympy.Matrix([[1, 1, 1, 0], [a, b, 0, 1], [a * c, b * c, 0, 0]]))
+    assert all(sympy.expand(v) != 0 for v in form.definitions.values())
+    values = [sympy.expand(v) for v in form.definitions.values()]
+    assert len(values) == len(set(values)) and not any(-v in values for v in values)
+    assert 0 in [x for p in form.planes for x in p.normal]
