@@ -32,7 +32,8 @@ from dataclasses import dataclass
 import sympy
 
 from .io import InputError, exact_str
-from .statics import _as_matrix, _broadcast, _det, _dm, _tidy
+from .analysis import Analysis, analyze
+from .exact import as_matrix, broadcast, cofactor_normal, det, domain_matrix, primitive_vector
 from .templating import render
 
 __all__ = [
@@ -66,29 +67,6 @@ def facet_expression(normal, torques=None) -> sympy.Expr:
     return sum(c * t for c, t in zip(normal, tau))
 
 
-def _primitive(c: list) -> list:
-    """Scale a normal: primitive integer when rational; first non-zero positive."""
-    if all(x.is_rational for x in c):
-        q = [sympy.Rational(x) for x in c]
-        c = [x * math.lcm(*[y.q for y in q]) for x in q]
-        g = math.gcd(*[int(x) for x in c])
-        c = [sympy.Integer(x / g) for x in c]
-    else:
-        c = [_tidy(x) for x in c]
-    first = next(x for x in c if x != 0)
-    if first.is_negative or (first.is_negative is None and first.could_extract_minus_sign()):
-        c = [-x for x in c]
-    return c
-
-
-def _cofactor_normal(A_S: sympy.Matrix) -> list:
-    """c with c·a = det[A_S | a] for every column a (Eq. 22's cofactors)."""
-    n = A_S.rows
-    if n == 1:
-        return [sympy.Integer(1)]
-    return [(-1) ** r * _det(A_S[[q for q in range(n) if q != r], :]) for r in range(n)]
-
-
 def hyperplanes(A) -> list[tuple[sympy.ImmutableMatrix, tuple[int, ...]]]:
     """The distinct facet normals of D̂ with the drives whose columns span each.
 
@@ -107,15 +85,15 @@ def hyperplanes(A) -> list[tuple[sympy.ImmutableMatrix, tuple[int, ...]]]:
     >>> [(list(c), s) for c, s in hyperplanes([[40, -40, 0], [5, 0, -24]])]
     [([1, 0], (3,)), ([0, 1], (2,)), ([1, -8], (1,))]
     """
-    A = _as_matrix(A, square=True)
+    A = as_matrix(A, square=True)
     n, k = A.shape
     seen, out = set(), []
     subsets = sorted(itertools.combinations(range(k), n - 1), key=lambda S: [j for j in range(k) if j not in S])
     for S in subsets:
-        c = _cofactor_normal(A[:, list(S)])
+        c = cofactor_normal(A[:, list(S)])
         if all(sympy.expand(x) == 0 for x in c):
             continue
-        c = _primitive(c)
+        c = primitive_vector(c)
         key = tuple(sympy.expand(x) for x in c)
         if key in seen:
             continue
@@ -176,6 +154,10 @@ class TorqueDomain:
         Empty when A is symbolic.
     both_senses : bool
         True for {Aξ : −ξ̂ ≤ ξ ≤ ξ̂}.
+    senses : str
+        The motor senses used: always A's as given, and whether they are
+        Eq. 17's (:attr:`synthesis.analysis.Analysis.senses`), which
+        :func:`~synthesis.sizing.size_actuators` needs for k = n + 1.
     """
 
     structure_matrix: sympy.ImmutableMatrix
@@ -183,6 +165,7 @@ class TorqueDomain:
     inequalities: tuple[Inequality, ...]
     vertices: tuple[sympy.ImmutableMatrix, ...]
     both_senses: bool = False
+    senses: str = "as given"
 
     def contains(self, torque) -> bool:
         """Whether τ satisfies every inequality (exactly; needs numeric limits).
@@ -198,6 +181,7 @@ class TorqueDomain:
         return {
             "inequalities": [q.to_dict() for q in self.inequalities],
             "vertices": [[_json_number(x) for x in v] for v in self.vertices],
+            "senses": self.senses,
         }
 
     def text(self) -> str:
@@ -230,12 +214,17 @@ def _tau_symbols(n: int):
     return sympy.symbols(f"tau_1:{n + 1}")
 
 
-def torque_domain(A, limits=None, both_senses: bool = False) -> TorqueDomain:
+def torque_domain(A, limits=None, *, both_senses: bool = False) -> TorqueDomain:
     """The available joint-torque domain: its facets and vertices (Eq. 19, 23).
+
+    The domain is that of the motor senses of A as given; ``senses`` in the
+    result says whether they are Eq. 17's (μ > 0), the senses in which
+    :func:`~synthesis.sizing.size_actuators` rates the drives.  Pass
+    ``analyze(A).sign_normalized()`` for the domain in Eq. 17's senses.
 
     Parameters
     ----------
-    A : matrix-like, n × k, k ≥ n + 1
+    A : matrix-like n × k (k ≥ n + 1), or an Analysis
     limits : sequence of k non-negative numbers, optional
         ξ̂; the symbols ``xi1 .. xik`` when omitted.
     both_senses : bool
@@ -264,9 +253,13 @@ def torque_domain(A, limits=None, both_senses: bool = False) -> TorqueDomain:
       (1024*xi1/25 - 1024*xi2/25, 128*xi1/25)
       (-1024*xi2/25, 0)
     """
-    A = _as_matrix(A, square=both_senses)
+    if both_senses and not isinstance(A, Analysis):
+        A, senses = as_matrix(A, square=True), "both senses: -xi_hat <= xi <= xi_hat"
+    else:
+        analysis = analyze(A)
+        A, senses = analysis.structure_matrix, analysis.senses
     n, k = A.shape
-    xi = limit_symbols(k) if limits is None else tuple(_broadcast(list(limits), k, "the limits"))
+    xi = limit_symbols(k) if limits is None else tuple(broadcast(list(limits), k, "the limits"))
     for j, x in enumerate(xi, start=1):
         if x.is_negative:
             raise InputError(f"limit {j} is negative ({x}); drive limits must be at least 0")
@@ -282,7 +275,7 @@ def torque_domain(A, limits=None, both_senses: bool = False) -> TorqueDomain:
             upper = sum(sympy.Max(0, d[j]) * xi[j] for j in range(k))
         inequalities.append(Inequality(c, lower, upper, spanning))
     vertices = () if A.free_symbols else _vertices(A, xi, planes, both_senses)
-    return TorqueDomain(A, xi, tuple(inequalities), vertices, both_senses)
+    return TorqueDomain(A, xi, tuple(inequalities), vertices, both_senses, senses)
 
 
 def _vertices(A, xi, planes, both_senses):
@@ -294,7 +287,7 @@ def _vertices(A, xi, planes, both_senses):
     for c, _ in planes:
         d = [(c.T * A[:, j])[0] for j in range(k)]
         masks.append((sum(1 << j for j in range(k) if d[j] > 0), sum(1 << j for j in range(k) if d[j] < 0)))
-    normals = _dm(sympy.Matrix.hstack(*[c for c, _ in planes]).T)
+    normals = domain_matrix(sympy.Matrix.hstack(*[c for c, _ in planes]).T)
     out = []
     for bits in itertools.product((0, 1), repeat=k):
         corner = sum(1 << j for j in range(k) if bits[j])
@@ -384,8 +377,8 @@ def closed_form(A) -> tuple[BoundaryPlane, ...]:
     out = []
     for i, j in itertools.combinations(range(k), 2):
         keep = [s for s in range(k) if s not in (i, j)]
-        c = _cofactor_normal(A[:, keep])
+        c = cofactor_normal(A[:, keep])
         # c·a = det[A_S | a] up to the sign (−1)^(n+1) of moving a to the last column
-        coeff = tuple((-1) ** (n + 1) * _det(A[:, keep + [s]]) for s in (i, j))
+        coeff = tuple((-1) ** (n + 1) * det(A[:, keep + [s]]) for s in (i, j))
         out.append(BoundaryPlane((i + 1, j + 1), sympy.ImmutableMatrix(c), coeff))
     return tuple(out)

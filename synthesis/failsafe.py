@@ -6,6 +6,19 @@ only when the remaining drives may push in both senses, so the torque domain
 becomes {A' ξ : −ξ̂ ≤ ξ ≤ ξ̂}.  Backlash control survives only when the
 remaining matrix still has a null vector free of zeros, which needs
 k − 1 ≥ n + 1, i.e. k ≥ n + 2.
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Sec. 7 (the
+   fail-safe argument), Sec. 3 (R2), Eq. 18–19 (the domain, here with the
+   drives in both senses).
+
+See Also
+--------
+synthesis.analysis : the analysis of A this starts from.
+synthesis.domain : the torque domains of the remaining drives.
+synthesis.statics : the ``synthesis statics`` report that tabulates this.
 """
 
 from __future__ import annotations
@@ -14,8 +27,9 @@ from dataclasses import dataclass
 
 import sympy
 
+from .analysis import analyze
 from .domain import TorqueDomain, torque_domain
-from .statics import _as_matrix, unidirectional_controllability
+from .exact import rank
 
 __all__ = ["LostDrive", "failsafe"]
 
@@ -59,12 +73,12 @@ class LostDrive:
         }
 
 
-def failsafe(A, limits=None, domains: bool = True) -> tuple[LostDrive, ...]:
+def failsafe(A, limits=None, *, domains: bool = True) -> tuple[LostDrive, ...]:
     """For each drive in turn, the arm with that drive lost (Sec. 7).
 
     Parameters
     ----------
-    A : matrix-like, n × k
+    A : matrix-like n × k, or an Analysis
     limits : sequence of k numbers, optional
         ξ̂ of all k drives; the lost drive's entry is dropped.
     domains : bool
@@ -82,17 +96,17 @@ def failsafe(A, limits=None, domains: bool = True) -> tuple[LostDrive, ...]:
     >>> [str(q.upper) for q in out[0].domain.inequalities]
     ['1024*xi1/25', '24*xi2']
     """
-    A = _as_matrix(A)
+    A = analyze(A).structure_matrix
     n, k = A.shape
     out = []
     for j in range(1, k + 1):
         keep = [s for s in range(k) if s != j - 1]
         rest = sympy.ImmutableMatrix(A[:, keep])
-        full = rest.free_symbols or rest.rank() == n
+        full = bool(rest.free_symbols) or rank(rest) == n
         domain = None
         if full and domains:
             sub = None if limits is None else [list(limits)[s] for s in keep]
             domain = torque_domain(rest, sub, both_senses=True)
-        control = bool(full) and k - 1 > n and unidirectional_controllability(rest).controllable
-        out.append(LostDrive(j, tuple(s + 1 for s in keep), rest, bool(full), domain, control))
+        control = full and k - 1 > n and not analyze(rest).dead_drives
+        out.append(LostDrive(j, tuple(s + 1 for s in keep), rest, full, domain, control))
     return tuple(out)

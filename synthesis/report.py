@@ -27,16 +27,15 @@ import sympy
 from .catalog import compile_latex, render_dot
 from .diagrams import to_dot
 from .domain import torque_domain
-from .dynamics import arm_from_table, effector_terms, equations_of_motion
+from .dynamics import effector_terms, equations_of_motion
 from .effector import derivation_latex, end_effector_ratings
 from .failsafe import failsafe
 from .io import InputError, atomic_directory, exact_rows, exact_str
 from .kinematics import singular_drives
 from .plots import figure_bytes, plot_actuator_box, plot_domain
-from .sizing import requirements_from_table, size_actuators
+from .sizing import size_actuators
 from .sketch import sketch_svg
 from .spec import MechanismSpec, load_spec
-from .statics import normalize_signs, null_vector
 from .templating import render
 
 __all__ = ["report_data", "build_report"]
@@ -66,23 +65,25 @@ def report_data(spec: MechanismSpec) -> dict:
     ['1', '3/2', '3']
     """
     symbolic = spec.structure_matrix()
-    A = spec.numeric_structure_matrix(symbolic)
-    n, k = A.shape
+    given = spec.analysis  # the one analysis of the spec's A (Eq. 16), handed on below
+    A = given.structure_matrix
+    n, k = given.shape
     if k != n + 1:
         raise InputError(f"{spec.source}: the report covers k = n + 1 drives; this mechanism has n = {n}, k = {k}")
-    normalized = normalize_signs(A)
-    An = normalized.structure_matrix
-    requirements = requirements_from_table(spec.requirements, n, spec.source, Path(spec.source).parent)
-    sizing = size_actuators(An, list(requirements.torques), requirements.objective) if requirements.torques else None
+    if given.why_not is not None:
+        raise InputError(f"{spec.source}: {given.why_not}")
+    analysis = given.sign_normalized()
+    An = analysis.structure_matrix
+    requirements = spec.required
+    sizing = size_actuators(analysis, list(requirements.torques), requirements.objective) if requirements.torques else None
     limits = list(sizing.actuator_limits) if sizing else None
     ratings = None
-    if spec.arm and requirements.pose is not None:
+    if spec.arm_model is not None and requirements.pose is not None:
         if requirements.accel is None or requirements.vel is None:
             raise InputError(f"{spec.source}: [requirements] with a pose needs accel and vel too")
-        arm = arm_from_table(spec.arm, spec.source)
-        terms = effector_terms(equations_of_motion(arm), list(requirements.pose))
+        terms = effector_terms(equations_of_motion(spec.arm_model), list(requirements.pose))
         ratings = end_effector_ratings(An, terms, requirements.accel, requirements.vel)
-    box = spec.requirements.get("box")
+    box = None if requirements.box is None else list(requirements.box)
     return {
         "title": spec.name or spec.pattern.name,
         "pattern": spec.pattern,
@@ -90,18 +91,19 @@ def report_data(spec: MechanismSpec) -> dict:
         "symbolic_latex": _latex(symbolic),
         "numeric": exact_rows(A),
         "numeric_latex": _latex(A),
-        "null_vector": [exact_str(m) for m in null_vector(A)],
-        "flipped": list(normalized.flipped_drives),
+        "null_vector": [exact_str(m) for m in given.null_vector],
+        "flipped": list(given.flipped_drives),
         "normalized": exact_rows(An),
         "normalized_latex": _latex(An),
-        "normalized_null_vector": [exact_str(m) for m in normalized.null_vector],
+        "normalized_null_vector": [exact_str(m) for m in analysis.null_vector],
         "singular": list(singular_drives(A)),
-        "domain": torque_domain(An),
+        "analysis": analysis,
+        "domain": torque_domain(analysis),
         "sizing": sizing,
         "limits": limits,
         "box": box,
         "ratings": ratings,
-        "failsafe": failsafe(An, limits),
+        "failsafe": failsafe(analysis, limits),
     }
 
 
@@ -154,8 +156,8 @@ def build_report(spec_path, out, templates=None, pdf: bool = True) -> Path:
             "failsafe_rows": _failsafeexact_rows(data),
             "domain_text": data["domain"].text(),
             "domain_latex": data["domain"].latex(),
-            "sizing_text": data["sizing"].text() if data["sizing"] else None,
-            "sizing_latex": data["sizing"].latex() if data["sizing"] else None,
+            "sizing_text": data["sizing"].to_text() if data["sizing"] else None,
+            "sizing_latex": data["sizing"].to_latex() if data["sizing"] else None,
             "derivation_latex": derivation_latex(data["ratings"]) if data["ratings"] else None,
             "spec_name": Path(spec.source).name,
         }

@@ -20,33 +20,50 @@ among those, least total).  It is solved by
 
 Every sizing is verified: each required τ is realised by an exact ξ with
 0 ≤ ξ ≤ ξ̂ (:func:`~synthesis.statics.solve_torques`).
+
+Sizing rates the drives in the motor senses given.  For k = n + 1 these must
+be Eq. 17's (μ > 0); for k > n + 1 some null vector must be positive in them.
+Otherwise :func:`size_actuators` refuses with one line naming the drives to
+redefine (the :class:`~synthesis.analysis.Analysis` rule).
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Eq. 20–25
+   (facets and the decoupled ratings), Eq. 17 (the senses).
+
+See Also
+--------
+synthesis.domain : the available torque domain whose facets this uses.
+synthesis.requirements : the required torques of a spec or a requirement file.
+synthesis.effector : the ratings from end-effector performance (Eq. 26–44).
 """
 
 from __future__ import annotations
 
-import csv
-import io
-import itertools
 from dataclasses import dataclass
-from pathlib import Path
 
 import sympy
 
-from .domain import _cofactor_normal, _primitive, facet_expression, hyperplanes
-from .io import InputError, exact_str, parse_matrix, parse_number
-from .statics import _as_matrix, _column, _require_controllable, _solver, exact_linprog, null_vector
+from .analysis import Analysis, analyze
+from .domain import facet_expression, hyperplanes
+from .exact import cofactor_normal, column, exact_linprog, primitive_vector
+from .io import InputError, exact_str
+from .requirements import Requirements, box_vertices, read_samples, requirements_from_table, vertex_torques
+from .statics import solve_torques
 from .templating import render
 
 __all__ = [
     "DriveBound",
     "facet_normal",
     "drive_bounds",
-    "box_vertices",
-    "vertex_torques",
-    "read_samples",
     "Binding",
     "Sizing",
     "size_actuators",
+    # the readers of required torques, defined in synthesis.requirements
+    "box_vertices",
+    "vertex_torques",
+    "read_samples",
     "Requirements",
     "requirements_from_table",
 ]
@@ -92,7 +109,7 @@ def facet_normal(A, omitted) -> sympy.ImmutableMatrix:
     A = sympy.ImmutableMatrix(A)
     k = A.cols
     keep = [s for s in range(k) if s + 1 not in omitted]
-    return sympy.ImmutableMatrix([sympy.factor(x) for x in _cofactor_normal(A[:, keep])])
+    return sympy.ImmutableMatrix([sympy.factor(x) for x in cofactor_normal(A[:, keep])])
 
 
 def _simplify(x):
@@ -139,66 +156,6 @@ def drive_bounds(A) -> list[DriveBound]:
                 )
             bounds.append(DriveBound(j, i, sympy.ImmutableMatrix([_simplify(x / along) for x in c])))
     return bounds
-
-
-def vertex_torques(rows, n: int, what: str = "vertices") -> list[sympy.ImmutableMatrix]:
-    """Required torques given one a row (JSON text or lists), each with n entries.
-
-    >>> [list(t) for t in vertex_torques("[[1, 2.5], [0, -3]]", 2)]
-    [[1, 5/2], [0, -3]]
-    """
-    V = parse_matrix(rows, what)
-    if V.cols != n:
-        raise InputError(f"{what}: each torque needs {n} entries, got {V.cols}")
-    return [V.row(i).T for i in range(V.rows)]
-
-
-def box_vertices(box) -> list[sympy.ImmutableMatrix]:
-    """The 2ⁿ corners of the required box |τ_i| ≤ T_i.
-
-    >>> [list(v) for v in box_vertices([100, 50])]
-    [[-100, -50], [-100, 50], [100, -50], [100, 50]]
-    """
-    T = [parse_number(t, f"box entry {i}") if not isinstance(t, sympy.Basic) else t for i, t in enumerate(box, 1)]
-    if not T:
-        raise InputError("the box needs one bound per joint")
-    for i, t in enumerate(T, start=1):
-        if not t.is_number or t.is_negative:
-            raise InputError(f"box entry {i} must be a number at least 0, got {t}")
-    return [sympy.ImmutableMatrix([s * t for s, t in zip(signs, T)]) for signs in itertools.product((-1, 1), repeat=len(T))]
-
-
-def read_samples(text: str, n: int | None = None) -> list[sympy.ImmutableMatrix]:
-    """Sampled joint torques from CSV, one sample a row (as along a trajectory).
-
-    Entries are read exactly (``12.5`` is 25/2); a first row that is not
-    numeric is taken as a header and skipped; blank lines are ignored.
-
-    Parameters
-    ----------
-    text : str, the CSV text
-    n : int, optional
-        The number of joints every row must have.
-
-    Examples
-    --------
-    >>> [list(t) for t in read_samples("tau1,tau2\\n1.5,-2\\n0,3\\n")]
-    [[3/2, -2], [0, 3]]
-    """
-    rows = [r for r in csv.reader(io.StringIO(text)) if any(x.strip() for x in r)]
-    if rows:
-        try:
-            [sympy.Rational(x.strip()) for x in rows[0]]
-        except (TypeError, ValueError):
-            rows = rows[1:]
-    if not rows:
-        raise InputError("the samples file holds no torques")
-    out = []
-    for line, row in enumerate(rows, start=1):
-        if n is not None and len(row) != n:
-            raise InputError(f"sample {line} has {len(row)} torques, the arm has {n} joints")
-        out.append(sympy.ImmutableMatrix([parse_number(x.strip(), f"sample {line}") for x in row]))
-    return out
 
 
 @dataclass(frozen=True)
@@ -258,6 +215,7 @@ class Sizing:
     drive_torques: tuple
 
     def to_dict(self) -> dict:
+        """The JSON contract of ``synthesis size``."""
         return {
             "actuator_limits": [exact_str(x) for x in self.actuator_limits],
             "binding": [None if b is None else b.to_dict() for b in self.binding],
@@ -265,7 +223,8 @@ class Sizing:
             "verified": True,
         }
 
-    def text(self) -> str:
+    def to_text(self) -> str:
+        """Each drive's least limit and the facet and sample that bind it."""
         lines = [f"objective: {self.objective}; every one of {len(self.drive_torques)} required torques verified"]
         for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1):
             why = "no required torque loads it" if b is None else (
@@ -274,7 +233,8 @@ class Sizing:
             lines.append(f"xi{j} >= {exact_str(x)}  ~ {float(x):.6g}  [{why}]")
         return "\n".join(lines) + "\n"
 
-    def latex(self) -> str:
+    def to_latex(self) -> str:
+        """The limits as a LaTeX table (the ``sizing.tex`` template)."""
         rows = [(j, sympy.latex(x), b) for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1)]
         return render("sizing.tex", rows=rows, facet=lambda c: sympy.latex(facet_expression(c, sympy.symbols(f"tau_1:{len(c) + 1}"))), objective=self.objective)
 
@@ -286,7 +246,8 @@ def size_actuators(A, torques, objective: str = "total") -> Sizing:
 
     Parameters
     ----------
-    A : matrix-like, n × k, numeric; sign-normalised (μ > 0) when k = n + 1
+    A : matrix-like n × k, numeric, or an Analysis; sign-normalised (μ > 0)
+        when k = n + 1, with a positive null vector when k > n + 1
     torques : sequence of n-vectors
         The required torques: a box's corners (:func:`box_vertices`), a
         polytope's vertices, or samples (:func:`read_samples`).
@@ -298,8 +259,9 @@ def size_actuators(A, torques, objective: str = "total") -> Sizing:
     ------
     InputError
         Wrong lengths, a symbolic A, a null vector with a negative entry
-        (k = n + 1: flip those motors first, Eq. 17), or a drive that no bias
-        can load.
+        (k = n + 1: flip those motors first, Eq. 17), no positive null vector
+        (k > n + 1: the message names the drives to flip), or a drive that
+        no bias can load.
 
     Examples
     --------
@@ -310,36 +272,50 @@ def size_actuators(A, torques, objective: str = "total") -> Sizing:
     >>> [str(x) for x in size_actuators(A, box_vertices([100, 50])).actuator_limits]
     ['625/64', '3125/256', '125/48']
     """
-    A = _as_matrix(A)
+    analysis = analyze(A)
+    A = analysis.structure_matrix
     n, k = A.shape
     if A.free_symbols:
         raise InputError("sizing needs a numeric structure matrix; substitute the tooth numbers")
     if objective not in ("total", "max"):
         raise InputError(f"the objective is 'total' or 'max', got {objective!r}")
-    taus = [_column(t, n, f"required torque {s}") for s, t in enumerate(torques, start=1)]
+    taus = [column(t, n, f"required torque {s}") for s, t in enumerate(torques, start=1)]
     if not taus:
         raise InputError("no required torques given")
+    _require_senses(analysis)
     if k == n + 1:
-        for j, m in enumerate(null_vector(A), start=1):
-            if m < 0:
-                raise InputError(f"null vector entry {j} is negative: redefine motor {j}'s sense first (Eq. 17)")
         limits, binding = _decoupled(A, taus)
         objective = "decoupled"
     else:
-        _require_controllable(A)
         limits, binding = _programme(A, taus, objective)
-    solve = _solver(A)
     realised = []
     for s, tau in enumerate(taus, start=1):
-        sol = solve(tau, preload=0, limits=list(limits))
+        sol = solve_torques(analysis, tau, limits=list(limits))
         if sol is None:
             raise InputError(f"internal check failed: required torque {s} is not realisable")
         realised.append(sol.drive_torques)
     return Sizing(tuple(limits), tuple(binding), objective, tuple(realised))
 
 
+def _require_senses(analysis: Analysis) -> None:
+    """Refuse senses that are not Eq. 17's, in one line saying what to do."""
+    n, k = analysis.shape
+    if analysis.dead_drives:
+        drives = ", ".join(map(str, analysis.dead_drives))
+        raise InputError(f"not unidirectionally controllable: every null vector is zero on drive {drives}, "
+                         "so no bias keeps its mesh loaded")
+    if k == n + 1:
+        for j, m in enumerate(analysis.null_vector, start=1):
+            if m < 0:
+                raise InputError(f"null vector entry {j} is negative: redefine motor {j}'s sense first (Eq. 17)")
+    elif analysis.flipped_drives:
+        drives = ", ".join(map(str, analysis.flipped_drives))
+        raise InputError(f"no null vector is positive in these motor senses: redefine drive {drives} "
+                         "(negate those columns) first (Eq. 17)")
+
+
 def _side(A, c, j) -> tuple[sympy.ImmutableMatrix, str]:
-    c = sympy.ImmutableMatrix(_primitive(list(c)))
+    c = sympy.ImmutableMatrix(primitive_vector(list(c)))
     return c, "upper" if (c.T * A[:, j - 1])[0] > 0 else "lower"
 
 
@@ -386,6 +362,8 @@ def _programme(A, taus, objective):
         top = exact_linprog([0] * k + [1], ub=(Gt, ht), bounds=bounds + [(0, None)])[k]
         bounds = [(0, top)] * k
     x = exact_linprog([1] * k, ub=(G, h), bounds=bounds)
+    if x is None:
+        raise InputError("no drive limits hold every required torque in these motor senses (Eq. 17)")
     binding = []
     for j in range(k):
         tight = [f for i, f in enumerate(facets) if G[i, j] != 0 and (G.row(i) * x)[0] == h[i]]
@@ -395,80 +373,3 @@ def _programme(A, taus, objective):
             c, side, s = tight[0]
             binding.append(Binding(j + 1, c, side, taus[s - 1], s))
     return list(x), binding
-
-
-@dataclass(frozen=True)
-class Requirements:
-    """What a designer asks of the arm, from a spec's ``[requirements]`` table.
-
-    Attributes
-    ----------
-    torques : tuple of sympy.ImmutableMatrix
-        The required joint torques (a box's vertices, given vertices, or
-        samples); empty when the table gives none.
-    objective : str
-        ``total`` or ``max``, for k > n + 1.
-    pose, accel, vel : optional
-        End-effector requirements at a pose (Eq. 14): joint angles and the
-        magnitudes a_s and v_s; ``None`` when not given.
-    """
-
-    torques: tuple[sympy.ImmutableMatrix, ...] = ()
-    objective: str = "total"
-    pose: tuple | None = None
-    accel: sympy.Expr | None = None
-    vel: sympy.Expr | None = None
-
-
-_REQUIREMENTS = {"box", "vertices", "samples", "objective", "pose", "accel", "vel"}
-
-
-def requirements_from_table(table: dict, n: int, source: str = "<spec>", folder: Path | None = None) -> Requirements:
-    """Read a spec's ``[requirements]`` table strictly.
-
-    Keys: one of ``box = [T1, ..., Tn]`` (|τ_i| ≤ T_i), ``vertices = [[...],
-    ...]`` or ``samples = "file.csv"`` (relative to the spec's folder), an
-    optional ``objective = "total" | "max"``, and for end-effector sizing
-    ``pose = [q1, ...]``, ``accel = a_s``, ``vel = v_s``.  Decimal numbers
-    are read exactly (the TOML float 40.96 is 1024/25).
-
-    Examples
-    --------
-    >>> r = requirements_from_table({"box": [100, 50]}, 2)
-    >>> [list(t) for t in r.torques][:2]
-    [[-100, -50], [-100, 50]]
-    """
-    unknown = sorted(set(table) - _REQUIREMENTS)
-    if unknown:
-        raise InputError(f"{source}: unknown key [requirements].{unknown[0]} (known: {', '.join(sorted(_REQUIREMENTS))})")
-    given = [key for key in ("box", "vertices", "samples") if key in table]
-    if len(given) > 1:
-        raise InputError(f"{source}: [requirements] takes one of box, vertices, samples, not {' and '.join(given)}")
-
-    def numbers(value, what):
-        if not isinstance(value, list):
-            raise InputError(f"{source}: [requirements].{what} must be a list")
-        return [parse_number(x, f"{source}: [requirements].{what}") for x in value]
-
-    torques: list = []
-    if "box" in table:
-        box = numbers(table["box"], "box")
-        if len(box) != n:
-            raise InputError(f"{source}: [requirements].box needs {n} numbers at least 0")
-        try:
-            torques = box_vertices(box)  # which checks every bound is a number at least 0
-        except InputError as err:
-            raise InputError(f"{source}: [requirements].{err}") from None
-    elif "vertices" in table:
-        torques = vertex_torques(table["vertices"], n, f"{source}: [requirements].vertices")
-    elif "samples" in table:
-        path = (folder or Path(".")) / str(table["samples"])
-        if not path.is_file():
-            raise InputError(f"{source}: [requirements].samples: no such file: {path}")
-        torques = read_samples(path.read_text(), n)
-    objective = table.get("objective", "total")
-    if objective not in ("total", "max"):
-        raise InputError(f"{source}: [requirements].objective must be total or max, got {objective!r}")
-    pose = tuple(numbers(table["pose"], "pose")) if "pose" in table else None
-    accel, vel = (parse_number(table[k], f"{source}: [requirements].{k}") if k in table else None for k in ("accel", "vel"))
-    return Requirements(tuple(torques), objective, pose, accel, vel)

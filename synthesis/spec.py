@@ -17,8 +17,9 @@
     [teeth]                       # tooth numbers by symbol (the rule of
     N1 = 15                       # synthesis.construction)
 
-    [requirements]                # passed through for sizing, unchecked
-    [arm]                         # passed through for dynamics, unchecked
+    [requirements]                # the required torques: box, vertices or samples,
+    box = [100, 50]               #   objective; pose, accel, vel with an [arm]
+    [arm]                         # the arm's links (synthesis.dynamics.arm_from_table)
 
 The lines are built in the order: basic line, mesh kinds, idlers,
 reductions.  With ``module`` and ``offsets`` every line step on parallel
@@ -28,22 +29,42 @@ chain of idlers: no side longer than the others together).
 
 Every key is checked: an unknown key or table, a bad value, an unknown
 pattern or wheel raises :class:`~synthesis.io.InputError` naming the key and
-the file.
+the file.  ``[requirements]`` is read into a frozen
+:class:`~synthesis.requirements.Requirements` and ``[arm]`` into a
+:class:`~synthesis.dynamics.Arm` when the spec is made; the spec works out
+its A(N) once (the circuits are solved on first use and kept) and its
+:class:`~synthesis.analysis.Analysis` once.
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Eq. 15 (A(N)),
+   Eq. 16 (its value with the tooth numbers), Sec. 5–6 (the requirements).
+
+See Also
+--------
+synthesis.construction : the basic and derived mechanisms a spec builds.
+synthesis.kinematics : A(N) from the circuit equations.
+synthesis.analysis : the analysis of the spec's A.
+synthesis.requirements : the ``[requirements]`` reader.
 """
 
 from __future__ import annotations
 
 import tomllib
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import sympy
 
+from .analysis import Analysis, analyze
 from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
 from .io import InputError
 from .kinematics import structure_matrix, substitute_teeth
 from .mechanism import Mechanism, wheels
 from .patterns import Pattern, check_pattern, pattern_from_name
+from .requirements import Requirements, requirements_from_table
 
 __all__ = ["MechanismSpec", "load_spec", "spec_from_text", "centre_distance"]
 
@@ -70,7 +91,12 @@ class MechanismSpec:
     module : sympy.Rational or None
     offsets : tuple of sympy.Rational, or None
     requirements, arm : dict
-        The ``[requirements]`` and ``[arm]`` tables, as read, for later stages.
+        The ``[requirements]`` and ``[arm]`` tables as written.
+    required : Requirements
+        ``[requirements]`` read and checked (made from the table; not a
+        constructor argument).
+    arm_model : synthesis.dynamics.Arm or None
+        ``[arm]`` read and checked (None without an ``[arm]``).
 
     Examples
     --------
@@ -90,10 +116,40 @@ class MechanismSpec:
     offsets: tuple | None = None
     requirements: dict = field(default_factory=dict)
     arm: dict = field(default_factory=dict)
+    required: Requirements = field(init=False, repr=False, compare=False)
+    arm_model: object = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        required = requirements_from_table(self.requirements, self.pattern.dof, self.source,
+                                           folder=Path(self.source).parent)
+        object.__setattr__(self, "required", required)
+        arm = None
+        if self.arm:
+            from .dynamics import arm_from_table  # sympy.physics loads only for specs with an arm
+
+            arm = arm_from_table(self.arm, self.source)
+            if arm.dof != self.pattern.dof:
+                raise InputError(f"{self.source}: [arm] has {arm.dof} links, the pattern {self.pattern.dof} joints")
+        object.__setattr__(self, "arm_model", arm)
+
+    @cached_property
+    def _a_of_n(self) -> sympy.ImmutableMatrix:
+        return structure_matrix(self.mechanism)
 
     def structure_matrix(self) -> sympy.ImmutableMatrix:
-        """A(N), symbolic in the tooth numbers (Eq. 15)."""
-        return structure_matrix(self.mechanism)
+        """A(N), symbolic in the tooth numbers (Eq. 15); the circuits are solved once per spec."""
+        return self._a_of_n
+
+    @cached_property
+    def analysis(self) -> Analysis:
+        """The :class:`~synthesis.analysis.Analysis` of the exact A (Eq. 16), made once.
+
+        Raises InputError naming the file when a tooth number is missing.
+
+        >>> spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16').analysis.flipped_drives
+        (2,)
+        """
+        return analyze(self.numeric_structure_matrix())
 
     def numeric_structure_matrix(self, symbolic: sympy.Matrix | None = None) -> sympy.ImmutableMatrix:
         """A with the tooth numbers put in, exact (Eq. 16); InputError when some are missing.

@@ -7,24 +7,41 @@ unidirectional-controllability test and the bias that keeps every drive at
 or above a preload.  Everything is exact when A is rational or symbolic;
 a float entry is read as the decimal it prints as (40.96 → 1024/25).
 
+Every function takes a structure matrix or its :class:`~synthesis.analysis.Analysis`
+(:func:`~synthesis.analysis.analyze`); a matrix is analysed once per call,
+an Analysis is used as it is.
+
 For k > n + 1 drives the homogeneous part has k − n dimensions and the bias
 is a linear programme (:func:`solve_torques`): the least total drive torque
-with every drive at or above the preload and under its limit.  It is solved
-by HiGHS in floats, and the optimal vertex is then recomputed exactly from
-the constraints HiGHS reports as active; the exact point is checked against
-every constraint, so what is returned is exact and feasible (optimal up to
+with every drive at or above the preload and under its limit, solved by
+:func:`~synthesis.exact.exact_linprog` (exact and feasible, optimal up to
 HiGHS's tolerance).
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Eq. 5, Eq. 11–12,
+   Eq. 16–17; Sec. 3 (R2), Sec. 7 (fail-safe).
+
+See Also
+--------
+synthesis.analysis : the analysis these functions share.
+synthesis.kinematics : A(N), the stage before.
+synthesis.domain, synthesis.sizing : the torque domain and the ratings, the stages after.
+synthesis.failsafe : the arm with one drive lost.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import sympy
-from sympy.polys.matrices import DomainMatrix
 
-from .io import InputError
+from .analysis import Analysis, Controllability, analyze
+from .exact import as_matrix, broadcast, column, exact_linprog
+from .failsafe import LostDrive, failsafe
+from .io import InputError, exact_rows, exact_str
+from .templating import render
 
 __all__ = [
     "null_vector",
@@ -38,63 +55,17 @@ __all__ = [
     "least_bias",
     "TorqueSolution",
     "solve_torques",
+    "StaticsReport",
+    "statics_report",
     "exact_linprog",
 ]
 
-
-def _dm(M) -> DomainMatrix:
-    """M over the field of its entries (rationals, or fractions of the symbols)."""
-    return DomainMatrix.from_Matrix(sympy.Matrix(M)).to_field()
-
-
-def _rank(M) -> int:
-    return _dm(M).rank()
-
-
-def _det(M) -> sympy.Expr:
-    """An exact determinant, computed over the field of the entries (fast)."""
-    dm = _dm(M)
-    return dm.domain.to_sympy(dm.det())
-
-
-def _is_zero(x) -> bool:
-    return x == 0 if not x.free_symbols else sympy.cancel(x) == 0
-
-
-def _tidy(x: sympy.Expr) -> sympy.Expr:
-    """A symbolic entry as one fraction with its common factors pulled out.
-
-    Cheaper than :func:`sympy.factor`, which is far too slow for the minors
-    of a 4 × 5 matrix of tooth ratios.
-    """
-    return sympy.factor_terms(sympy.cancel(x)) if x.free_symbols else x
-
-
-def _exact(x):
-    return sympy.Rational(str(x)) if isinstance(x, sympy.Float) else x
-
-
-def _as_matrix(A, square: bool = False) -> sympy.ImmutableMatrix:
-    """A as an exact matrix with k ≥ n + 1 (k ≥ n when ``square``) and full rank."""
-    A = sympy.ImmutableMatrix(A).applyfunc(_exact)
-    n, k = A.shape
-    if k < n or (k == n and not square):
-        raise InputError(f"a structure matrix with {n} joints needs at least {n + 1} drives (columns), got {k}")
-    if not A.free_symbols and _rank(A) < n:
-        raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
-    return A
-
-
-def _column(v, length: int, what: str) -> sympy.ImmutableMatrix:
-    """A column of ``length`` exact entries, or InputError naming ``what``."""
-    v = sympy.ImmutableMatrix(v).applyfunc(_exact)
-    if v.shape not in ((length, 1), (1, length)):
-        raise InputError(f"{what} needs {length} entries, got {len(v)}")
-    return v.reshape(length, 1)
+#: plots.py still imports this private name; it goes when plots uses synthesis.exact.as_matrix.
+_as_matrix = as_matrix
 
 
 def null_vector(A) -> sympy.ImmutableMatrix:
-    """The null vector μ of an n × (n+1) structure matrix, A μ = 0.
+    """The null vector μ of an n × (n+1) structure matrix, A μ = 0 (Eq. 16).
 
     Its entries are the signed maximal minors, μ_j = (−1)^(j+1) |A without
     column j| (Cramer's rule), so the form is exact for a symbolic A too.
@@ -103,7 +74,7 @@ def null_vector(A) -> sympy.ImmutableMatrix:
 
     Parameters
     ----------
-    A : matrix-like, n × (n+1)
+    A : matrix-like n × (n+1), or an Analysis
 
     Raises
     ------
@@ -118,22 +89,11 @@ def null_vector(A) -> sympy.ImmutableMatrix:
     >>> null_vector([[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]]).T
     Matrix([[75, -75, 16]])
     """
-    A = _as_matrix(A)
-    n, k = A.shape
+    analysis = analyze(A)
+    n, k = analysis.shape
     if k != n + 1:
         raise InputError(f"a single null vector needs k = n + 1 drives; this matrix has n = {n}, k = {k}")
-    mu = [(-1) ** j * _det(A[:, [c for c in range(k) if c != j]]) for j in range(k)]
-    mu = [_tidy(m) for m in mu]
-    if all(_is_zero(m) for m in mu):
-        raise InputError(f"the structure matrix has rank below {n}: its null space is more than a line")
-    if all(m.is_rational for m in mu):
-        exact = [sympy.Rational(m) for m in mu]
-        scale = sympy.Rational(math.lcm(*[q.q for q in exact]), math.gcd(*[q.p for q in exact]))
-        mu = [m * scale for m in exact]
-    first = next(m for m in mu if not _is_zero(m))
-    if first.is_negative or (first.is_negative is None and first.could_extract_minus_sign()):
-        mu = [-m for m in mu]
-    return sympy.ImmutableMatrix(mu)
+    return analysis.null_vector
 
 
 @dataclass(frozen=True)
@@ -148,24 +108,51 @@ class Normalized:
         μ with the same entries negated: every entry positive.
     flipped_drives : tuple of int
         The 1-based drives whose positive sense was redefined.
+    given_null_vector : sympy.ImmutableMatrix or None
+        μ of A as given (Eq. 16), before the flips.
     """
 
     structure_matrix: sympy.ImmutableMatrix
     null_vector: sympy.ImmutableMatrix
     flipped_drives: tuple[int, ...]
+    given_null_vector: sympy.ImmutableMatrix | None = None
+
+    def to_dict(self) -> dict:
+        """Exact strings: the Eq. 17 matrix, its positive μ, the flipped drives, μ as given."""
+        given = self.given_null_vector
+        return {
+            "structure_matrix": exact_rows(self.structure_matrix),
+            "null_vector": [exact_str(x) for x in self.null_vector],
+            "flipped_drives": list(self.flipped_drives),
+            "given_null_vector": None if given is None else [exact_str(x) for x in given],
+        }
+
+    def to_text(self) -> str:
+        """The flipped drives, the matrix and μ, a line each."""
+        flipped = ", ".join(map(str, self.flipped_drives)) or "none"
+        rows = ["  [" + ", ".join(exact_str(x) for x in self.structure_matrix.row(i)) + "]"
+                for i in range(self.structure_matrix.rows)]
+        return "\n".join([f"normalised (drives flipped: {flipped}):", *rows,
+                          "  null vector = [" + ", ".join(exact_str(x) for x in self.null_vector) + "]"]) + "\n"
+
+    def to_latex(self) -> str:
+        """A' and μ' as one LaTeX equation (needs amsmath)."""
+        tex = lambda M: sympy.latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")  # noqa: E731
+        return f"\\begin{{equation}}\n  A' = {tex(self.structure_matrix)}, \\qquad \\mu' = {tex(self.null_vector)}\n\\end{{equation}}\n"
 
 
 def normalize_signs(A, mu=None) -> Normalized:
-    """Redefine each motor's positive sense so that the null vector is positive.
+    """Redefine each motor's positive sense so that the null vector is positive (Eq. 17).
 
     Flipping motor j's sense negates column j of A and entry j of μ; every
-    column whose μ_j < 0 is flipped (DESIGN.md §4).
+    column whose μ_j < 0 is flipped (DESIGN.md §4).  For k > n + 1 the rule
+    of :mod:`synthesis.analysis` picks the null vector.
 
     Parameters
     ----------
-    A : matrix-like, n × (n+1)
+    A : matrix-like n × k, or an Analysis
     mu : matrix-like, optional
-        The null vector; :func:`null_vector` by default.
+        The null vector (k = n + 1); :func:`null_vector` by default.
 
     Raises
     ------
@@ -186,20 +173,20 @@ def normalize_signs(A, mu=None) -> Normalized:
     >>> out.null_vector.T, out.flipped_drives
     (Matrix([[75, 75, 16]]), (2,))
     """
-    A = _as_matrix(A)
-    mu = null_vector(A) if mu is None else sympy.ImmutableMatrix(mu)
-    flipped = []
-    for j, m in enumerate(mu, start=1):
-        if m.is_zero:
-            raise InputError(f"null vector entry {j} is zero: drive {j} cannot be kept unidirectional")
-        if m.is_negative:
-            flipped.append(j)
-        elif not m.is_positive:
-            raise InputError(f"the sign of null vector entry {j} ({m}) is not determined; give tooth numbers")
-    signs = sympy.diag(*[-1 if j in flipped else 1 for j in range(1, len(mu) + 1)])
-    return Normalized(
-        sympy.ImmutableMatrix(A * signs), sympy.ImmutableMatrix(signs * mu), tuple(flipped)
-    )
+    if mu is not None:
+        from .analysis import sign_flips
+
+        A, mu = as_matrix(A), sympy.ImmutableMatrix(mu)
+        flipped, why_not = sign_flips(mu)
+        if why_not:
+            raise InputError(why_not)
+        signs = sympy.diag(*[-1 if j in flipped else 1 for j in range(1, len(mu) + 1)])
+        return Normalized(sympy.ImmutableMatrix(A * signs), sympy.ImmutableMatrix(signs * mu), flipped, mu)
+    analysis = analyze(A)
+    if analysis.why_not is not None:
+        raise InputError(analysis.why_not)
+    return Normalized(analysis.normalized_matrix, analysis.normalized_null_vector, analysis.flipped_drives,
+                      analysis.null_vector)
 
 
 def null_space(A) -> sympy.ImmutableMatrix:
@@ -216,20 +203,7 @@ def null_space(A) -> sympy.ImmutableMatrix:
     [1, -1, 1, 0],
     [1, -1, 0, 1]])
     """
-    A = _as_matrix(A)
-    n, k = A.shape
-    if k == n + 1:
-        return null_vector(A)
-    basis = A.nullspace(simplify=True)
-    if len(basis) != k - n:
-        raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
-    scaled = []
-    for v in basis:
-        if all(x.is_rational for x in v):
-            v = v * math.lcm(*[sympy.Rational(x).q for x in v])
-            v = v / math.gcd(*[int(x) for x in v])
-        scaled.append(v)
-    return sympy.ImmutableMatrix.hstack(*scaled)
+    return analyze(A).null_space
 
 
 def pseudo_inverse(A) -> sympy.ImmutableMatrix:
@@ -243,27 +217,7 @@ def pseudo_inverse(A) -> sympy.ImmutableMatrix:
     [ 1/3,  1/3],
     [-1/3,  2/3]])
     """
-    A = _as_matrix(A)
-    if A.free_symbols:
-        return sympy.ImmutableMatrix((A.T * (A * A.T).inv()).applyfunc(sympy.simplify))
-    return sympy.ImmutableMatrix((_dm(A.T) * _dm(A * A.T).inv()).to_Matrix())
-
-
-@dataclass(frozen=True)
-class Controllability:
-    """Whether the drives can all be kept unidirectional by a bias.
-
-    Attributes
-    ----------
-    controllable : bool
-        True when the null space holds a vector with no zero entry.
-    dead_drives : tuple of int
-        The 1-based drives that are zero on every null vector: no bias can
-        load them, so their meshes can unload (empty when controllable).
-    """
-
-    controllable: bool
-    dead_drives: tuple[int, ...]
+    return analyze(A).pseudo_inverse
 
 
 def unidirectional_controllability(A) -> Controllability:
@@ -280,26 +234,22 @@ def unidirectional_controllability(A) -> Controllability:
     >>> unidirectional_controllability([[1, -1, 0], [1, 0, -2]]).controllable
     True
     """
-    A = _as_matrix(A)
-    n, k = A.shape
-    if k == n + 1:
-        basis = sympy.ImmutableMatrix([(-1) ** j * _det(A[:, [c for c in range(k) if c != j]]) for j in range(k)])
-        if all(_is_zero(x) for x in basis):
-            raise InputError(f"the structure matrix has rank below {n}: its null space is more than a line")
-    else:
-        basis = null_space(A)
-    dead = tuple(j + 1 for j in range(k) if all(_is_zero(x) for x in basis[j, :]))
-    return Controllability(not dead, dead)
+    return analyze(A).controllability
 
 
-def _require_controllable(A) -> None:
-    result = unidirectional_controllability(A)
-    if not result.controllable:
-        drives = ", ".join(map(str, result.dead_drives))
+def _require_controllable(analysis: Analysis) -> None:
+    if analysis.dead_drives:
+        drives = ", ".join(map(str, analysis.dead_drives))
         raise InputError(
             f"not unidirectionally controllable: every null vector is zero on drive {drives}, "
             "so no bias keeps its mesh loaded"
         )
+
+
+def _require_positive(mu) -> None:
+    for j, m in enumerate(mu, start=1):
+        if not m.is_positive:
+            raise InputError(f"null vector entry {j} is {m}, not positive: normalise the motor senses first (Eq. 17)")
 
 
 @dataclass(frozen=True)
@@ -325,7 +275,7 @@ class Bias:
     feasible: bool
 
 
-def least_bias(A, torque, preload=0, limits=None, mu=None) -> Bias:
+def least_bias(A, torque, preload=0, *, limits=None, mu=None) -> Bias:
     """The least bias λ that keeps every drive at or above a preload (DESIGN.md §4).
 
     With ξ = A⁺τ + λμ and μ > 0, ξ_j ≥ ξ_min for all j exactly when
@@ -334,9 +284,9 @@ def least_bias(A, torque, preload=0, limits=None, mu=None) -> Bias:
 
     Parameters
     ----------
-    A : matrix-like, n × (n+1), sign-normalised (μ > 0, Eq. 17)
+    A : matrix-like n × (n+1), sign-normalised (μ > 0, Eq. 17), or an Analysis
     torque : sequence of n numbers, the required τ
-    preload : number or sequence of k numbers, ξ_min
+    preload : number or sequence of k numbers, ξ_min (default 0)
     limits : sequence of k numbers, optional, ξ̂
     mu : the null vector, :func:`null_vector` by default
 
@@ -352,33 +302,25 @@ def least_bias(A, torque, preload=0, limits=None, mu=None) -> Bias:
     >>> solve_torques(A, [100, 50], preload=1).drive_torques.T
     Matrix([[925/64, 3075/256, 1]])
     """
-    A = _as_matrix(A)
-    n, k = A.shape
-    mu = null_vector(A) if mu is None else _column(mu, k, "the null vector")
-    for j, m in enumerate(mu, start=1):
-        if not m.is_positive:
-            raise InputError(f"null vector entry {j} is {m}, not positive: normalise the motor senses first (Eq. 17)")
-    return _bias(pseudo_inverse(A) * _column(torque, n, "the torque"), mu, preload, limits)
+    analysis = analyze(A)
+    n, k = analysis.shape
+    mu = null_vector(analysis) if mu is None else column(mu, k, "the null vector")
+    _require_positive(mu)
+    return _bias(analysis.pseudo_inverse * column(torque, n, "the torque"), mu, preload, limits)
 
 
 def _bias(p, mu, preload, limits) -> Bias:
     """The bias interval for the particular solution p and a positive μ."""
     k = len(mu)
-    lows = _broadcast(preload, k, "the preload") - p
+    lows = broadcast(preload, k, "the preload") - p
     candidates = [lows[j] / mu[j] for j in range(k)]
     least = max(candidates)
     binding = candidates.index(least) + 1
     greatest = None
     if limits is not None:
-        highs = _broadcast(limits, k, "the limits") - p
+        highs = broadcast(limits, k, "the limits") - p
         greatest = min(highs[j] / mu[j] for j in range(k))
     return Bias(least, greatest, binding, greatest is None or bool(least <= greatest))
-
-
-def _broadcast(value, k: int, what: str) -> sympy.ImmutableMatrix:
-    if isinstance(value, (list, tuple, sympy.MatrixBase)):
-        return _column(value, k, what)
-    return sympy.ImmutableMatrix([_exact(sympy.sympify(value))] * k)
 
 
 @dataclass(frozen=True)
@@ -403,15 +345,55 @@ class TorqueSolution:
     homogeneous: sympy.ImmutableMatrix
     bias: tuple
 
+    @property
+    def orthogonality(self) -> sympy.Expr:
+        """(A⁺τ)ᵀ(ξ − A⁺τ), zero by Eq. 12."""
+        return (self.particular.T * self.homogeneous)[0]
 
-def solve_torques(A, torque, preload=0, limits=None) -> TorqueSolution | None:
+    def to_dict(self) -> dict:
+        """Exact strings: A⁺τ, the homogeneous part, Eq. 12's product, the bias and ξ."""
+        flat = lambda M: [exact_str(x) for x in M]  # noqa: E731
+        return {
+            "particular": flat(self.particular),
+            "homogeneous": flat(self.homogeneous),
+            "orthogonality": exact_str(self.orthogonality),
+            "bias": flat(self.bias),
+            "drive_torques": flat(self.drive_torques),
+        }
+
+    def to_text(self) -> str:
+        """Four lines: A⁺τ, the homogeneous part with its bias, Eq. 12, ξ."""
+        d = self.to_dict()
+        return "\n".join([
+            f"particular A+ tau: [{', '.join(d['particular'])}]",
+            f"homogeneous: [{', '.join(d['homogeneous'])}]  (bias {', '.join(d['bias'])})",
+            f"particular . homogeneous = {d['orthogonality']} (Eq. 12)",
+            f"drive torques: [{', '.join(d['drive_torques'])}]",
+        ]) + "\n"
+
+    def to_latex(self) -> str:
+        """ξ = A⁺τ + homogeneous part, as one LaTeX equation."""
+        col = lambda M: sympy.latex(sympy.Matrix(M))  # noqa: E731
+        return (f"\\begin{{equation}}\n  \\xi = A^{{+}}\\tau + \\lambda\\mu = {col(self.particular)} + "
+                f"{col(self.homogeneous)} = {col(self.drive_torques)}\n\\end{{equation}}\n")
+
+
+def solve_torques(A, torque, preload=0, *, limits=None) -> TorqueSolution | None:
     """Drive torques producing τ with every drive at or above the preload (Eq. 11).
 
     For k = n + 1 the bias is :func:`least_bias`; for k > n + 1 it is the
     linear programme "least total drive torque Σξ_j subject to Aξ = τ,
-    ξ ≥ ξ_min, ξ ≤ ξ̂", solved by HiGHS and made exact (module docstring).
-    A must be sign-normalised for k = n + 1 (μ > 0); for k > n + 1 the
-    motor senses are taken as given.
+    ξ ≥ ξ_min, ξ ≤ ξ̂", solved exactly (module docstring).  A must be
+    sign-normalised for k = n + 1 (μ > 0); for k > n + 1 the motor senses
+    are taken as given.  A⁺ and the null space come from the Analysis, so a
+    loop over many τ passes the Analysis.
+
+    Parameters
+    ----------
+    A : matrix-like n × k, or an Analysis
+    torque : sequence of n numbers, τ
+    preload : number or sequence of k numbers, ξ_min (default 0)
+    limits : sequence of k numbers, optional, ξ̂
 
     Returns
     -------
@@ -429,119 +411,155 @@ def solve_torques(A, torque, preload=0, limits=None) -> TorqueSolution | None:
     >>> s.drive_torques.T, s.bias
     (Matrix([[3, 2, 1, 1]]), (6/5, 6/5))
     """
-    A = _as_matrix(A)
-    _require_controllable(A)
-    return _solver(A)(torque, preload, limits)
-
-
-def _solver(A):
-    """solve_torques for one checked matrix, with A⁺ and the null space computed once."""
+    analysis = analyze(A)
+    _require_controllable(analysis)
+    A, N = analysis.structure_matrix, analysis.null_space
     n, k = A.shape
-    P, N = pseudo_inverse(A), null_space(A)
     if k == n + 1:
-        for j, m in enumerate(N, start=1):
-            if not m.is_positive:
-                raise InputError(f"null vector entry {j} is {m}, not positive: normalise the motor senses first (Eq. 17)")
-    gram = (N.T * N).inv()
-
-    def solve(torque, preload=0, limits=None):
-        tau = _column(torque, n, "the torque")
-        p = sympy.ImmutableMatrix(P * tau)
-        if k == n + 1:
-            bias = _bias(p, N, preload, limits)
-            if not bias.feasible:
-                return None
-            return TorqueSolution(sympy.ImmutableMatrix(p + bias.least * N), p, bias.least * N, (bias.least,))
-        low = _broadcast(preload, k, "the preload")
-        high = None if limits is None else _broadcast(limits, k, "the limits")
-        xi = _exact_lp(A, tau, low, high)
-        if xi is None:
+        _require_positive(N)
+    tau = column(torque, n, "the torque")
+    p = sympy.ImmutableMatrix(analysis.pseudo_inverse * tau)
+    if k == n + 1:
+        bias = _bias(p, N, preload, limits)
+        if not bias.feasible:
             return None
-        return TorqueSolution(xi, p, sympy.ImmutableMatrix(xi - p), tuple(gram * N.T * (xi - p)))
-
-    return solve
-
-
-def _exact_lp(A, tau, low, high):
-    """The exact vertex of min Σξ, Aξ = τ, low ≤ ξ ≤ high, or None if infeasible."""
-    k = A.cols
+        return TorqueSolution(sympy.ImmutableMatrix(p + bias.least * N), p, bias.least * N, (bias.least,))
+    low = broadcast(preload, k, "the preload")
+    high = None if limits is None else broadcast(limits, k, "the limits")
     bounds = [(low[j], None if high is None else high[j]) for j in range(k)]
-    return exact_linprog([1] * k, eq=(A, tau), bounds=bounds)
+    xi = exact_linprog([1] * k, eq=(A, tau), bounds=bounds)
+    if xi is None:
+        return None
+    y = (N.T * N).inv() * N.T * (xi - p)
+    return TorqueSolution(xi, p, sympy.ImmutableMatrix(xi - p), tuple(y))
 
 
-def exact_linprog(cost, ub=None, eq=None, bounds=None):
-    """Minimise costᵀx subject to G x ≤ h, E x = f and bounds, exactly.
+@dataclass(frozen=True)
+class StaticsReport:
+    """What ``synthesis statics`` reports: the analysis, a torque's drive torques, the fail-safe table.
 
-    HiGHS solves the programme in floats; the constraints active at its
-    (basic) optimum are then solved exactly, and the exact point is checked
-    against every constraint.  Should the active set not fix the point (a
-    degenerate optimum), the float point is rationalised and checked instead.
+    Attributes
+    ----------
+    analysis : Analysis
+        Of A as given.
+    torque : sympy.ImmutableMatrix or None
+        The required τ, when one was asked for.
+    solution : TorqueSolution or None
+        Its drive torques in the Eq. 17 senses (k = n + 1) or as given
+        (k > n + 1); None when none fits the limits (or no τ was given).
+    lost_drives : tuple of LostDrive
+        Each drive's loss (Sec. 7), without the domains.
+    """
+
+    analysis: Analysis
+    torque: sympy.ImmutableMatrix | None
+    solution: TorqueSolution | None
+    lost_drives: tuple[LostDrive, ...]
+
+    @property
+    def working(self) -> Analysis:
+        """The Analysis the pseudo-inverse and the bias use: Eq. 17's for k = n + 1 when it exists."""
+        a = self.analysis
+        n, k = a.shape
+        return a.sign_normalized() if k == n + 1 and a.why_not is None else a
+
+    def to_dict(self) -> dict:
+        """The JSON contract of ``synthesis statics`` (keys in this order)."""
+        a, work = self.analysis, self.working
+        n, k = a.shape
+        report = {"shape": [n, k], "structure_matrix": exact_rows(a.structure_matrix),
+                  "null_space": exact_rows(a.null_space.T), "controllable": not a.dead_drives,
+                  "dead_drives": list(a.dead_drives)}
+        if k == n + 1 and a.why_not is None:
+            report["flipped_drives"] = list(a.flipped_drives)
+            report["normalized_matrix"] = exact_rows(a.normalized_matrix)
+            report["normalized_null_vector"] = [exact_str(x) for x in a.normalized_null_vector]
+        report["pseudo_inverse"] = exact_rows(work.pseudo_inverse)
+        if self.torque is not None:
+            report["torque"] = [exact_str(x) for x in self.torque]
+            report["feasible"] = self.solution is not None
+            if self.solution is not None:
+                report |= self.solution.to_dict()
+        report["failsafe"] = [{key: v for key, v in x.to_dict().items() if key != "domain"} for x in self.lost_drives]
+        return report
+
+    def to_text(self) -> str:
+        """The report as a designer reads it."""
+        r = self.to_dict()
+        mat = lambda rows: "\n".join("  [" + ", ".join(row) + "]" for row in rows)  # noqa: E731
+        lines = [f"structure matrix ({r['shape'][0]} x {r['shape'][1]}):", mat(r["structure_matrix"])]
+        lines += ["null space (one vector a row):", mat(r["null_space"])]
+        if r["controllable"]:
+            lines.append("unidirectionally controllable: yes")
+        else:
+            lines.append(f"unidirectionally controllable: no; every null vector is zero on drive {', '.join(map(str, r['dead_drives']))}")
+        if "flipped_drives" in r:
+            flipped = ", ".join(map(str, r["flipped_drives"])) or "none"
+            lines.append(f"motor senses redefined (Eq. 17): {flipped}; normalised null vector [{', '.join(r['normalized_null_vector'])}]")
+            lines += ["normalised matrix:", mat(r["normalized_matrix"])]
+        lines.append("pseudo-inverse A+ = A^T (A A^T)^-1" + (" (of the normalised matrix):" if "flipped_drives" in r else ":"))
+        lines.append(mat(r["pseudo_inverse"]))
+        if "torque" in r:
+            lines.append(f"torque: [{', '.join(r['torque'])}]")
+            if self.solution is None:
+                lines.append("no drive torques within the limits produce it")
+            else:
+                lines.append(self.solution.to_text().rstrip("\n"))
+        lines.append("fail-safe (Sec. 7):")
+        for x in r["failsafe"]:
+            reach = "every torque reachable in both senses" if x["every_torque_reachable"] else "rank drops: some torques lost"
+            lines.append(f"  drive {x['drive']} lost: {reach}; backlash control {'kept' if x['backlash_control'] else 'lost'}")
+        return "\n".join(lines) + "\n"
+
+    def to_latex(self) -> str:
+        """The report as a LaTeX ``align*`` (the ``statics.tex`` template; needs amsmath)."""
+        r = self.to_dict()
+        mat = lambda rows: sympy.latex(sympy.Matrix([[sympy.sympify(x) for x in row] for row in rows]))  # noqa: E731
+        col = lambda xs: sympy.latex(sympy.Matrix([sympy.sympify(x) for x in xs]))  # noqa: E731
+        return render(
+            "statics.tex",
+            A=sympy.latex(self.analysis.structure_matrix),
+            null_space=mat(r["null_space"]),
+            normalized=mat(r["normalized_matrix"]) if "normalized_matrix" in r else None,
+            pinv=mat(r["pseudo_inverse"]),
+            r=r,
+            col=col,
+        )
+
+
+def statics_report(A, torque=None, preload=0, *, limits=None) -> StaticsReport:
+    """The statics of A (Sec. 2, 4, 7): its analysis, the drive torques for τ, the fail-safe table.
+
+    For k = n + 1 with a sign normalisation, A⁺ and the bias are those of the
+    Eq. 17 matrix; otherwise of A as given.
 
     Parameters
     ----------
-    cost : sequence of exact numbers, length m
-    ub, eq : pair (matrix, column), optional
-        G x ≤ h and E x = f.
-    bounds : list of (lower, upper) pairs, optional
-        None for an open side; x ≥ 0 by default.
+    A : matrix-like n × k, or an Analysis
+    torque : sequence of n numbers, optional, τ
+    preload : number or sequence of k numbers, ξ_min (default 0)
+    limits : sequence of k numbers, optional, ξ̂
 
-    Returns
-    -------
-    sympy.ImmutableMatrix or None
-        The exact optimum, or None when the programme is infeasible.
+    Raises
+    ------
+    InputError
+        A torque for an arm that is not unidirectionally controllable, or
+        for a symbolic A.
 
     Examples
     --------
-    >>> exact_linprog([1, 1], ub=([[-1, -2], [-3, -1]], [-2, -3])).T
-    Matrix([[4/5, 3/5]])
+    >>> r = statics_report([[40.96, 40.96, 0], [5.12, 0, -24]], [100, 50], 1)
+    >>> r.to_dict()["flipped_drives"], r.to_dict()["drive_torques"]
+    ([2], ['925/64', '3075/256', '1'])
     """
-    from scipy.optimize import linprog
-
-    m = len(cost)
-    bounds = bounds or [(0, None)] * m
-    G, h = (sympy.Matrix(ub[0]), sympy.Matrix(ub[1])) if ub else (sympy.zeros(0, m), sympy.zeros(0, 1))
-    E, f = (sympy.Matrix(eq[0]), sympy.Matrix(eq[1])) if eq else (sympy.zeros(0, m), sympy.zeros(0, 1))
-    fl = lambda M: [[float(x) for x in M.row(i)] for i in range(M.rows)] or None  # noqa: E731
-    res = linprog(
-        [float(c) for c in cost],
-        A_ub=fl(G), b_ub=[float(x) for x in h] or None,
-        A_eq=fl(E), b_eq=[float(x) for x in f] or None,
-        bounds=[(None if lo is None else float(lo), None if hi is None else float(hi)) for lo, hi in bounds],
-        method="highs",
-    )
-    if res.status == 2:
-        return None
-    if res.status != 0:
-        raise InputError(f"the linear programme failed: {res.message}")
-    x = res.x
-    close = lambda a, b: abs(a - float(b)) <= 1e-7 * max(1.0, abs(a), abs(float(b)))  # noqa: E731
-    rows = [E.row(i) for i in range(E.rows)]
-    rhs = list(f)
-    for i in range(G.rows):
-        if close(float(sum(float(G[i, j]) * x[j] for j in range(m))), h[i]):
-            rows.append(G.row(i))
-            rhs.append(h[i])
-    for j, (lo, hi) in enumerate(bounds):
-        for b in (lo, hi):
-            if b is not None and close(x[j], b):
-                rows.append(sympy.Matrix([[1 if c == j else 0 for c in range(m)]]))
-                rhs.append(b)
-    point = None
-    if rows:
-        rref, pivots = _dm(sympy.Matrix.vstack(*rows).row_join(sympy.Matrix(rhs))).rref()
-        if pivots == tuple(range(m)):
-            point = sympy.ImmutableMatrix(rref.to_Matrix()[:m, m])
-    if point is None or not _satisfies(point, G, h, E, f, bounds):
-        point = sympy.ImmutableMatrix([sympy.nsimplify(v, rational=True, tolerance=1e-9) for v in x])
-        if not _satisfies(point, G, h, E, f, bounds):
-            raise InputError("the linear programme's optimum could not be made exact")
-    return point
-
-
-def _satisfies(x, G, h, E, f, bounds) -> bool:
-    product = lambda M: (_dm(M) * _dm(x)).to_Matrix() if M.rows else sympy.zeros(0, 1)  # noqa: E731
-    return (
-        all(v <= 0 for v in product(G) - h)
-        and all(v == 0 for v in product(E) - f)
-        and all((lo is None or x[j] >= lo) and (hi is None or x[j] <= hi) for j, (lo, hi) in enumerate(bounds))
-    )
+    analysis = analyze(A)
+    solution = None
+    if torque is not None:
+        torque = column(torque, analysis.shape[0], "--torque")
+        if analysis.dead_drives:
+            raise InputError(f"not unidirectionally controllable: drive {analysis.dead_drives[0]} cannot be biased")
+        if analysis.structure_matrix.free_symbols:
+            raise InputError("the bias needs a numeric structure matrix; substitute the tooth numbers")
+        report = StaticsReport(analysis, None, None, ())
+        solution = solve_torques(report.working, torque, preload, limits=limits)
+    return StaticsReport(analysis, torque, solution, failsafe(analysis, domains=False))

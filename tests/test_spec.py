@@ -1,5 +1,7 @@
 """The TOML mechanism spec: strict keys, values, pass-through tables, offsets."""
 
+import dataclasses
+
 import pytest
 import sympy
 
@@ -67,10 +69,66 @@ def test_offset_check_of_a_single_mesh_is_an_equality():
         spec_from_text('pattern = "g2s-2"\nmodule = 1\noffsets = [60]\n[teeth]\nN1 = 30\n')
 
 
-def test_requirements_and_arm_are_passed_through():
-    spec = spec_from_text('pattern = "g2s-2"\n[requirements]\nbox = [100, 50]\nanything = "x"\n[arm]\nlengths = [0.5, 0.25]')
-    assert spec.requirements == {"box": [100, 50], "anything": "x"}
-    assert spec.arm == {"lengths": [sympy.Rational(1, 2), sympy.Rational(1, 4)]}
+ARM_TABLE = """[arm]
+type = "planar"
+gravity = [0, -9.81]
+links = [{ length = 0.5, mass = 1, com = 0.25, inertia = 0.02 },
+         { length = 0.25, mass = 0.5, com = 0.125, inertia = 0.01 }]
+"""
+
+
+def test_requirements_and_arm_are_read_into_frozen_values():
+    # issue 11 item 5: [requirements] and [arm] are checked when the spec is read
+    spec = spec_from_text('pattern = "g2s-2"\n[requirements]\nbox = [100, 50.5]\npose = [0, 1.5]\n'
+                          'accel = 1\nvel = 2\n' + ARM_TABLE)
+    assert spec.requirements == {"box": [100, sympy.Rational(101, 2)], "pose": [0, sympy.Rational(3, 2)],
+                                 "accel": 1, "vel": 2}  # the table as written stays readable
+    r = spec.required
+    assert r.box == (100, sympy.Rational(101, 2)) and len(r.torques) == 4
+    assert {tuple(t) for t in r.torques} == {(a, b) for a in (-100, 100) for b in (-sympy.Rational(101, 2), sympy.Rational(101, 2))}
+    assert (r.pose, r.accel, r.vel, r.objective) == ((0, sympy.Rational(3, 2)), 1, 2, "total")
+    assert spec.arm_model.dof == 2 and spec.arm_model.links[0].length == sympy.Rational(1, 2)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        r.objective = "max"
+    bare = spec_from_text('pattern = "g2s-2"')
+    assert bare.required.torques == () and bare.arm_model is None
+
+
+def test_the_spec_solves_its_circuits_once(monkeypatch):
+    import synthesis.spec as spec_module
+
+    calls = []
+    real = spec_module.structure_matrix
+    monkeypatch.setattr(spec_module, "structure_matrix", lambda m: calls.append(m) or real(m))
+    spec = spec_from_text('pattern = "g2s-2"\n[teeth]\nN1 = 64\nN2 = 16')
+    first = spec.structure_matrix()
+    assert spec.structure_matrix() is first and spec.known_structure_matrix()[0] is first
+    assert spec.analysis is spec.analysis and list(spec.analysis.null_vector) == [4, -4, 1]
+    assert len(calls) == 1
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("[requirements]\nanything = 1", r"unknown key \[requirements\].anything"),
+        ("[requirements]\nbox = [1]", r"\[requirements\].box needs 2 numbers"),
+        ("[requirements]\nbox = [1, -1]", r"\[requirements\].box entry 2 must be a number at least 0"),
+        ("[requirements]\nbox = [1, 1]\nvertices = [[1, 1]]", "one of box, vertices, samples"),
+        ("[requirements]\nvertices = [[1, 2, 3]]", "each torque needs 2 entries"),
+        ("[requirements]\nsamples = \"nope.csv\"", "no such file"),
+        ("[requirements]\nobjective = \"least\"", "objective must be total or max"),
+        ("[requirements]\npose = [1]", "pose needs 2 joint angles"),
+        ("[requirements]\npose = [1, \"q\"]", "pose needs 2 joint angles"),
+        ("[requirements]\naccel = \"fast\"", r"\[requirements\].accel"),
+        ("[arm]\nlengths = [0.5, 0.25]", r"\[arm\]: unknown key 'lengths'"),
+        (ARM_TABLE.replace("{ length = 0.25, mass = 0.5, com = 0.125, inertia = 0.01 }", "").replace(",\n         ]", "]"),
+         "links"),
+    ],
+)
+def test_bad_requirements_and_arms_name_the_file_and_key(text, message):
+    with pytest.raises(InputError, match=message) as err:
+        spec_from_text('pattern = "g2s-2"\n' + text, "arm.toml")
+    assert str(err.value).startswith("arm.toml: ") and "\n" not in str(err.value)
 
 
 @pytest.mark.parametrize(

@@ -34,7 +34,9 @@ def test_domain_json_contract(capsys):
     status, out, _ = run(capsys, "domain", "--matrix", EQ17, "--format", "json")
     assert status == 0
     data = json.loads(out)
-    assert list(data) == ["inequalities", "vertices"]
+    # issue 17: the contract grew by one key saying which motor senses the domain uses
+    assert list(data) == ["inequalities", "vertices", "senses"]
+    assert data["senses"] == "as given, sign-normalised: the null vector is positive (Eq. 17)"
     assert {k: data["inequalities"][2][k] for k in ("normal", "lower", "upper")} == {
         "normal": [1, -8], "lower": "-1024*xi2/25", "upper": "192*xi3"}
     status, out, _ = run(capsys, "domain", "--matrix", EQ17, "--limits", "[25, 25, 1]", "--format", "json")

@@ -8,27 +8,14 @@ from pathlib import Path
 
 import sympy
 
+from ..analysis import Analysis, analyze
 from ..domain import closed_form, facet_expression, torque_domain
-from ..failsafe import failsafe
-from ..io import InputError, exact_rows, exact_str, parse_json, parse_matrix, parse_number
+from ..io import InputError, parse_json, parse_matrix, parse_number
 from ..plots import figure_bytes, plot_actuator_box, plot_domain
-from ..dynamics import arm_from_table
-from ..sizing import (
-    Requirements,
-    box_vertices,
-    read_samples,
-    requirements_from_table,
-    size_actuators,
-    vertex_torques,
-)
+from ..requirements import box_vertices, read_samples, vertex_torques
+from ..sizing import size_actuators
 from ..spec import MechanismSpec, load_spec
-from ..statics import (
-    normalize_signs,
-    null_space,
-    pseudo_inverse,
-    solve_torques,
-    unidirectional_controllability,
-)
+from ..statics import statics_report
 from ..templating import render
 from ._common import add_output, emit, to_json
 from ._dynamics import add_end_effector_arguments, run_end_effector
@@ -85,31 +72,30 @@ def _add_matrix(parser) -> None:
     )
 
 
-def read_matrix(args) -> sympy.ImmutableMatrix:
-    """The structure matrix of ``--matrix`` (JSON) or ``--spec`` (the one place it is read)."""
+def read_matrix(args) -> Analysis:
+    """The analysis of ``--matrix`` (JSON) or ``--spec`` (the one place it is read)."""
     if args.matrix is not None:
-        return parse_matrix(args.matrix, "--matrix")
-    return spec_matrix(load_spec(args.spec))
+        return analyze(parse_matrix(args.matrix, "--matrix"))
+    return spec_analysis(load_spec(args.spec))
 
 
-def spec_matrix(spec: MechanismSpec) -> sympy.ImmutableMatrix:
-    """A spec's structure matrix in the motor senses of Eq. 17.
+def spec_analysis(spec: MechanismSpec) -> Analysis:
+    """A spec's analysis in the motor senses of Eq. 17 (the redefined drives are named on stderr).
 
-    With all tooth numbers known, the exact numeric matrix, its columns
-    flipped so that the null vector is positive (k = n+1; the flipped drives
-    are named on stderr); else A(N) as the mechanism gives it.
+    Without every tooth number, the analysis of A(N) as the mechanism gives it.
     """
     symbolic, A = spec.known_structure_matrix()
     if A is None:
-        return symbolic
-    if A.cols != A.rows + 1:
-        return A
-    normalized = normalize_signs(A)
-    if normalized.flipped_drives:
-        drives = ", ".join(map(str, normalized.flipped_drives))
+        return analyze(symbolic)
+    analysis = spec.analysis
+    n, k = analysis.shape
+    if analysis.why_not is not None and k == n + 1:
+        raise InputError(analysis.why_not)
+    if analysis.why_not is None and analysis.flipped_drives:
+        drives = ", ".join(map(str, analysis.flipped_drives))
         print(f"{spec.source}: motor senses redefined so that the null vector is positive (Eq. 17): drive {drives}",
               file=sys.stderr)
-    return normalized.structure_matrix
+    return analysis if analysis.why_not is not None else analysis.sign_normalized()
 
 
 def _vector(value: str | None, what: str, length: int | None = None):
@@ -132,81 +118,9 @@ def _limits(value: str | None, k: int):
     return limits
 
 
-def _flat(M) -> list[str]:
-    return [exact_str(x) for x in M]
-
-
-# -- statics -----------------------------------------------------------------
-
-
-def statics_report(A, torque=None, preload=0, limits=None) -> dict:
-    """The data of ``synthesis statics`` as plain JSON values."""
-    n, k = A.shape
-    control = unidirectional_controllability(A)
-    report = {"shape": [n, k], "structure_matrix": exact_rows(A), "null_space": exact_rows(null_space(A).T)}
-    report["controllable"] = control.controllable
-    report["dead_drives"] = list(control.dead_drives)
-    work = A
-    if k == n + 1 and control.controllable and all(m.is_positive or m.is_negative for m in null_space(A)):
-        norm = normalize_signs(A)
-        work = norm.structure_matrix
-        report["flipped_drives"] = list(norm.flipped_drives)
-        report["normalized_matrix"] = exact_rows(work)
-        report["normalized_null_vector"] = _flat(norm.null_vector)
-    report["pseudo_inverse"] = exact_rows(pseudo_inverse(work))
-    if torque is not None:
-        if not control.controllable:
-            raise InputError(f"not unidirectionally controllable: drive {control.dead_drives[0]} cannot be biased")
-        if work.free_symbols:
-            raise InputError("the bias needs a numeric structure matrix; substitute the tooth numbers")
-        sol = solve_torques(work, torque, preload, limits)
-        report["torque"] = [exact_str(x) for x in torque]
-        report["feasible"] = sol is not None
-        if sol is not None:
-            report["particular"] = _flat(sol.particular)
-            report["homogeneous"] = _flat(sol.homogeneous)
-            report["orthogonality"] = exact_str((sol.particular.T * sol.homogeneous)[0])
-            report["bias"] = [exact_str(x) for x in sol.bias]
-            report["drive_torques"] = _flat(sol.drive_torques)
-    report["failsafe"] = [{key: v for key, v in x.to_dict().items() if key != "domain"} for x in failsafe(A)]
-    return report
-
-
-def _statics_text(r: dict) -> str:
-    mat = lambda rows: "\n".join("  [" + ", ".join(row) + "]" for row in rows)  # noqa: E731
-    lines = [f"structure matrix ({r['shape'][0]} x {r['shape'][1]}):", mat(r["structure_matrix"])]
-    lines.append("null space (one vector a row):")
-    lines.append(mat(r["null_space"]))
-    if r["controllable"]:
-        lines.append("unidirectionally controllable: yes")
-    else:
-        lines.append(f"unidirectionally controllable: no; every null vector is zero on drive {', '.join(map(str, r['dead_drives']))}")
-    if "flipped_drives" in r:
-        flipped = ", ".join(map(str, r["flipped_drives"])) or "none"
-        lines.append(f"motor senses redefined (Eq. 17): {flipped}; normalised null vector [{', '.join(r['normalized_null_vector'])}]")
-        lines.append("normalised matrix:")
-        lines.append(mat(r["normalized_matrix"]))
-    lines.append("pseudo-inverse A+ = A^T (A A^T)^-1" + (" (of the normalised matrix):" if "flipped_drives" in r else ":"))
-    lines.append(mat(r["pseudo_inverse"]))
-    if "torque" in r:
-        lines.append(f"torque: [{', '.join(r['torque'])}]")
-        if not r["feasible"]:
-            lines.append("no drive torques within the limits produce it")
-        else:
-            lines.append(f"particular A+ tau: [{', '.join(r['particular'])}]")
-            lines.append(f"homogeneous: [{', '.join(r['homogeneous'])}]  (bias {', '.join(r['bias'])})")
-            lines.append(f"particular . homogeneous = {r['orthogonality']} (Eq. 12)")
-            lines.append(f"drive torques: [{', '.join(r['drive_torques'])}]")
-    lines.append("fail-safe (Sec. 7):")
-    for x in r["failsafe"]:
-        reach = "every torque reachable in both senses" if x["every_torque_reachable"] else "rank drops: some torques lost"
-        lines.append(f"  drive {x['drive']} lost: {reach}; backlash control {'kept' if x['backlash_control'] else 'lost'}")
-    return "\n".join(lines) + "\n"
-
-
 def run_statics(args: argparse.Namespace) -> int:
-    A = read_matrix(args)
-    n, k = A.shape
+    analysis = read_matrix(args)
+    n, k = analysis.shape
     torque = _vector(args.torque, "--torque", n)
     preload = _vector(args.preload, "--preload")
     preload = preload[0] if len(preload) == 1 else preload
@@ -214,38 +128,21 @@ def run_statics(args: argparse.Namespace) -> int:
     if args.format in ("svg", "png"):
         if limits is None:
             raise InputError("a plot needs numeric --limits")
-        work = normalize_signs(A).structure_matrix if k == n + 1 else A
-        emit(figure_bytes(plot_actuator_box(work, limits), args.format), args.out)
+        work = analysis.sign_normalized() if k == n + 1 else analysis
+        emit(figure_bytes(plot_actuator_box(work.structure_matrix, limits), args.format), args.out)
         return 0
-    r = statics_report(A, torque, preload, limits)
-    if args.format == "json":
-        emit(to_json(r), args.out)
-    elif args.format == "latex":
-        emit(_statics_latex(A, r), args.out)
-    else:
-        emit(_statics_text(r), args.out)
+    report = statics_report(analysis, torque, preload, limits=limits)
+    emit(to_json(report.to_dict()) if args.format == "json" else
+         report.to_latex() if args.format == "latex" else report.to_text(), args.out)
     return 0
-
-
-def _statics_latex(A, r: dict) -> str:
-    mat = lambda rows: sympy.latex(sympy.Matrix([[sympy.sympify(x) for x in row] for row in rows]))  # noqa: E731
-    col = lambda xs: sympy.latex(sympy.Matrix([sympy.sympify(x) for x in xs]))  # noqa: E731
-    return render(
-        "statics.tex",
-        A=sympy.latex(A),
-        null_space=mat(r["null_space"]),
-        normalized=mat(r["normalized_matrix"]) if "normalized_matrix" in r else None,
-        pinv=mat(r["pseudo_inverse"]),
-        r=r,
-        col=col,
-    )
 
 
 # -- domain ------------------------------------------------------------------
 
 
 def run_domain(args: argparse.Namespace) -> int:
-    A = read_matrix(args)
+    analysis = read_matrix(args)
+    A = analysis.structure_matrix
     n, k = A.shape
     limits = _limits(args.limits, k)
     box = _box(args.box, n) if args.box else None
@@ -254,7 +151,7 @@ def run_domain(args: argparse.Namespace) -> int:
             raise InputError("a plot needs numeric --limits")
         emit(figure_bytes(plot_domain(A, limits, box), args.format), args.out)
         return 0
-    domain = torque_domain(A, limits)
+    domain = torque_domain(analysis, limits)
     planes = closed_form(A) if A.free_symbols and k == n + 1 and limits is None else ()
     if args.format == "json":
         data = domain.to_dict() | ({"closed_form": [p.to_dict() for p in planes]} if planes else {})
@@ -293,7 +190,7 @@ def add_size_options(parser) -> None:
     add_end_effector_arguments(parser)
 
 
-def required_torques(args, n: int, requirements: Requirements | None = None) -> list:
+def required_torques(args, n: int, spec: MechanismSpec | None = None) -> list:
     """The required joint torques of the chosen mode, else the spec's ``[requirements]``."""
     if args.box is not None:
         return box_vertices(_box(args.box, n))
@@ -304,31 +201,20 @@ def required_torques(args, n: int, requirements: Requirements | None = None) -> 
         if not path.is_file():
             raise InputError(f"--samples: no such file: {args.samples}")
         return read_samples(path.read_text(), n)
-    if requirements is None or not requirements.torques:
+    if spec is None or not spec.required.torques:
         raise InputError("give --box, --vertices or --samples (or a --spec whose [requirements] has one)")
-    return list(requirements.torques)
-
-
-def _requirements(spec: MechanismSpec | None, n: int) -> Requirements | None:
-    if spec is None:
-        return None
-    return requirements_from_table(spec.requirements, n, spec.source, Path(spec.source).parent)
+    return list(spec.required.torques)
 
 
 def run_size(args: argparse.Namespace) -> int:
     spec = load_spec(args.spec) if args.spec is not None else None
-    A = parse_matrix(args.matrix, "--matrix") if spec is None else spec_matrix(spec)
+    analysis = analyze(parse_matrix(args.matrix, "--matrix")) if spec is None else spec_analysis(spec)
     if any(v is not None for v in (args.pose, args.accel, args.vel, args.over_workspace)):
-        if spec is None or not spec.arm:
+        if spec is None or spec.arm_model is None:
             raise InputError("end-effector sizing needs --spec with an [arm] table")
-        return run_end_effector(args, A, arm_from_table(spec.arm, spec.source))
-    requirements = _requirements(spec, A.rows)
-    objective = args.objective or (requirements.objective if requirements else "total")
-    sizing = size_actuators(A, required_torques(args, A.rows, requirements), objective)
-    if args.format == "json":
-        emit(to_json(sizing.to_dict()), args.out)
-    elif args.format == "latex":
-        emit(sizing.latex(), args.out)
-    else:
-        emit(sizing.text(), args.out)
+        return run_end_effector(args, analysis.structure_matrix, spec.arm_model)
+    objective = args.objective or (spec.required.objective if spec else "total")
+    sizing = size_actuators(analysis, required_torques(args, analysis.shape[0], spec), objective)
+    emit(to_json(sizing.to_dict()) if args.format == "json" else
+         sizing.to_latex() if args.format == "latex" else sizing.to_text(), args.out)
     return 0

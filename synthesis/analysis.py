@@ -1,0 +1,319 @@
+"""One analysis of a structure matrix, made once and handed to every stage.
+
+:func:`analyze` takes the n × k structure matrix A of τ = A ξ (Eq. 5) and
+works out, once: the exact A, its null space (μ for k = n + 1, Eq. 16), the
+drives that no null vector loads (rule R2's unidirectional controllability),
+the sign normalisation of Eq. 17 (which motor senses to redefine so that a
+null vector is positive) and, lazily, the pseudo-inverse A⁺ of Eq. 11.
+Statics, the torque domain, sizing and the fail-safe table accept the
+:class:`Analysis` in place of a matrix, so nothing downstream re-derives it.
+
+Sign normalisation, the rule written down
+-----------------------------------------
+* k = n + 1: μ is the primitive integer null vector whose first entry is
+  positive; drive j is flipped when μ_j < 0 (DESIGN.md §4).  There is no
+  normalisation (``why_not`` says why) when an entry of μ is zero, or when
+  its sign is not determined (a symbolic A).
+* k ≥ n + 2: the null space has k − n dimensions.  When a null vector with
+  every entry positive exists in the senses as given, no drive is flipped;
+  the normalised null vector is the least-sum one with every entry ≥ 1
+  (an exact linear programme), made primitive.  Otherwise the senses are
+  redefined from the first null vector N·(1, t, t², …), t = 1, 2, …, that is
+  free of zeros (one exists whenever no drive is dead): the drives where it
+  is negative are flipped, and it becomes positive.  A symbolic A with
+  k ≥ n + 2 is not normalised (its signs are unknown).
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Eq. 5 (τ = Aξ),
+   Eq. 11 (A⁺), Eq. 16 (μ), Eq. 17 (the sign-normalised A); Sec. 3, R2.
+
+See Also
+--------
+synthesis.exact : the exact kernel this is built on.
+synthesis.kinematics : A(N) from the mechanism (the stage before).
+synthesis.statics, synthesis.domain, synthesis.sizing, synthesis.failsafe :
+    the stages that take an Analysis.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import sympy
+
+from .exact import as_matrix, domain_matrix, exact_linprog, is_zero, primitive_vector, signed_minors
+from .io import InputError, exact_rows, exact_str
+
+__all__ = ["Controllability", "Analysis", "analyze", "null_basis", "sign_flips"]
+
+
+@dataclass(frozen=True)
+class Controllability:
+    """Whether the drives can all be kept unidirectional by a bias.
+
+    Attributes
+    ----------
+    controllable : bool
+        True when the null space holds a vector with no zero entry.
+    dead_drives : tuple of int
+        The 1-based drives that are zero on every null vector: no bias can
+        load them, so their meshes can unload (empty when controllable).
+    """
+
+    controllable: bool
+    dead_drives: tuple[int, ...]
+
+
+def null_basis(A: sympy.ImmutableMatrix) -> sympy.ImmutableMatrix:
+    """A basis of the null space of a checked A, the columns of a k × (k − n) matrix.
+
+    For k = n + 1 the single column μ of signed maximal minors (Cramer's
+    rule), primitive integer when rational, first non-zero entry positive;
+    for k > n + 1 the exact basis of :meth:`sympy.Matrix.nullspace`, each
+    column scaled to a primitive integer vector when rational.
+
+    Raises
+    ------
+    InputError
+        When the rank of A is below n (a symbolic A can get here).
+
+    Examples
+    --------
+    >>> null_basis(sympy.ImmutableMatrix([[1, 1, 0], [0, 1, 1]])).T
+    Matrix([[1, -1, 1]])
+    """
+    n, k = A.shape
+    if k == n + 1:
+        mu = signed_minors(A)
+        if all(is_zero(m) for m in mu):
+            raise InputError(f"the structure matrix has rank below {n}: its null space is more than a line")
+        return sympy.ImmutableMatrix(primitive_vector(mu))
+    basis = A.nullspace(simplify=True)
+    if len(basis) != k - n:
+        raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
+    return sympy.ImmutableMatrix.hstack(*[sympy.ImmutableMatrix(primitive_vector(v, orient=False)) for v in basis])
+
+
+def sign_flips(mu) -> tuple[tuple[int, ...], str | None]:
+    """The drives to flip so that the null vector μ is positive, or why there are none.
+
+    >>> sign_flips([75, -75, 16])
+    ((2,), None)
+    >>> sign_flips([1, 0, 1])
+    ((), 'null vector entry 2 is zero: drive 2 cannot be kept unidirectional')
+    """
+    flipped = []
+    for j, m in enumerate(mu, start=1):
+        m = sympy.sympify(m)
+        if m.is_zero:
+            return (), f"null vector entry {j} is zero: drive {j} cannot be kept unidirectional"
+        if m.is_negative:
+            flipped.append(j)
+        elif not m.is_positive:
+            return (), f"the sign of null vector entry {j} ({m}) is not determined; give tooth numbers"
+    return tuple(flipped), None
+
+
+def _dead(N: sympy.ImmutableMatrix) -> tuple[int, ...]:
+    return tuple(j + 1 for j in range(N.rows) if all(is_zero(x) for x in N[j, :]))
+
+
+def _positive_null_vector(A, N) -> tuple[tuple[int, ...], sympy.ImmutableMatrix | None, str | None]:
+    """k ≥ n + 2: the flipped drives and the positive null vector of the module's rule."""
+    n, k = A.shape
+    dead = _dead(N)
+    if dead:
+        return (), None, f"not unidirectionally controllable: every null vector is zero on drive {', '.join(map(str, dead))}"
+    if A.free_symbols:
+        return (), None, f"the motor senses of a symbolic matrix with k = {k} > n + 1 are not determined; give tooth numbers"
+    x = exact_linprog([1] * k, eq=(A, sympy.zeros(n, 1)), bounds=[(1, None)] * k)
+    if x is not None:
+        return (), sympy.ImmutableMatrix(primitive_vector(x)), None
+    for t in itertools.count(1):
+        v = N * sympy.Matrix([t**i for i in range(N.cols)])
+        if all(x != 0 for x in v):
+            flipped = tuple(j + 1 for j in range(k) if v[j] < 0)
+            return flipped, sympy.ImmutableMatrix(primitive_vector([abs(x) for x in v])), None
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """The analysis of one structure matrix A (τ = A ξ), made once by :func:`analyze`.
+
+    Attributes
+    ----------
+    structure_matrix : sympy.ImmutableMatrix
+        A as given, exact (Eq. 16), n × k, k ≥ n + 1, rank n.
+    null_space : sympy.ImmutableMatrix
+        A basis of the null space as the columns of a k × (k − n) matrix;
+        for k = n + 1 the column μ (primitive integer, first entry positive).
+    dead_drives : tuple of int
+        The 1-based drives zero on every null vector (R2 fails for them).
+    flipped_drives : tuple of int
+        The 1-based drives whose sense Eq. 17 redefines (empty when the
+        senses as given are already normalised, or when ``why_not``).
+    normalized_matrix : sympy.ImmutableMatrix or None
+        A with the flipped columns negated (Eq. 17); None when ``why_not``.
+    normalized_null_vector : sympy.ImmutableMatrix or None
+        The null vector of ``normalized_matrix``, every entry positive.
+    why_not : str or None
+        Why no sign normalisation exists (a zero or undetermined μ entry,
+        a dead drive, a symbolic A with k > n + 1); None when it exists.
+
+    Examples
+    --------
+    Eq. 16 → Eq. 17:
+
+    >>> a = analyze([[40.96, 40.96, 0], [5.12, 0, -24]])
+    >>> a.null_vector.T, a.flipped_drives, a.normalized_null_vector.T
+    (Matrix([[75, -75, 16]]), (2,), Matrix([[75, 75, 16]]))
+    >>> a.sign_normalized().structure_matrix
+    Matrix([
+    [1024/25, -1024/25,   0],
+    [ 128/25,        0, -24]])
+    """
+
+    structure_matrix: sympy.ImmutableMatrix
+    null_space: sympy.ImmutableMatrix
+    dead_drives: tuple[int, ...]
+    flipped_drives: tuple[int, ...]
+    normalized_matrix: sympy.ImmutableMatrix | None
+    normalized_null_vector: sympy.ImmutableMatrix | None
+    why_not: str | None = field(default=None)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(n, k): joints and drives."""
+        return self.structure_matrix.shape
+
+    @property
+    def null_vector(self) -> sympy.ImmutableMatrix | None:
+        """μ (k = n + 1), as the given A has it (Eq. 16); None for k > n + 1."""
+        n, k = self.shape
+        return self.null_space if k == n + 1 else None
+
+    @property
+    def controllability(self) -> Controllability:
+        """Unidirectional controllability (rule R2): no drive dead."""
+        return Controllability(not self.dead_drives, self.dead_drives)
+
+    @property
+    def is_normalized(self) -> bool:
+        """The senses as given are those of Eq. 17: a positive null vector exists and no drive is flipped."""
+        return self.why_not is None and not self.flipped_drives
+
+    @property
+    def senses(self) -> str:
+        """One line saying which motor senses this A has, against Eq. 17.
+
+        >>> analyze([[1, 1, 0], [0, 1, 1]]).senses
+        'as given; not sign-normalised: redefining drive 2 makes the null vector positive (Eq. 17)'
+        """
+        if self.why_not is not None:
+            return f"as given; no sign normalisation: {self.why_not}"
+        if not self.flipped_drives:
+            return "as given, sign-normalised: the null vector is positive (Eq. 17)"
+        drives = ", ".join(map(str, self.flipped_drives))
+        return f"as given; not sign-normalised: redefining drive {drives} makes the null vector positive (Eq. 17)"
+
+    @cached_property
+    def pseudo_inverse(self) -> sympy.ImmutableMatrix:
+        """A⁺ = Aᵀ(AAᵀ)⁻¹ of A as given (Eq. 11), computed on first use."""
+        A = self.structure_matrix
+        if A.free_symbols:
+            return sympy.ImmutableMatrix((A.T * (A * A.T).inv()).applyfunc(sympy.simplify))
+        return sympy.ImmutableMatrix((domain_matrix(A.T) * domain_matrix(A * A.T).inv()).to_Matrix())
+
+    def sign_normalized(self) -> Analysis:
+        """The Analysis of the Eq. 17 matrix (no recomputation); InputError when ``why_not``.
+
+        >>> analyze([[1, 1, 0], [0, 1, 1]]).sign_normalized().null_vector.T
+        Matrix([[1, 1, 1]])
+        """
+        if self.why_not is not None:
+            raise InputError(self.why_not)
+        if not self.flipped_drives:
+            return self
+        k = self.shape[1]
+        signs = sympy.diag(*[-1 if j in self.flipped_drives else 1 for j in range(1, k + 1)])
+        N = sympy.ImmutableMatrix(signs * self.null_space)
+        return Analysis(self.normalized_matrix, N, self.dead_drives, (), self.normalized_matrix, self.normalized_null_vector)
+
+    def to_dict(self) -> dict:
+        """Plain JSON values: exact strings, the null space one vector a row."""
+        norm = self.normalized_matrix
+        return {
+            "shape": list(self.shape),
+            "structure_matrix": exact_rows(self.structure_matrix),
+            "null_space": exact_rows(self.null_space.T),
+            "controllable": not self.dead_drives,
+            "dead_drives": list(self.dead_drives),
+            "flipped_drives": list(self.flipped_drives),
+            "normalized_matrix": None if norm is None else exact_rows(norm),
+            "normalized_null_vector": None if norm is None else [exact_str(x) for x in self.normalized_null_vector],
+            "why_not": self.why_not,
+            "senses": self.senses,
+        }
+
+    def to_text(self) -> str:
+        """A few lines a designer reads."""
+        mat = lambda M: ["  [" + ", ".join(exact_str(x) for x in M.row(i)) + "]" for i in range(M.rows)]  # noqa: E731
+        n, k = self.shape
+        lines = [f"structure matrix ({n} x {k}):", *mat(self.structure_matrix)]
+        lines += ["null space (one vector a row):", *mat(self.null_space.T)]
+        dead = ", ".join(map(str, self.dead_drives))
+        lines.append("unidirectionally controllable: " + ("yes" if not dead else f"no; every null vector is zero on drive {dead}"))
+        lines.append(f"motor senses: {self.senses}")
+        if self.normalized_matrix is not None and self.flipped_drives:
+            lines += ["normalised matrix:", *mat(self.normalized_matrix)]
+        return "\n".join(lines) + "\n"
+
+    def to_latex(self) -> str:
+        """A, μ (or the null space) and the Eq. 17 matrix as a LaTeX ``align*`` (needs amsmath)."""
+        tex = lambda M: sympy.latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")  # noqa: E731
+        rows = [rf"  A &= {tex(self.structure_matrix)}, & \text{{null space}} &= {tex(self.null_space)}"]
+        if self.normalized_matrix is not None and self.flipped_drives:
+            rows.append(rf"  A' &= {tex(self.normalized_matrix)}, & \mu' &= {tex(self.normalized_null_vector)}")
+        return "\\begin{align*}\n" + " \\\\\n".join(rows) + "\n\\end{align*}\n"
+
+
+def analyze(A) -> Analysis:
+    """Analyse a structure matrix once (see the module notes for the rules).
+
+    Parameters
+    ----------
+    A : matrix-like n × k (k ≥ n + 1), or an Analysis (returned as it is)
+
+    Raises
+    ------
+    InputError
+        Fewer than n + 1 columns, or a rank below n.
+
+    Examples
+    --------
+    Issue 17's k = n + 2 matrix: no null vector is positive as given, so
+    drives 1 and 3 are redefined:
+
+    >>> a = analyze([[1, 1, 0, 0], [0, 0, 1, 1]])
+    >>> a.flipped_drives, a.normalized_null_vector.T
+    ((1, 3), Matrix([[1, 1, 1, 1]]))
+    """
+    if isinstance(A, Analysis):
+        return A
+    A = as_matrix(A)
+    n, k = A.shape
+    N = null_basis(A)
+    if k == n + 1:
+        flipped, why_not = sign_flips(N)
+        positive = None if why_not else sympy.ImmutableMatrix([-m if j in flipped else m for j, m in enumerate(N, 1)])
+    else:
+        flipped, positive, why_not = _positive_null_vector(A, N)
+    normalized = None
+    if why_not is None:
+        normalized = sympy.ImmutableMatrix(A * sympy.diag(*[-1 if j in flipped else 1 for j in range(1, k + 1)]))
+    return Analysis(A, N, _dead(N), flipped, normalized, positive, why_not)

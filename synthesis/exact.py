@@ -1,0 +1,292 @@
+"""The exact kernel every stage uses: matrices, minors, primitive vectors, exact LP.
+
+A structure matrix is read into an exact :class:`sympy.ImmutableMatrix`
+(a float entry is read as the decimal it prints as, 40.96 → 1024/25, so the
+paper's Eq. 16 is exact); determinants and ranks are taken over the field of
+the entries with :class:`~sympy.polys.matrices.DomainMatrix` (rationals, or
+fractions of the tooth symbols), which is far faster than ``Matrix.det``.
+
+One simplification rule holds everywhere (:func:`tidy`): a symbolic entry is
+written as one cancelled fraction with its common factors pulled out; a
+number is left alone.
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Eq. 11 (the
+   pseudo-inverse), Eq. 16 (exact A), Eq. 22 (cofactor normals of a facet).
+
+See Also
+--------
+synthesis.analysis : the one analysis of A built on this kernel.
+synthesis.statics, synthesis.domain, synthesis.sizing : its users.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import sympy
+from sympy.polys.matrices import DomainMatrix
+
+from .io import InputError
+
+__all__ = [
+    "exact",
+    "as_matrix",
+    "column",
+    "broadcast",
+    "domain_matrix",
+    "det",
+    "rank",
+    "is_zero",
+    "tidy",
+    "primitive_vector",
+    "signed_minors",
+    "cofactor_normal",
+    "exact_linprog",
+]
+
+
+def exact(x):
+    """A float read as the decimal it prints as; anything else unchanged.
+
+    >>> exact(sympy.Float(40.96))
+    1024/25
+    """
+    return sympy.Rational(str(x)) if isinstance(x, sympy.Float) else x
+
+
+def domain_matrix(M) -> DomainMatrix:
+    """M over the field of its entries (rationals, or fractions of the symbols).
+
+    >>> domain_matrix([[1, 2], [3, 4]]).domain
+    QQ
+    """
+    return DomainMatrix.from_Matrix(sympy.Matrix(M)).to_field()
+
+
+def rank(M) -> int:
+    """The exact rank of M, over the field of its entries.
+
+    >>> rank([[1, 2, 3], [2, 4, 6]])
+    1
+    """
+    return domain_matrix(M).rank()
+
+
+def det(M) -> sympy.Expr:
+    """The exact determinant of a square M, over the field of its entries.
+
+    >>> det([[sympy.Symbol("a"), 1], [1, 1]])
+    a - 1
+    """
+    dm = domain_matrix(M)
+    return dm.domain.to_sympy(dm.det())
+
+
+def is_zero(x) -> bool:
+    """Whether an exact entry is zero (a symbolic one after cancelling).
+
+    >>> a = sympy.Symbol("a")
+    >>> is_zero(a / (a + 1) - 1 + 1 / (a + 1))
+    True
+    """
+    x = sympy.sympify(x)
+    return x == 0 if not x.free_symbols else sympy.cancel(x) == 0
+
+
+def tidy(x: sympy.Expr) -> sympy.Expr:
+    """The one simplification rule: one cancelled fraction, common factors out.
+
+    Cheaper than :func:`sympy.factor`, which is far too slow for the minors
+    of a 4 × 5 matrix of tooth ratios.  Numbers are returned unchanged.
+
+    >>> N1, N2 = sympy.symbols("N1 N2")
+    >>> tidy(N1 / N2 + N1)
+    N1*(N2 + 1)/N2
+    """
+    return sympy.factor_terms(sympy.cancel(x)) if x.free_symbols else x
+
+
+def as_matrix(A, *, square: bool = False) -> sympy.ImmutableMatrix:
+    """A as an exact n × k structure matrix with k ≥ n + 1 (k ≥ n when ``square``) and rank n.
+
+    The rank is computed once here (numeric A only; a symbolic A is assumed
+    generic).  Callers that hold an :class:`~synthesis.analysis.Analysis`
+    skip this check altogether.
+
+    Raises
+    ------
+    InputError
+        Too few columns, or a rank below n.
+
+    Examples
+    --------
+    >>> as_matrix([[40.96, 40.96, 0], [5.12, 0, -24]])
+    Matrix([
+    [1024/25, 1024/25,   0],
+    [ 128/25,       0, -24]])
+    """
+    A = sympy.ImmutableMatrix(A).applyfunc(exact)
+    n, k = A.shape
+    if k < n or (k == n and not square):
+        raise InputError(f"a structure matrix with {n} joints needs at least {n + 1} drives (columns), got {k}")
+    if not A.free_symbols and rank(A) < n:
+        raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
+    return A
+
+
+def column(v, length: int, what: str) -> sympy.ImmutableMatrix:
+    """A column of ``length`` exact entries, or InputError naming ``what``.
+
+    >>> column([1, 0.5], 2, "the torque").T
+    Matrix([[1, 1/2]])
+    """
+    v = sympy.ImmutableMatrix(v).applyfunc(exact)
+    if v.shape not in ((length, 1), (1, length)):
+        raise InputError(f"{what} needs {length} entries, got {len(v)}")
+    return v.reshape(length, 1)
+
+
+def broadcast(value, k: int, what: str) -> sympy.ImmutableMatrix:
+    """A k-column from a list (checked) or one number repeated.
+
+    >>> broadcast(1, 3, "the preload").T
+    Matrix([[1, 1, 1]])
+    """
+    if isinstance(value, (list, tuple, sympy.MatrixBase)):
+        return column(value, k, what)
+    return sympy.ImmutableMatrix([exact(sympy.sympify(value))] * k)
+
+
+def primitive_vector(v: Sequence, *, orient: bool = True) -> list:
+    """Scale v: a primitive integer vector when rational, else :func:`tidy` entries.
+
+    With ``orient`` the first non-zero entry is made positive (DESIGN.md §4:
+    μ's first entry is positive; a facet normal likewise).
+
+    >>> primitive_vector([sympy.Rational(-3, 4), sympy.Rational(1, 2), 0])
+    [3, -2, 0]
+    """
+    v = [sympy.sympify(x) for x in v]
+    if all(x.is_rational for x in v) and any(x != 0 for x in v):
+        q = [sympy.Rational(x) for x in v]
+        v = [x * math.lcm(*[y.q for y in q]) for x in q]
+        g = math.gcd(*[int(x) for x in v])
+        v = [sympy.Integer(x / g) for x in v]
+    else:
+        v = [tidy(x) for x in v]
+    if orient:
+        first = next((x for x in v if not is_zero(x)), None)
+        if first is not None and (first.is_negative or (first.is_negative is None and first.could_extract_minus_sign())):
+            v = [-x for x in v]
+    return v
+
+
+def signed_minors(A) -> list:
+    """μ_j = (−1)^(j+1) |A without column j| for an n × (n+1) A (Cramer's rule).
+
+    A μ = 0; the entries are tidied (:func:`tidy`), not scaled.
+
+    >>> signed_minors([[1, 1, 0], [0, 1, 1]])
+    [1, -1, 1]
+    """
+    A = sympy.ImmutableMatrix(A)
+    k = A.cols
+    return [tidy((-1) ** j * det(A[:, [c for c in range(k) if c != j]])) for j in range(k)]
+
+
+def cofactor_normal(A_S) -> list:
+    """Eq. 22's cofactors of an n × (n−1) A_S: c_r = (−1)^r |A_S without row r| (r from 0).
+
+    Then c·a = (−1)^(n+1) det[A_S | a] for every column a, so c ⊥ A_S.
+
+    >>> cofactor_normal(sympy.Matrix([[40], [5]]))
+    [5, -40]
+    """
+    A_S = sympy.Matrix(A_S)
+    n = A_S.rows
+    if n == 1:
+        return [sympy.Integer(1)]
+    return [(-1) ** r * det(A_S[[q for q in range(n) if q != r], :]) for r in range(n)]
+
+
+def exact_linprog(cost, *, ub=None, eq=None, bounds=None) -> sympy.ImmutableMatrix | None:
+    """Minimise costᵀx subject to G x ≤ h, E x = f and bounds, exactly.
+
+    HiGHS solves the programme in floats; the constraints active at its
+    (basic) optimum are then solved exactly, and the exact point is checked
+    against every constraint.  Should the active set not fix the point (a
+    degenerate optimum), the float point is rationalised and checked instead.
+    The result is exact and feasible, optimal up to HiGHS's tolerance.
+
+    Parameters
+    ----------
+    cost : sequence of exact numbers, length m
+    ub, eq : pair (matrix, column), optional
+        G x ≤ h and E x = f.
+    bounds : list of (lower, upper) pairs, optional
+        None for an open side; x ≥ 0 by default.
+
+    Returns
+    -------
+    sympy.ImmutableMatrix or None
+        The exact optimum, or None when the programme is infeasible.
+
+    Examples
+    --------
+    >>> exact_linprog([1, 1], ub=([[-1, -2], [-3, -1]], [-2, -3])).T
+    Matrix([[4/5, 3/5]])
+    """
+    from scipy.optimize import linprog
+
+    m = len(cost)
+    bounds = bounds or [(0, None)] * m
+    G, h = (sympy.Matrix(ub[0]), sympy.Matrix(ub[1])) if ub else (sympy.zeros(0, m), sympy.zeros(0, 1))
+    E, f = (sympy.Matrix(eq[0]), sympy.Matrix(eq[1])) if eq else (sympy.zeros(0, m), sympy.zeros(0, 1))
+    fl = lambda M: [[float(x) for x in M.row(i)] for i in range(M.rows)] or None  # noqa: E731
+    res = linprog(
+        [float(c) for c in cost],
+        A_ub=fl(G), b_ub=[float(x) for x in h] or None,
+        A_eq=fl(E), b_eq=[float(x) for x in f] or None,
+        bounds=[(None if lo is None else float(lo), None if hi is None else float(hi)) for lo, hi in bounds],
+        method="highs",
+    )
+    if res.status == 2:
+        return None
+    if res.status != 0:
+        raise InputError(f"the linear programme failed: {res.message}")
+    x = res.x
+    close = lambda a, b: abs(a - float(b)) <= 1e-7 * max(1.0, abs(a), abs(float(b)))  # noqa: E731
+    rows = [E.row(i) for i in range(E.rows)]
+    rhs = list(f)
+    for i in range(G.rows):
+        if close(float(sum(float(G[i, j]) * x[j] for j in range(m))), h[i]):
+            rows.append(G.row(i))
+            rhs.append(h[i])
+    for j, (lo, hi) in enumerate(bounds):
+        for b in (lo, hi):
+            if b is not None and close(x[j], b):
+                rows.append(sympy.Matrix([[1 if c == j else 0 for c in range(m)]]))
+                rhs.append(b)
+    point = None
+    if rows:
+        rref, pivots = domain_matrix(sympy.Matrix.vstack(*rows).row_join(sympy.Matrix(rhs))).rref()
+        if pivots == tuple(range(m)):
+            point = sympy.ImmutableMatrix(rref.to_Matrix()[:m, m])
+    if point is None or not _satisfies(point, G, h, E, f, bounds):
+        point = sympy.ImmutableMatrix([sympy.nsimplify(v, rational=True, tolerance=1e-9) for v in x])
+        if not _satisfies(point, G, h, E, f, bounds):
+            raise InputError("the linear programme's optimum could not be made exact")
+    return point
+
+
+def _satisfies(x, G, h, E, f, bounds) -> bool:
+    product = lambda M: (domain_matrix(M) * domain_matrix(x)).to_Matrix() if M.rows else sympy.zeros(0, 1)  # noqa: E731
+    return (
+        all(v <= 0 for v in product(G) - h)
+        and all(v == 0 for v in product(E) - f)
+        and all((lo is None or x[j] >= lo) and (hi is None or x[j] <= hi) for j, (lo, hi) in enumerate(bounds))
+    )
