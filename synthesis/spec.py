@@ -60,13 +60,14 @@ import sympy
 
 from .analysis import Analysis, analyze
 from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
-from .io import InputError
-from .kinematics import structure_matrix, substitute_teeth
-from .mechanism import Mechanism, wheels
+from .io import InputError, exact_rows, exact_str
+from .kinematics import singular_drives, structure_matrix, substitute_teeth
+from .mechanism import Mechanism, graph_dict, wheels
 from .patterns import Pattern, check_pattern, pattern_from_name
 from .requirements import Requirements, requirements_from_table
+from .templating import render
 
-__all__ = ["MechanismSpec", "load_spec", "spec_from_text", "centre_distance"]
+__all__ = ["MechanismSpec", "load_spec", "spec_from_text", "centre_distance", "MechanismSummary", "summarize"]
 
 _TOP = {"name", "pattern", "columns", "module", "offsets", "line", "teeth", "requirements", "arm"}
 _LINE = {"drive", "meshes", "idlers", "reductions"}
@@ -360,3 +361,105 @@ def _check_fit(spec: MechanismSpec) -> None:
                     f"{' + '.join(map(str, sides))} cannot span the offset a_{m} = {offset}"
                     + (" (one mesh: they must be equal)" if len(sides) == 1 else "")
                 )
+
+
+@dataclass(frozen=True)
+class MechanismSummary:
+    """What ``synthesis mechanism`` shows of a spec: A(N), A, μ and Eq. 17, the graph.
+
+    Attributes
+    ----------
+    spec : MechanismSpec
+    numeric : sympy.ImmutableMatrix or None
+        A with the tooth numbers (Eq. 16); None unless every one is given.
+    analysis : Analysis or None
+        Of A (else of A(N)) for k = n + 1; None for k > n + 1.
+    """
+
+    spec: MechanismSpec
+    numeric: sympy.ImmutableMatrix | None
+    analysis: Analysis | None
+
+    @property
+    def normalized(self) -> bool:
+        """Whether Eq. 17 is determined (no zero or unknown-sign entry of μ)."""
+        return self.analysis is not None and self.analysis.why_not is None
+
+    def to_dict(self) -> dict:
+        """The JSON contract of ``synthesis mechanism``."""
+        spec, a = self.spec, self.analysis
+        data = {
+            "name": spec.name or spec.pattern.name,
+            "pattern_name": spec.pattern.name,
+            "columns": [list(c) for c in spec.pattern.columns],
+            "pattern": [list(r) for r in spec.pattern.rows],
+            "structure_matrix": {"symbolic": exact_rows(spec.structure_matrix())},
+            "singular_without_drives": None if self.numeric is None else list(singular_drives(self.numeric)),
+            "null_vector": None if a is None else [exact_str(x) for x in a.null_vector],
+            "normalized": None,
+            "graph": graph_dict(spec.mechanism, spec.teeth),
+        }
+        if self.numeric is not None:
+            data["structure_matrix"]["numeric"] = exact_rows(self.numeric)
+        if self.normalized:
+            data["normalized"] = {
+                "structure_matrix": exact_rows(a.normalized_matrix),
+                "null_vector": [exact_str(x) for x in a.normalized_null_vector],
+                "flipped_drives": list(a.flipped_drives),
+            }
+        return data
+
+    def to_text(self) -> str:
+        """A(N), A, μ, Eq. 17 and the meshes, as a designer reads them."""
+        data = self.to_dict()
+        rows = lambda M: ["  [" + ", ".join(row) + "]" for row in M]  # noqa: E731
+        out = [f"{data['name']}  (pattern {data['pattern_name']}, columns "
+               + " ".join(f"[{s},{e}]" for s, e in data["columns"]) + ")"]
+        out += ["A(N) =", *rows(data["structure_matrix"]["symbolic"])]
+        if "numeric" in data["structure_matrix"]:
+            out += ["A =", *rows(data["structure_matrix"]["numeric"])]
+        if data["singular_without_drives"]:
+            out.append("warning: singular after losing drive(s) "
+                       + ", ".join(map(str, data["singular_without_drives"])) + " (R2 fails for these tooth numbers)")
+        if data["null_vector"] is not None:
+            out.append("null vector = [" + ", ".join(data["null_vector"]) + "]")
+        if data["normalized"]:
+            norm = data["normalized"]
+            out.append(f"normalized (drives flipped: {', '.join(map(str, norm['flipped_drives'])) or 'none'}):")
+            out += [*rows(norm["structure_matrix"]), "  null vector = [" + ", ".join(norm["null_vector"]) + "]"]
+        out.append("meshes:")
+        for m in data["graph"]["meshes"]:
+            p, q = (f"{w['symbol']}" + (f"={w['teeth']}" if w["teeth"] is not None else "") for w in m["wheels"])
+            kind = "" if m["kind"] == "external" else f", {m['kind']} {m['sign']:+d}"
+            out.append(f"  line {m['line']}: {m['bodies'][0]} {p} -> {q} {m['bodies'][1]}  (carrier {m['carrier']}{kind})")
+        return "\n".join(out) + "\n"
+
+    def to_latex(self) -> str:
+        """Eq. 15–17 for this spec (the ``mechanism.tex`` template; needs amsmath)."""
+        tex = lambda M: None if M is None else sympy.latex(M, mat_str="bmatrix", mat_delim="")  # noqa: E731
+        a, spec = self.analysis, self.spec
+        return render(
+            "mechanism.tex",
+            title=spec.name or spec.pattern.name,
+            pattern=spec.pattern.name,
+            symbolic=tex(spec.structure_matrix()),
+            numeric=tex(self.numeric),
+            null_vector=None if a is None else tex(a.null_vector),
+            normalized=self.normalized and tex(a.normalized_matrix),
+            normalized_null_vector=self.normalized and tex(a.normalized_null_vector),
+            flipped=a.flipped_drives if self.normalized else (),
+        )
+
+
+def summarize(spec: MechanismSpec) -> MechanismSummary:
+    """The summary of ``synthesis mechanism`` (A(N) solved and A analysed once).
+
+    >>> data = summarize(spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16')).to_dict()
+    >>> data["structure_matrix"]["numeric"], data["null_vector"], data["normalized"]["flipped_drives"]
+    ([['1', '1', '0'], ['-1/4', '0', '1']], ['4', '-4', '1'], [2])
+    """
+    symbolic, numeric = spec.known_structure_matrix()
+    n, k = symbolic.shape
+    if k != n + 1:
+        return MechanismSummary(spec, numeric, None)
+    return MechanismSummary(spec, numeric, spec.analysis if numeric is not None else analyze(symbolic))
