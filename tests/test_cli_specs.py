@@ -3,9 +3,14 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
+import sympy
 
 from synthesis.cli import main
+from synthesis.dynamics import effector_terms, equations_of_motion
+from synthesis.sizing import drive_bounds
+from synthesis.spec import load_spec
 from test_cli_patterns import run_exit
 
 EXAMPLE = str(Path(__file__).resolve().parents[1] / "examples" / "experimental-arm.toml")
@@ -33,9 +38,26 @@ def test_size_end_effector_from_the_spec_arm(capsys):
     assert status == 0
     drives = json.loads(out)["drives"]
     assert [d["drive"] for d in drives] == [1, 2, 3]
+    # an independent number (issue 15): sample |alpha| = 2 and |v| = 1/2 on their circles, form
+    # tau_i = G_i^T alpha + v^T P_i v + f_i (Eq. 13) and take each drive's largest w.tau over its
+    # facets (Eq. 25); the maxima over alpha and v separate, so the sampled value tends to the rating
+    spec = load_spec(EXAMPLE)
+    A = spec.analysis.sign_normalized().structure_matrix
+    terms = effector_terms(equations_of_motion(spec.arm_model), [0, sympy.pi / 2])
+    G = np.array([[float(x) for x in g] for g in terms.G])            # row i: G_i^T
+    P = np.array([[[float(x) for x in P_i.row(r)] for r in range(2)] for P_i in terms.P])
+    f = np.array([float(x) for x in terms.f])
+    angles = np.linspace(0, 2 * np.pi, 20001)
+    circle = np.stack([np.cos(angles), np.sin(angles)])
     for d in drives:
-        parts = sum(d[k]["float"] for k in ("acceleration", "velocity", "gravity"))
-        assert d["total"]["float"] == pytest.approx(parts)
+        best = -np.inf
+        for b in drive_bounds(A):
+            if b.drive == d["drive"]:
+                w = np.array([float(x) for x in b.weights])
+                accel = (w @ G @ (2 * circle)).max()
+                vel = np.einsum("i,irs,rk,sk->k", w, P, circle / 2, circle / 2).max()
+                best = max(best, accel + vel + w @ f)
+        assert d["total"]["float"] == pytest.approx(best, rel=1e-5, abs=1e-9)
 
 
 def test_statics_of_the_spec(capsys):

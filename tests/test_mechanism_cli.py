@@ -95,7 +95,17 @@ def test_out_is_written_and_deterministic(capsys, tmp_path):
         a, b = tmp_path / f"a.{fmt}", tmp_path / f"b.{fmt}"
         assert run(capsys, "mechanism", ARM, "--format", fmt, "--out", str(a))[0] == 0
         assert run(capsys, "mechanism", ARM, "--format", fmt, "--out", str(b))[0] == 0
-        assert a.read_bytes() == b.read_bytes() and a.stat().st_size > 0
+        assert a.read_bytes() == b.read_bytes()
+    # each file holds its format's content (issue 15: not just some bytes)
+    data = json.loads((tmp_path / "a.json").read_text())
+    assert data["structure_matrix"]["numeric"] == [["1024/25", "1024/25", "0"], ["128/25", "0", "-24"]]
+    assert data["null_vector"] == ["75", "-75", "16"] and data["normalized"]["flipped_drives"] == [2]
+    latex = (tmp_path / "a.latex").read_text()
+    assert r"\begin{equation}" in latex and r"\frac{1024}{25}" in latex and "A(N) =" in latex
+    dot = (tmp_path / "a.dot").read_text()
+    assert dot.lstrip().startswith(("graph", "strict graph")) and dot.count("--") >= len(data["graph"]["meshes"])
+    text = (tmp_path / "a.text").read_text().splitlines()
+    assert text[text.index("A =") + 1] == "  [1024/25, 1024/25, 0]" and "null vector = [75, -75, 16]" in text
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(f"{x}.{f}" for x in "ab" for f in ("json", "latex", "dot", "text"))
 
 
@@ -109,7 +119,11 @@ def test_latex_compiles(capsys, tmp_path, source):
     done = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", doc.name],
                           cwd=tmp_path, capture_output=True, timeout=120)
     assert done.returncode == 0, done.stdout.decode()[-2000:]
-    assert (tmp_path / "doc.pdf").stat().st_size > 0
+    log = (tmp_path / "doc.log").read_text(errors="replace")
+    assert "Output written on doc.pdf (1 page" in log and "Overfull" not in log
+    if shutil.which("pdftotext"):  # the typeset page shows A(N) and its tooth ratios
+        words = subprocess.run(["pdftotext", "doc.pdf", "-"], cwd=tmp_path, capture_output=True, check=True).stdout.decode()
+        assert "A(N ) =" in words and "N2 N4" in words
 
 
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz dot is not installed")

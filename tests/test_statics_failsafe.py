@@ -1,6 +1,8 @@
 """Fail-safe analysis (Sec. 7) and the domain plots (Fig. 8, 9)."""
 
 import itertools
+import re
+from xml.etree import ElementTree
 
 import sympy
 from sympy import Rational as R
@@ -44,8 +46,18 @@ def test_plots_are_deterministic_svg_and_png():
     fig = plot_domain(EQ17, limits, box=[100, 50])
     labels = sorted(t.get_text() for t in fig.axes[0].texts)  # one label a facet, as Fig. 9
     assert len(labels) == 6 and r"$\tau_{1} - 8 \tau_{2} \leq 192 \hat{\xi}_{3}$" in labels
-    figure_bytes(fig, "svg")
+    drawn = _svg_texts(figure_bytes(fig, "svg"))  # the labels reach the SVG, each once a facet
+    assert set(labels) <= drawn
     png = [figure_bytes(plot_actuator_box(EQ17, limits), "png") for _ in range(2)]
     assert png[0] == png[1] and png[0][:4] == b"\x89PNG"
     cube = [[1, -1, 0, 0], [0, 1, -1, 0], [0, 0, 1, -1]]
-    assert figure_bytes(plot_domain(cube, [1, 2, 3, 4], box=[0.5, 0.5, 0.5]), "svg")[:5] == b"<?xml"
+    svg = figure_bytes(plot_domain(cube, [1, 2, 3, 4], box=[0.5, 0.5, 0.5]), "svg")
+    root = ElementTree.fromstring(svg)  # well-formed SVG with a viewBox
+    assert root.tag == "{http://www.w3.org/2000/svg}svg" and len(root.get("viewBox").split()) == 4
+    assert {r"$\tau_1$", r"$\tau_2$", r"$\tau_3$"} <= _svg_texts(svg)  # a 3-D view of the three torques
+    assert len(root.findall(".//{http://www.w3.org/2000/svg}path")) > 12  # more than the axes: the drawn domain
+
+
+def _svg_texts(svg: bytes) -> set[str]:
+    """The texts matplotlib writes into an SVG (each glyph run follows a comment holding its text)."""
+    return {m.decode() for m in re.findall(rb"<!-- (.*?) -->", svg)}
