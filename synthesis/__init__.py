@@ -15,7 +15,9 @@ the null vector changes no joint torque but keeps every drive pushing one way
 ``kinematics``
     the structure matrix A(N) from the fundamental-circuit equations (Eq. 15).
 ``spec``
-    the TOML mechanism spec a designer writes.
+    the TOML mechanism spec a designer writes (with its ``requirements``).
+``exact``, ``analysis``
+    the exact kernel, and the one analysis of A (μ, Eq. 17, A⁺) every stage takes.
 ``statics``
     null space, sign normalisation (Eq. 16–17), pseudo-inverse, Eq. 11–12, the bias.
 ``domain``
@@ -49,6 +51,8 @@ import importlib
 # The façade loads each stage on first use (PEP 562), so that a command or an
 # ``import synthesis`` pays only for the stages it touches.
 _EXPORTS = {
+    "Analysis": "analysis",
+    "analyze": "analysis",
     "add_idler": "construction",
     "add_reduction": "construction",
     "basic_mechanism": "construction",
@@ -81,17 +85,21 @@ _EXPORTS = {
     "check_pattern": "patterns",
     "count_patterns": "patterns",
     "pattern_from_name": "patterns",
-    "box_vertices": "sizing",
-    "read_samples": "sizing",
+    "Requirements": "requirements",
+    "box_vertices": "requirements",
+    "read_samples": "requirements",
+    "requirements_from_table": "requirements",
     "size_actuators": "sizing",
     "MechanismSpec": "spec",
     "load_spec": "spec",
     "spec_from_text": "spec",
+    "summarize": "spec",
     "normalize_signs": "statics",
     "null_space": "statics",
     "null_vector": "statics",
     "pseudo_inverse": "statics",
     "solve_torques": "statics",
+    "statics_report": "statics",
     "unidirectional_controllability": "statics",
 }
 
@@ -135,8 +143,12 @@ __all__ = [
     "MechanismSpec",
     "load_spec",
     "spec_from_text",
+    "summarize",
     "to_dot",
     # statics, domain, sizing
+    "Analysis",
+    "analyze",
+    "statics_report",
     "null_vector",
     "null_space",
     "normalize_signs",
@@ -146,6 +158,8 @@ __all__ = [
     "TorqueDomain",
     "torque_domain",
     "closed_form",
+    "Requirements",
+    "requirements_from_table",
     "box_vertices",
     "read_samples",
     "size_actuators",
