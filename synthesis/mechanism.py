@@ -21,17 +21,34 @@ A body's wheels are the tooth symbols on its meshes: a simple idler has one
 wheel in two meshes, a compound gear several.  Actuators are driven turning
 pairs, kept in drive order on :class:`Mechanism`; input φ_j is the child's
 rotation relative to the parent across that pair.
+
+:meth:`Mechanism.turning_pairs` and :meth:`Mechanism.meshes` hand out small
+frozen views of the edges (:class:`TurningPair`, :class:`Mesh`): their
+attributes are the edge attributes, read as ``mesh.kind`` or ``mesh["kind"]``.
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "Topological synthesis of articulated gear
+   mechanisms", IEEE Trans. Robotics and Automation 6(1), 1990 (the graph).
+.. [2] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Fig. 2–4, Eq. 15.
+
+See Also
+--------
+synthesis.construction : builds basic and derived mechanisms.
+synthesis.kinematics : A(N) from this graph's fundamental circuits.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, fields
 
 import networkx as nx
 
 from .io import InputError
 
-__all__ = ["Mechanism", "MESH_SIGNS", "link", "validate", "wheels", "graph_dict"]
+__all__ = ["Mechanism", "TurningPair", "Mesh", "MESH_SIGNS", "link", "validate", "wheels", "graph_dict"]
 
 #: The sign of ω_{q/c} = ±(N_p/N_q)·ω_{p/c} for each mesh kind.  A bevel
 #: mesh's sign depends on the axis directions: −1 when both axes point toward
@@ -46,6 +63,60 @@ def link(i: int) -> str:
     ('L0', 'L2')
     """
     return f"L{i}"
+
+
+class _EdgeView(Mapping):
+    """Read-only mapping over a frozen dataclass's fields (``view["axis"]`` is ``view.axis``)."""
+
+    def __getitem__(self, key: str):
+        if key not in self.__dataclass_fields__:
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.__dataclass_fields__)
+
+    def __len__(self) -> int:
+        return len(self.__dataclass_fields__)
+
+    @classmethod
+    def of(cls, data: dict):
+        """The view of one edge's attribute dict."""
+        return cls(**{f.name: data[f.name] for f in fields(cls)})
+
+
+@dataclass(frozen=True, eq=False)
+class TurningPair(_EdgeView):
+    """A thin edge: ``child`` turns relative to ``parent`` about ``axis``.
+
+    >>> TurningPair("L0", "L1", "1")["axis"]
+    '1'
+    """
+
+    parent: str
+    child: str
+    axis: str
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh(_EdgeView):
+    """A thick edge: wheel ``wheel_p`` of body ``p`` drives ``wheel_q`` of ``q`` on ``carrier``.
+
+    ``kind`` and ``sign`` as in :data:`MESH_SIGNS`; ``line`` the drive, ``segment``
+    the link carrying the step (0 for a motor reduction), ``order`` its place
+    along the line, (line, position) from the motor.
+    """
+
+    p: str
+    q: str
+    wheel_p: str
+    wheel_q: str
+    carrier: str
+    kind: str
+    sign: int
+    line: int
+    segment: int
+    order: tuple
 
 
 @dataclass(frozen=True)
@@ -87,15 +158,15 @@ class Mechanism:
         links = [link(i) for i in range(self.dof + 1)]
         return links + sorted(b for b in self.graph if b not in links)
 
-    def turning_pairs(self) -> list[dict]:
-        """The thin edges' attributes, by (parent, child) name."""
-        pairs = [d for _, _, k, d in self.graph.edges(keys=True, data=True) if k == "pair"]
-        return sorted(pairs, key=lambda d: (_body_key(d["child"]), d["parent"]))
+    def turning_pairs(self) -> list[TurningPair]:
+        """The thin edges, by (parent, child) name."""
+        pairs = [TurningPair.of(d) for _, _, k, d in self.graph.edges(keys=True, data=True) if k == "pair"]
+        return sorted(pairs, key=lambda d: (_body_key(d.child), d.parent))
 
-    def meshes(self) -> list[dict]:
-        """The thick edges' attributes, line by line, from the motor outward."""
-        found = [d for _, _, k, d in self.graph.edges(keys=True, data=True) if k != "pair"]
-        return sorted(found, key=lambda d: d["order"])
+    def meshes(self) -> list[Mesh]:
+        """The thick edges, line by line, from the motor outward."""
+        found = [Mesh.of(d) for _, _, k, d in self.graph.edges(keys=True, data=True) if k != "pair"]
+        return sorted(found, key=lambda d: d.order)
 
     def _repr_svg_(self) -> str:
         """The functional sketch, shown by a notebook (:mod:`synthesis.sketch`)."""
