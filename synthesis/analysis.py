@@ -45,7 +45,7 @@ from functools import cached_property
 
 import sympy
 
-from .exact import as_matrix, domain_matrix, exact_linprog, is_zero, primitive_vector, signed_minors
+from .exact import MatrixLike, as_matrix, domain_matrix, exact_linprog, is_zero, primitive_vector, signed_minors
 from .io import InputError, exact_rows, exact_str
 
 __all__ = ["Controllability", "Analysis", "analyze", "null_basis", "sign_flips"]
@@ -98,7 +98,7 @@ def null_basis(A: sympy.ImmutableMatrix) -> sympy.ImmutableMatrix:
     return sympy.ImmutableMatrix.hstack(*[sympy.ImmutableMatrix(primitive_vector(v, orient=False)) for v in basis])
 
 
-def sign_flips(mu) -> tuple[tuple[int, ...], str | None]:
+def sign_flips(mu: MatrixLike) -> tuple[tuple[int, ...], str | None]:
     """The drives to flip so that the null vector μ is positive, or why there are none.
 
     >>> sign_flips([75, -75, 16])
@@ -122,7 +122,7 @@ def _dead(N: sympy.ImmutableMatrix) -> tuple[int, ...]:
     return tuple(j + 1 for j in range(N.rows) if all(is_zero(x) for x in N[j, :]))
 
 
-def _positive_null_vector(A, N) -> tuple[tuple[int, ...], sympy.ImmutableMatrix | None, str | None]:
+def _positive_null_vector(A: sympy.ImmutableMatrix, N: sympy.ImmutableMatrix) -> tuple[tuple[int, ...], sympy.ImmutableMatrix | None, str | None]:
     """k ≥ n + 2: the flipped drives and the positive null vector of the module's rule."""
     n, k = A.shape
     dead = _dead(N)
@@ -282,7 +282,7 @@ class Analysis:
         return "\\begin{align*}\n" + " \\\\\n".join(rows) + "\n\\end{align*}\n"
 
 
-def analyze(A) -> Analysis:
+def analyze(A: Analysis | MatrixLike) -> Analysis:
     """Analyse a structure matrix once (see the module notes for the rules).
 
     Parameters

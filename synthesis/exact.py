@@ -33,6 +33,7 @@ from sympy.polys.matrices import DomainMatrix
 from .io import InputError
 
 __all__ = [
+    "MatrixLike",
     "exact",
     "as_matrix",
     "column",
@@ -49,7 +50,13 @@ __all__ = [
 ]
 
 
-def exact(x):
+#: What the stages accept as a matrix: a sympy matrix or nested rows of numbers.
+MatrixLike = sympy.MatrixBase | Sequence[Sequence]
+#: A number or an exact sympy expression.
+Number = int | float | sympy.Expr
+
+
+def exact(x: Number) -> Number:
     """A float read as the decimal it prints as; anything else unchanged.
 
     >>> exact(sympy.Float(40.96))
@@ -58,7 +65,7 @@ def exact(x):
     return sympy.Rational(str(x)) if isinstance(x, sympy.Float) else x
 
 
-def domain_matrix(M) -> DomainMatrix:
+def domain_matrix(M: MatrixLike) -> DomainMatrix:
     """M over the field of its entries (rationals, or fractions of the symbols).
 
     >>> domain_matrix([[1, 2], [3, 4]]).domain
@@ -67,7 +74,7 @@ def domain_matrix(M) -> DomainMatrix:
     return DomainMatrix.from_Matrix(sympy.Matrix(M)).to_field()
 
 
-def rank(M) -> int:
+def rank(M: MatrixLike) -> int:
     """The exact rank of M, over the field of its entries.
 
     >>> rank([[1, 2, 3], [2, 4, 6]])
@@ -76,7 +83,7 @@ def rank(M) -> int:
     return domain_matrix(M).rank()
 
 
-def det(M) -> sympy.Expr:
+def det(M: MatrixLike) -> sympy.Expr:
     """The exact determinant of a square M, over the field of its entries.
 
     >>> det([[sympy.Symbol("a"), 1], [1, 1]])
@@ -86,7 +93,7 @@ def det(M) -> sympy.Expr:
     return dm.domain.to_sympy(dm.det())
 
 
-def is_zero(x) -> bool:
+def is_zero(x: Number) -> bool:
     """Whether an exact entry is zero (a symbolic one after cancelling).
 
     >>> a = sympy.Symbol("a")
@@ -110,7 +117,7 @@ def tidy(x: sympy.Expr) -> sympy.Expr:
     return sympy.factor_terms(sympy.cancel(x)) if x.free_symbols else x
 
 
-def as_matrix(A, *, square: bool = False) -> sympy.ImmutableMatrix:
+def as_matrix(A: MatrixLike, *, square: bool = False) -> sympy.ImmutableMatrix:
     """A as an exact n × k structure matrix with k ≥ n + 1 (k ≥ n when ``square``) and rank n.
 
     The rank is computed once here (numeric A only; a symbolic A is assumed
@@ -138,7 +145,7 @@ def as_matrix(A, *, square: bool = False) -> sympy.ImmutableMatrix:
     return A
 
 
-def column(v, length: int, what: str) -> sympy.ImmutableMatrix:
+def column(v: MatrixLike | Sequence, length: int, what: str) -> sympy.ImmutableMatrix:
     """A column of ``length`` exact entries, or InputError naming ``what``.
 
     >>> column([1, 0.5], 2, "the torque").T
@@ -150,7 +157,7 @@ def column(v, length: int, what: str) -> sympy.ImmutableMatrix:
     return v.reshape(length, 1)
 
 
-def broadcast(value, k: int, what: str) -> sympy.ImmutableMatrix:
+def broadcast(value: Number | Sequence, k: int, what: str) -> sympy.ImmutableMatrix:
     """A k-column from a list (checked) or one number repeated.
 
     >>> broadcast(1, 3, "the preload").T
@@ -185,7 +192,7 @@ def primitive_vector(v: Sequence, *, orient: bool = True) -> list:
     return v
 
 
-def signed_minors(A) -> list:
+def signed_minors(A: MatrixLike) -> list:
     """μ_j = (−1)^(j+1) |A without column j| for an n × (n+1) A (Cramer's rule).
 
     A μ = 0; the entries are tidied (:func:`tidy`), not scaled.
@@ -198,7 +205,7 @@ def signed_minors(A) -> list:
     return [tidy((-1) ** j * det(A[:, [c for c in range(k) if c != j]])) for j in range(k)]
 
 
-def cofactor_normal(A_S) -> list:
+def cofactor_normal(A_S: MatrixLike) -> list:
     """Eq. 22's cofactors of an n × (n−1) A_S: c_r = (−1)^r |A_S without row r| (r from 0).
 
     Then c·a = (−1)^(n+1) det[A_S | a] for every column a, so c ⊥ A_S.
@@ -213,7 +220,8 @@ def cofactor_normal(A_S) -> list:
     return [(-1) ** r * det(A_S[[q for q in range(n) if q != r], :]) for r in range(n)]
 
 
-def exact_linprog(cost, *, ub=None, eq=None, bounds=None) -> sympy.ImmutableMatrix | None:
+def exact_linprog(cost: Sequence, *, ub: tuple | None = None, eq: tuple | None = None,
+                  bounds: list | None = None) -> sympy.ImmutableMatrix | None:
     """Minimise costᵀx subject to G x ≤ h, E x = f and bounds, exactly.
 
     HiGHS solves the programme in floats; the constraints active at its

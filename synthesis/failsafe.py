@@ -27,9 +27,9 @@ from dataclasses import dataclass
 
 import sympy
 
-from .analysis import analyze
+from .analysis import Analysis, analyze
 from .domain import TorqueDomain, torque_domain
-from .exact import rank
+from .exact import MatrixLike, rank
 
 __all__ = ["LostDrive", "failsafe"]
 
@@ -73,7 +73,7 @@ class LostDrive:
         }
 
 
-def failsafe(A, limits=None, *, domains: bool = True) -> tuple[LostDrive, ...]:
+def failsafe(A: Analysis | MatrixLike, limits: list | None = None, *, domains: bool = True) -> tuple[LostDrive, ...]:
     """For each drive in turn, the arm with that drive lost (Sec. 7).
 
     Parameters

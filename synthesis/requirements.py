@@ -161,7 +161,7 @@ def requirements_from_table(table: dict, n: int, source: str = "<spec>", *, fold
     if len(given) > 1:
         raise InputError(f"{source}: [requirements] takes one of box, vertices, samples, not {' and '.join(given)}")
 
-    def numbers(value, what):
+    def numbers(value: object, what: str) -> list:
         if not isinstance(value, list):
             raise InputError(f"{source}: [requirements].{what} must be a list")
         return [parse_number(x, f"{source}: [requirements].{what}") for x in value]

@@ -47,7 +47,7 @@ import sympy
 
 from .analysis import Analysis, analyze
 from .domain import facet_expression, hyperplanes
-from .exact import cofactor_normal, column, exact_linprog, primitive_vector
+from .exact import MatrixLike, cofactor_normal, column, exact_linprog, primitive_vector
 from .io import InputError, exact_str
 from .requirements import Requirements, box_vertices, read_samples, requirements_from_table, vertex_torques
 from .statics import solve_torques
@@ -88,7 +88,7 @@ class DriveBound:
     weights: sympy.ImmutableMatrix
 
 
-def facet_normal(A, omitted) -> sympy.ImmutableMatrix:
+def facet_normal(A: MatrixLike, omitted: tuple[int, int]) -> sympy.ImmutableMatrix:
     """The normal c of the hyperplane spanned by all columns but ``omitted``.
 
     With A_S the n × (n−1) matrix of the remaining columns, c_r =
@@ -116,7 +116,7 @@ def _simplify(x):
     return sympy.simplify(x) if x.free_symbols else x
 
 
-def drive_bounds(A) -> list[DriveBound]:
+def drive_bounds(A: MatrixLike) -> list[DriveBound]:
     """The n(n+1) bounds of Eq. 25, n for each drive, in drive order.
 
     Parameters
@@ -241,7 +241,7 @@ class Sizing:
 
 
 
-def size_actuators(A, torques, objective: str = "total") -> Sizing:
+def size_actuators(A: Analysis | MatrixLike, torques: list, objective: str = "total") -> Sizing:
     """The least drive limits ξ̂ whose domain holds every required torque (Eq. 25).
 
     Parameters

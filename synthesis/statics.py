@@ -33,12 +33,13 @@ synthesis.failsafe : the arm with one drive lost.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import sympy
 
 from .analysis import Analysis, Controllability, analyze
-from .exact import as_matrix, broadcast, column, exact_linprog
+from .exact import MatrixLike, Number, as_matrix, broadcast, column, exact_linprog
 from .failsafe import LostDrive, failsafe
 from .io import InputError, exact_rows, exact_str
 from .templating import render
@@ -64,7 +65,7 @@ __all__ = [
 _as_matrix = as_matrix
 
 
-def null_vector(A) -> sympy.ImmutableMatrix:
+def null_vector(A: Analysis | MatrixLike) -> sympy.ImmutableMatrix:
     """The null vector μ of an n × (n+1) structure matrix, A μ = 0 (Eq. 16).
 
     Its entries are the signed maximal minors, μ_j = (−1)^(j+1) |A without
@@ -141,7 +142,7 @@ class Normalized:
         return f"\\begin{{equation}}\n  A' = {tex(self.structure_matrix)}, \\qquad \\mu' = {tex(self.null_vector)}\n\\end{{equation}}\n"
 
 
-def normalize_signs(A, mu=None) -> Normalized:
+def normalize_signs(A: Analysis | MatrixLike, mu: MatrixLike | None = None) -> Normalized:
     """Redefine each motor's positive sense so that the null vector is positive (Eq. 17).
 
     Flipping motor j's sense negates column j of A and entry j of μ; every
@@ -189,7 +190,7 @@ def normalize_signs(A, mu=None) -> Normalized:
                       analysis.null_vector)
 
 
-def null_space(A) -> sympy.ImmutableMatrix:
+def null_space(A: Analysis | MatrixLike) -> sympy.ImmutableMatrix:
     """A basis of the null space of A as the columns of a k × (k − n) matrix.
 
     For k = n + 1 it is the single column :func:`null_vector`; for k > n + 1
@@ -206,7 +207,7 @@ def null_space(A) -> sympy.ImmutableMatrix:
     return analyze(A).null_space
 
 
-def pseudo_inverse(A) -> sympy.ImmutableMatrix:
+def pseudo_inverse(A: Analysis | MatrixLike) -> sympy.ImmutableMatrix:
     """The Moore–Penrose pseudo-inverse A⁺ = Aᵀ(AAᵀ)⁻¹ of a full-rank A (Eq. 11).
 
     Examples
@@ -220,7 +221,7 @@ def pseudo_inverse(A) -> sympy.ImmutableMatrix:
     return analyze(A).pseudo_inverse
 
 
-def unidirectional_controllability(A) -> Controllability:
+def unidirectional_controllability(A: Analysis | MatrixLike) -> Controllability:
     """Test whether some null vector of A is free of zeros (rule R2, Sec. 3).
 
     Entry j of every null vector vanishes exactly when row j of a null-space
@@ -246,7 +247,7 @@ def _require_controllable(analysis: Analysis) -> None:
         )
 
 
-def _require_positive(mu) -> None:
+def _require_positive(mu: sympy.ImmutableMatrix) -> None:
     for j, m in enumerate(mu, start=1):
         if not m.is_positive:
             raise InputError(f"null vector entry {j} is {m}, not positive: normalise the motor senses first (Eq. 17)")
@@ -275,7 +276,8 @@ class Bias:
     feasible: bool
 
 
-def least_bias(A, torque, preload=0, *, limits=None, mu=None) -> Bias:
+def least_bias(A: Analysis | MatrixLike, torque: Sequence, preload: Number | Sequence = 0, *,
+               limits: Sequence | None = None, mu: MatrixLike | None = None) -> Bias:
     """The least bias λ that keeps every drive at or above a preload (DESIGN.md §4).
 
     With ξ = A⁺τ + λμ and μ > 0, ξ_j ≥ ξ_min for all j exactly when
@@ -309,7 +311,7 @@ def least_bias(A, torque, preload=0, *, limits=None, mu=None) -> Bias:
     return _bias(analysis.pseudo_inverse * column(torque, n, "the torque"), mu, preload, limits)
 
 
-def _bias(p, mu, preload, limits) -> Bias:
+def _bias(p: sympy.ImmutableMatrix, mu: sympy.ImmutableMatrix, preload, limits) -> Bias:
     """The bias interval for the particular solution p and a positive μ."""
     k = len(mu)
     lows = broadcast(preload, k, "the preload") - p
@@ -378,7 +380,8 @@ class TorqueSolution:
                 f"{col(self.homogeneous)} = {col(self.drive_torques)}\n\\end{{equation}}\n")
 
 
-def solve_torques(A, torque, preload=0, *, limits=None) -> TorqueSolution | None:
+def solve_torques(A: Analysis | MatrixLike, torque: Sequence, preload: Number | Sequence = 0, *,
+                  limits: Sequence | None = None) -> TorqueSolution | None:
     """Drive torques producing τ with every drive at or above the preload (Eq. 11).
 
     For k = n + 1 the bias is :func:`least_bias`; for k > n + 1 it is the
@@ -527,7 +530,8 @@ class StaticsReport:
         )
 
 
-def statics_report(A, torque=None, preload=0, *, limits=None) -> StaticsReport:
+def statics_report(A: Analysis | MatrixLike, torque: Sequence | None = None, preload: Number | Sequence = 0, *,
+                   limits: Sequence | None = None) -> StaticsReport:
     """The statics of A (Sec. 2, 4, 7): its analysis, the drive torques for τ, the fail-safe table.
 
     For k = n + 1 with a sign normalisation, A⁺ and the bias are those of the

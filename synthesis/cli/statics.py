@@ -80,22 +80,11 @@ def read_matrix(args) -> Analysis:
 
 
 def spec_analysis(spec: MechanismSpec) -> Analysis:
-    """A spec's analysis in the motor senses of Eq. 17 (the redefined drives are named on stderr).
-
-    Without every tooth number, the analysis of A(N) as the mechanism gives it.
-    """
-    symbolic, A = spec.known_structure_matrix()
-    if A is None:
-        return analyze(symbolic)
-    analysis = spec.analysis
-    n, k = analysis.shape
-    if analysis.why_not is not None and k == n + 1:
-        raise InputError(analysis.why_not)
-    if analysis.why_not is None and analysis.flipped_drives:
-        drives = ", ".join(map(str, analysis.flipped_drives))
-        print(f"{spec.source}: motor senses redefined so that the null vector is positive (Eq. 17): drive {drives}",
-              file=sys.stderr)
-    return analysis if analysis.why_not is not None else analysis.sign_normalized()
+    """A spec's analysis in Eq. 17's motor senses; the redefined drives are named on stderr."""
+    analysis, note = spec.sign_normalized()
+    if note:
+        print(note, file=sys.stderr)
+    return analysis
 
 
 def _vector(value: str | None, what: str, length: int | None = None):
