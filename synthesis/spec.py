@@ -17,8 +17,9 @@
     [teeth]                       # tooth numbers by symbol (the rule of
     N1 = 15                       # synthesis.construction)
 
-    [requirements]                # passed through for sizing, unchecked
-    [arm]                         # passed through for dynamics, unchecked
+    [requirements]                # the required torques: box, vertices or samples,
+    box = [100, 50]               #   objective; pose, accel, vel with an [arm]
+    [arm]                         # the arm's links (synthesis.dynamics.arm_from_table)
 
 The lines are built in the order: basic line, mesh kinds, idlers,
 reductions.  With ``module`` and ``offsets`` every line step on parallel
@@ -28,24 +29,45 @@ chain of idlers: no side longer than the others together).
 
 Every key is checked: an unknown key or table, a bad value, an unknown
 pattern or wheel raises :class:`~synthesis.io.InputError` naming the key and
-the file.
+the file.  ``[requirements]`` is read into a frozen
+:class:`~synthesis.requirements.Requirements` and ``[arm]`` into a
+:class:`~synthesis.dynamics.Arm` when the spec is made; the spec works out
+its A(N) once (the circuits are solved on first use and kept) and its
+:class:`~synthesis.analysis.Analysis` once.
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Eq. 15 (A(N)),
+   Eq. 16 (its value with the tooth numbers), Sec. 5–6 (the requirements).
+
+See Also
+--------
+synthesis.construction : the basic and derived mechanisms a spec builds.
+synthesis.kinematics : A(N) from the circuit equations.
+synthesis.analysis : the analysis of the spec's A.
+synthesis.requirements : the ``[requirements]`` reader.
 """
 
 from __future__ import annotations
 
 import tomllib
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import sympy
 
+from .analysis import Analysis, analyze
 from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
-from .io import InputError
-from .kinematics import structure_matrix, substitute_teeth
-from .mechanism import Mechanism, wheels
+from .io import InputError, exact_rows, exact_str
+from .kinematics import singular_drives, structure_matrix, substitute_teeth
+from .mechanism import Mechanism, graph_dict, wheels
 from .patterns import Pattern, check_pattern, pattern_from_name
+from .requirements import Requirements, requirements_from_table
+from .templating import render
 
-__all__ = ["MechanismSpec", "load_spec", "spec_from_text", "centre_distance"]
+__all__ = ["MechanismSpec", "load_spec", "spec_from_text", "centre_distance", "MechanismSummary", "summarize"]
 
 _TOP = {"name", "pattern", "columns", "module", "offsets", "line", "teeth", "requirements", "arm"}
 _LINE = {"drive", "meshes", "idlers", "reductions"}
@@ -70,7 +92,12 @@ class MechanismSpec:
     module : sympy.Rational or None
     offsets : tuple of sympy.Rational, or None
     requirements, arm : dict
-        The ``[requirements]`` and ``[arm]`` tables, as read, for later stages.
+        The ``[requirements]`` and ``[arm]`` tables as written.
+    required : Requirements
+        ``[requirements]`` read and checked (made from the table; not a
+        constructor argument).
+    arm_model : synthesis.dynamics.Arm or None
+        ``[arm]`` read and checked (None without an ``[arm]``).
 
     Examples
     --------
@@ -90,10 +117,74 @@ class MechanismSpec:
     offsets: tuple | None = None
     requirements: dict = field(default_factory=dict)
     arm: dict = field(default_factory=dict)
+    required: Requirements = field(init=False, repr=False, compare=False)
+    arm_model: object = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        required = requirements_from_table(self.requirements, self.pattern.dof, self.source,
+                                           folder=Path(self.source).parent)
+        object.__setattr__(self, "required", required)
+        arm = None
+        if self.arm:
+            from .dynamics import arm_from_table  # sympy.physics loads only for specs with an arm
+
+            arm = arm_from_table(self.arm, self.source)
+            if arm.dof != self.pattern.dof:
+                raise InputError(f"{self.source}: [arm] has {arm.dof} links, the pattern {self.pattern.dof} joints")
+        object.__setattr__(self, "arm_model", arm)
+
+    @cached_property
+    def _a_of_n(self) -> sympy.ImmutableMatrix:
+        return structure_matrix(self.mechanism)
 
     def structure_matrix(self) -> sympy.ImmutableMatrix:
-        """A(N), symbolic in the tooth numbers (Eq. 15)."""
-        return structure_matrix(self.mechanism)
+        """A(N), symbolic in the tooth numbers (Eq. 15); the circuits are solved once per spec."""
+        return self._a_of_n
+
+    @cached_property
+    def analysis(self) -> Analysis:
+        """The :class:`~synthesis.analysis.Analysis` of the exact A (Eq. 16), made once.
+
+        Raises InputError naming the file when a tooth number is missing.
+
+        >>> spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16').analysis.flipped_drives
+        (2,)
+        """
+        return analyze(self.numeric_structure_matrix())
+
+    def sign_normalized(self) -> tuple[Analysis, str | None]:
+        """The analysis in Eq. 17's motor senses, and a note naming the redefined drives.
+
+        With every tooth number: the exact A with the senses of
+        :mod:`synthesis.analysis` (the note is None when none is redefined, and
+        A stays as given when no normalisation exists for k > n + 1).
+        Without them: A(N) as the mechanism gives it, and no note.
+
+        Raises
+        ------
+        InputError
+            For k = n + 1 when no normalisation exists (a zero entry of μ).
+
+        Examples
+        --------
+        >>> analysis, note = spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16').sign_normalized()
+        >>> analysis.null_vector.T, note
+        (Matrix([[4, 4, 1]]), '<string>: motor senses redefined so that the null vector is positive (Eq. 17): drive 2')
+        """
+        symbolic, A = self.known_structure_matrix()
+        if A is None:
+            return analyze(symbolic), None
+        given = self.analysis
+        n, k = given.shape
+        if given.why_not is not None:
+            if k == n + 1:
+                raise InputError(f"{self.source}: {given.why_not}")
+            return given, None
+        note = None
+        if given.flipped_drives:
+            drives = ", ".join(map(str, given.flipped_drives))
+            note = f"{self.source}: motor senses redefined so that the null vector is positive (Eq. 17): drive {drives}"
+        return given.sign_normalized(), note
 
     def numeric_structure_matrix(self, symbolic: sympy.Matrix | None = None) -> sympy.ImmutableMatrix:
         """A with the tooth numbers put in, exact (Eq. 16); InputError when some are missing.
@@ -277,7 +368,7 @@ def _offsets(data: dict, pattern: Pattern, source: str) -> tuple | None:
     return tuple(_positive({"offsets": v}, "offsets", source) for v in values)
 
 
-def centre_distance(module, n_p: int, n_q: int, kind: str):
+def centre_distance(module: sympy.Rational | int, n_p: int, n_q: int, kind: str) -> sympy.Rational:
     """The centre distance of a parallel-axis mesh: m(N_p + N_q)/2, internal m|N_q − N_p|/2.
 
     >>> centre_distance(sympy.Rational(3, 2), 64, 16, "external")
@@ -304,3 +395,105 @@ def _check_fit(spec: MechanismSpec) -> None:
                     f"{' + '.join(map(str, sides))} cannot span the offset a_{m} = {offset}"
                     + (" (one mesh: they must be equal)" if len(sides) == 1 else "")
                 )
+
+
+@dataclass(frozen=True)
+class MechanismSummary:
+    """What ``synthesis mechanism`` shows of a spec: A(N), A, μ and Eq. 17, the graph.
+
+    Attributes
+    ----------
+    spec : MechanismSpec
+    numeric : sympy.ImmutableMatrix or None
+        A with the tooth numbers (Eq. 16); None unless every one is given.
+    analysis : Analysis or None
+        Of A (else of A(N)) for k = n + 1; None for k > n + 1.
+    """
+
+    spec: MechanismSpec
+    numeric: sympy.ImmutableMatrix | None
+    analysis: Analysis | None
+
+    @property
+    def normalized(self) -> bool:
+        """Whether Eq. 17 is determined (no zero or unknown-sign entry of μ)."""
+        return self.analysis is not None and self.analysis.why_not is None
+
+    def to_dict(self) -> dict:
+        """The JSON contract of ``synthesis mechanism``."""
+        spec, a = self.spec, self.analysis
+        data = {
+            "name": spec.name or spec.pattern.name,
+            "pattern_name": spec.pattern.name,
+            "columns": [list(c) for c in spec.pattern.columns],
+            "pattern": [list(r) for r in spec.pattern.rows],
+            "structure_matrix": {"symbolic": exact_rows(spec.structure_matrix())},
+            "singular_without_drives": None if self.numeric is None else list(singular_drives(self.numeric)),
+            "null_vector": None if a is None else [exact_str(x) for x in a.null_vector],
+            "normalized": None,
+            "graph": graph_dict(spec.mechanism, spec.teeth),
+        }
+        if self.numeric is not None:
+            data["structure_matrix"]["numeric"] = exact_rows(self.numeric)
+        if self.normalized:
+            data["normalized"] = {
+                "structure_matrix": exact_rows(a.normalized_matrix),
+                "null_vector": [exact_str(x) for x in a.normalized_null_vector],
+                "flipped_drives": list(a.flipped_drives),
+            }
+        return data
+
+    def to_text(self) -> str:
+        """A(N), A, μ, Eq. 17 and the meshes, as a designer reads them."""
+        data = self.to_dict()
+        rows = lambda M: ["  [" + ", ".join(row) + "]" for row in M]  # noqa: E731
+        out = [f"{data['name']}  (pattern {data['pattern_name']}, columns "
+               + " ".join(f"[{s},{e}]" for s, e in data["columns"]) + ")"]
+        out += ["A(N) =", *rows(data["structure_matrix"]["symbolic"])]
+        if "numeric" in data["structure_matrix"]:
+            out += ["A =", *rows(data["structure_matrix"]["numeric"])]
+        if data["singular_without_drives"]:
+            out.append("warning: singular after losing drive(s) "
+                       + ", ".join(map(str, data["singular_without_drives"])) + " (R2 fails for these tooth numbers)")
+        if data["null_vector"] is not None:
+            out.append("null vector = [" + ", ".join(data["null_vector"]) + "]")
+        if data["normalized"]:
+            norm = data["normalized"]
+            out.append(f"normalized (drives flipped: {', '.join(map(str, norm['flipped_drives'])) or 'none'}):")
+            out += [*rows(norm["structure_matrix"]), "  null vector = [" + ", ".join(norm["null_vector"]) + "]"]
+        out.append("meshes:")
+        for m in data["graph"]["meshes"]:
+            p, q = (f"{w['symbol']}" + (f"={w['teeth']}" if w["teeth"] is not None else "") for w in m["wheels"])
+            kind = "" if m["kind"] == "external" else f", {m['kind']} {m['sign']:+d}"
+            out.append(f"  line {m['line']}: {m['bodies'][0]} {p} -> {q} {m['bodies'][1]}  (carrier {m['carrier']}{kind})")
+        return "\n".join(out) + "\n"
+
+    def to_latex(self) -> str:
+        """Eq. 15–17 for this spec (the ``mechanism.tex`` template; needs amsmath)."""
+        tex = lambda M: None if M is None else sympy.latex(M, mat_str="bmatrix", mat_delim="")  # noqa: E731
+        a, spec = self.analysis, self.spec
+        return render(
+            "mechanism.tex",
+            title=spec.name or spec.pattern.name,
+            pattern=spec.pattern.name,
+            symbolic=tex(spec.structure_matrix()),
+            numeric=tex(self.numeric),
+            null_vector=None if a is None else tex(a.null_vector),
+            normalized=self.normalized and tex(a.normalized_matrix),
+            normalized_null_vector=self.normalized and tex(a.normalized_null_vector),
+            flipped=a.flipped_drives if self.normalized else (),
+        )
+
+
+def summarize(spec: MechanismSpec) -> MechanismSummary:
+    """The summary of ``synthesis mechanism`` (A(N) solved and A analysed once).
+
+    >>> data = summarize(spec_from_text('pattern = "g2s-2"\\n[teeth]\\nN1 = 64\\nN2 = 16')).to_dict()
+    >>> data["structure_matrix"]["numeric"], data["null_vector"], data["normalized"]["flipped_drives"]
+    ([['1', '1', '0'], ['-1/4', '0', '1']], ['4', '-4', '1'], [2])
+    """
+    symbolic, numeric = spec.known_structure_matrix()
+    n, k = symbolic.shape
+    if k != n + 1:
+        return MechanismSummary(spec, numeric, None)
+    return MechanismSummary(spec, numeric, spec.analysis if numeric is not None else analyze(symbolic))
