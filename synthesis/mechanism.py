@@ -97,12 +97,6 @@ class Mechanism:
         found = [d for _, _, k, d in self.graph.edges(keys=True, data=True) if k != "pair"]
         return sorted(found, key=lambda d: d["order"])
 
-    def _repr_svg_(self) -> str:
-        """The functional sketch, shown by a notebook (:mod:`synthesis.sketch`)."""
-        from .sketch import sketch_svg  # sketch imports this module, so it comes late
-
-        return sketch_svg(self)
-
 
 def _body_key(name: str):
     return (name[0] != "L", name)

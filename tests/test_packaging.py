@@ -14,10 +14,11 @@ def test_wheel_ships_templates_and_commands(tmp_path):
         capture_output=True, text=True,
     )
     assert done.returncode == 0, done.stderr[-2000:]
-    (wheel,) = tmp_path.glob("synthesis-*.whl")
+    (wheel,) = tmp_path.glob("backlash_free_synthesis-*.whl")  # the distribution name; the package is synthesis
     names = set(zipfile.ZipFile(wheel).namelist())
     templates = {p.name for p in (ROOT / "templates").iterdir() if p.suffix in {".tex", ".md", ".json"}}
     assert templates and all(f"synthesis/templates/{t}" in names for t in templates)
     assert "synthesis/cli/patterns.py" in names
+    assert {"synthesis/py.typed", "synthesis/render/figures.py"} <= names
     entry = next(n for n in names if n.endswith("entry_points.txt"))
     assert "synthesis = synthesis.cli:main" in zipfile.ZipFile(wheel).read(entry).decode()
