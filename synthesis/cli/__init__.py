@@ -5,18 +5,21 @@ Every sub-command lives in a module of this package that defines
 (:data:`COMMANDS`), so that ``synthesis enumerate`` does not wait for
 matplotlib and scipy; ``synthesis --help`` imports them all.  Bad input (an
 :class:`~synthesis.io.InputError` or a malformed argument) prints one line on
-stderr and exits with status 2.
+stderr and exits with status 2, and so does an output path that cannot be
+written (an :class:`OSError`).  ``synthesis --version`` prints the version of
+the installed distribution (``backlash-free-synthesis``).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.metadata
 import sys
 
 from ..io import InputError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "version"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,12 +50,21 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         prog="synthesis",
         description="Synthesis of redundant-drive, backlash-free, gear-coupled robotic mechanisms.",
     )
+    parser.add_argument("--version", action="version", version=f"synthesis {version()}")
     commands = parser.add_subparsers(title="commands", metavar="COMMAND", dest="command", parser_class=_Parser)
     commands.required = True
     modules = [COMMANDS[command]] if command in COMMANDS else list(dict.fromkeys(COMMANDS.values()))
     for name in modules:
         importlib.import_module(f"{__name__}.{name}").register(commands)
     return parser
+
+
+def version() -> str:
+    """The installed distribution's version (``backlash-free-synthesis``)."""
+    try:
+        return importlib.metadata.version("backlash-free-synthesis")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown (not installed)"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -67,6 +79,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except BrokenPipeError:
         return 0
+    except OSError as err:
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"synthesis {args.command}: error: {where}{err.strerror or err}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("synthesis: interrupted", file=sys.stderr)
         return 130

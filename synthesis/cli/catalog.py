@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from contextlib import nullcontext
 
 from ..catalog import build_catalog
+from ..io import check_output_folder, set_aside
 from ..patterns import count_patterns
 from ._common import Progress
 
@@ -15,12 +17,14 @@ def register(commands) -> None:
         help="build a catalog of the basic mechanisms of every admissible pattern",
         description="Build a catalog folder for every admissible n-DOF pattern: catalog.json (with its JSON "
         "Schema in the package), catalog.tex (and catalog.pdf when pdflatex is installed), index.md, the "
-        "mechanism graphs (DOT, SVG, PDF) and functional sketches (SVG). The folder is replaced atomically; "
-        "the bytes do not depend on --jobs.",
+        "mechanism graphs (DOT, SVG, PDF) and functional sketches (SVG). The folder is replaced atomically, "
+        "but only when it is absent, empty or an earlier catalog or report (it holds .synthesis-manifest.json); "
+        "anything else needs --force. The bytes do not depend on --jobs.",
     )
     p.add_argument("--dof", type=int, required=True, metavar="N", help="number of joints n >= 1")
     p.add_argument("--drives", type=int, metavar="K", help="number of drives k >= n+1 (default n+1)")
     p.add_argument("--out", required=True, metavar="DIR", help="the catalog folder (replaced atomically)")
+    p.add_argument("--force", action="store_true", help="replace --out even when the tool did not write it")
     p.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes (default 1)")
     p.add_argument("--templates", metavar="TDIR", help="a folder of templates overriding catalog.tex and catalog.md")
     p.add_argument("--no-pdf", dest="pdf", action="store_false", help="skip the graph PDFs and catalog.pdf")
@@ -29,8 +33,10 @@ def register(commands) -> None:
 
 
 def run_catalog(args: argparse.Namespace) -> int:
+    if not args.force:
+        check_output_folder(args.out)  # before the work, not after it
     total = sum(count_patterns(args.dof, args.drives).values())
-    with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar:
+    with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar, set_aside(args.out) if args.force else nullcontext():
         build_catalog(args.dof, args.out, args.drives, args.jobs, args.templates, args.pdf, args.sketches,
                       on_entry=lambda _: bar.step())
     print(f"{args.out}: {total} entries")
