@@ -108,13 +108,18 @@ def parse_number(value, what: str = "entry") -> sympy.Expr:
     if isinstance(value, str):
         try:
             return _finite(sympy.Rational(value), what, value)
-        except (TypeError, ValueError):
+        except InputError:
+            raise
+        except (TypeError, ValueError, ZeroDivisionError):
             pass
         try:
-            return _finite(sympy.sympify(value, rational=True, convert_xor=False), what, value)
+            x = sympy.sympify(value, rational=True, convert_xor=False)
         except (sympy.SympifyError, SyntaxError, TypeError, ValueError, AttributeError, RecursionError,
                 MemoryError, OverflowError):
             raise InputError(f"{what} is not a number or expression: {value!r}") from None
+        if not isinstance(x, sympy.Expr):
+            raise InputError(f"{what} is not a number or expression: {value!r}")
+        return _finite(x, what, value)
     raise InputError(f"{what} must be a number, got {json.dumps(value, default=str)}")
 
 

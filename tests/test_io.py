@@ -1,0 +1,210 @@
+"""synthesis.io and output hygiene: exact reading, atomic files, folders the tool may replace."""
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+import sympy
+
+from synthesis.cli import main
+from synthesis.io import (MANIFEST, InputError, atomic_directory, atomic_open, atomic_write, check_output_folder,
+                          parse_json, parse_matrix, parse_number)
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "experimental-arm.toml"
+
+
+def one_line_error(capsys) -> str:
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    return err
+
+
+# reading numbers -------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["[NaN]", "[[1, Infinity]]", "[-Infinity, 2]", '{"a": [NaN]}'])
+def test_json_non_finite_constants_are_input_errors(text):
+    with pytest.raises(InputError, match="not a finite number"):
+        parse_json(text, "--box")
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), float("-inf"), "oo", "-oo", "zoo", "nan", "1/0",
+                                   sympy.oo, "N1 + oo"])
+def test_non_finite_numbers_are_input_errors(value):
+    with pytest.raises(InputError, match="finite"):
+        parse_number(value, "box entry 1")
+
+
+def test_huge_and_tiny_numbers_stay_exact():
+    assert parse_json("[1e300, 1e-300]") == [sympy.Integer(10) ** 300, sympy.Rational(1, 10 ** 300)]
+    assert parse_matrix("[[123456789012345678901234567890]]")[0, 0] == 123456789012345678901234567890
+
+
+def test_deep_nesting_is_an_input_error():
+    with pytest.raises(InputError, match="nested too deeply"):
+        parse_json("[" * 100000 + "]" * 100000, "--matrix")
+
+
+def test_matrix_with_nan_through_the_cli_is_one_line(capsys):
+    assert main(["statics", "--matrix", "[[1, NaN, 0], [1, 0, 1]]"]) == 2
+    assert "NaN is not a finite number" in one_line_error(capsys)
+
+
+# atomic files ----------------------------------------------------------------
+
+def test_atomic_open_failing_midway_leaves_no_file_and_no_temporary(tmp_path):
+    target = tmp_path / "out.txt"
+    with pytest.raises(RuntimeError):
+        with atomic_open(target) as fh:
+            fh.write("half of the result")
+            raise RuntimeError("disk full")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_atomic_open_failing_midway_keeps_the_earlier_file(tmp_path):
+    target = atomic_write(tmp_path / "out.txt", "earlier")
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_open(target) as fh:
+            fh.write("later")
+            raise KeyboardInterrupt
+    assert [p.name for p in tmp_path.iterdir()] == ["out.txt"] and target.read_text() == "earlier"
+
+
+@pytest.mark.parametrize("mask, mode", [(0o022, 0o644), (0o077, 0o600), (0o002, 0o664)])
+def test_files_honour_the_umask(tmp_path, mask, mode):
+    old = os.umask(mask)
+    try:
+        assert main(["enumerate", "--dof", "2", "--out", str(tmp_path / "e.txt")]) == 0
+        written = atomic_write(tmp_path / "b.bin", b"\x00")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "e.txt").stat().st_mode & 0o777 == mode
+    assert written.stat().st_mode & 0o777 == mode
+    assert "g2s-2" in (tmp_path / "e.txt").read_text()
+
+
+@pytest.mark.parametrize("out", ["/proc/nope/x.txt", "/proc/version/x.txt"])
+def test_unwritable_out_file_is_one_line_and_status_2(capsys, out):
+    assert main(["enumerate", "--dof", "2", "--out", out]) == 2
+    assert "cannot write /proc" in one_line_error(capsys)
+
+
+def test_out_file_that_is_a_folder_is_refused_and_kept(tmp_path, capsys):
+    (tmp_path / "d").mkdir()
+    assert main(["enumerate", "--dof", "2", "--out", str(tmp_path / "d")]) == 2
+    assert "it is a folder" in one_line_error(capsys)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d"] and (tmp_path / "d").is_dir()
+
+
+# folders -----------------------------------------------------------------------
+
+def test_manifest_lists_every_file_written(tmp_path):
+    with atomic_directory(tmp_path / "out") as tmp:
+        (tmp / "sub").mkdir()
+        (tmp / "sub" / "b.txt").write_text("b")
+        (tmp / "a.txt").write_text("a")
+    manifest = json.loads((tmp_path / "out" / MANIFEST).read_text())
+    assert manifest == {"tool": "synthesis", "files": ["a.txt", "sub/b.txt"]}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_own_folder_is_replaced_whole_and_others_refused(tmp_path):
+    out = tmp_path / "out"
+    for content in ("first", "second"):
+        with atomic_directory(out) as tmp:
+            (tmp / f"{content}.txt").write_text(content)
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "second.txt"]
+    (out / "notes.txt").write_text("mine")  # a user's file inside the tool's folder
+    with pytest.raises(InputError, match=r"holds files synthesis did not write \(notes.txt\)"):
+        with atomic_directory(out) as tmp:
+            raise AssertionError("the block must not run")
+    assert (out / "notes.txt").read_text() == "mine"
+    with atomic_directory(out, force=True) as tmp:
+        (tmp / "third.txt").write_text("third")
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "third.txt"]
+
+
+@pytest.mark.parametrize("manifest", [None, "not json", '{"tool": "other", "files": []}', '{"files": 3}'])
+def test_folder_without_a_valid_manifest_is_refused(tmp_path, manifest):
+    (tmp_path / "d").mkdir()
+    (tmp_path / "d" / "x.txt").write_text("x")
+    if manifest is not None:
+        (tmp_path / "d" / MANIFEST).write_text(manifest)
+    with pytest.raises(InputError, match="not a folder synthesis wrote"):
+        check_output_folder(tmp_path / "d")
+
+
+def test_failed_build_leaves_the_earlier_folder_and_nothing_else(tmp_path):
+    out = tmp_path / "out"
+    with atomic_directory(out) as tmp:
+        (tmp / "a.txt").write_text("a")
+    with pytest.raises(RuntimeError):
+        with atomic_directory(out) as tmp:
+            (tmp / "b.txt").write_text("b")
+            raise RuntimeError("pdflatex failed")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "a.txt"]
+
+
+def test_catalog_refuses_a_users_folder(tmp_path, capsys):
+    d = tmp_path / "d"
+    d.mkdir()
+    (d / "notes.txt").write_text("x\n")
+    assert main(["catalog", "--dof", "2", "--out", str(d), "--no-pdf", "--no-sketches"]) == 2
+    assert "not a folder synthesis wrote" in one_line_error(capsys)
+    assert [p.name for p in d.iterdir()] == ["notes.txt"] and (d / "notes.txt").read_text() == "x\n"
+    assert main(["catalog", "--dof", "2", "--out", str(d), "--no-pdf", "--no-sketches", "--force"]) == 0
+    assert json.loads((d / "catalog.json").read_text())["count"] == 4 and not (d / "notes.txt").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d"]
+
+
+def test_catalog_replaces_its_own_folder(tmp_path, capsys):
+    d = tmp_path / "d"
+    for dof, count in ((2, 4), (1, 1)):
+        assert main(["catalog", "--dof", str(dof), "--out", str(d), "--no-pdf", "--no-sketches"]) == 0
+        assert json.loads((d / "catalog.json").read_text())["count"] == count
+    assert not any(p.name.startswith("g3") for p in (d / "graphs").iterdir())  # nothing of the 2-DOF run is left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d"]
+
+
+def test_report_refuses_to_turn_a_file_into_a_folder(tmp_path, capsys):
+    f = tmp_path / "f"
+    f.write_text("x\n")
+    assert main(["report", str(EXAMPLE), "--out", str(f), "--no-pdf"]) == 2
+    assert "is a file" in one_line_error(capsys)
+    assert f.read_text() == "x\n"
+    assert main(["report", str(EXAMPLE), "--out", str(f), "--no-pdf", "--force"]) == 0
+    assert "Null vector: [75, 75, 16]" in (f / "report.md").read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+
+
+def test_force_keeps_the_users_folder_when_the_build_fails(tmp_path, capsys):
+    d = tmp_path / "d"
+    d.mkdir()
+    (d / "notes.txt").write_text("x\n")
+    assert main(["catalog", "--dof", "0", "--out", str(d), "--force"]) == 2
+    one_line_error(capsys)
+    assert [p.name for p in d.iterdir()] == ["notes.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d"]
+
+
+def test_catalog_into_the_current_folder(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    for _ in range(2):  # an empty folder, then the tool's own
+        assert main(["catalog", "--dof", "2", "--out", ".", "--no-pdf", "--no-sketches"]) == 0
+        assert json.loads(Path("catalog.json").read_text())["count"] == 4
+        assert sorted(p.name for p in tmp_path.iterdir()) == [MANIFEST, "catalog.json", "catalog.tex", "graphs",
+                                                               "index.md"]
+    Path("notes.txt").write_text("x")
+    assert main(["catalog", "--dof", "2", "--out", ".", "--no-pdf", "--no-sketches"]) == 2
+    assert "notes.txt" in one_line_error(capsys)
+    assert Path("notes.txt").read_text() == "x"
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["--version"])
+    assert stop.value.code == 0
+    out = capsys.readouterr().out.split()
+    assert out[0] == "synthesis" and out[1].count(".") == 2
