@@ -39,7 +39,7 @@ import sympy
 
 __all__ = [
     "InputError", "parse_json", "parse_number", "parse_matrix", "exact_str", "exact_rows",
-    "atomic_open", "atomic_directory", "atomic_write", "MANIFEST", "check_output_folder", "set_aside",
+    "toml_float", "atomic_open", "atomic_directory", "atomic_write", "MANIFEST", "check_output_folder", "set_aside",
 ]
 
 #: The file that marks a folder as the tool's own output (JSON: ``tool``, ``files``).
@@ -73,6 +73,24 @@ def parse_json(text: str, what: str = "input"):
         raise InputError(f"{what}: {err}") from None
     except RecursionError:
         raise InputError(f"{what} is nested too deeply") from None
+
+
+def toml_float(text: str) -> sympy.Rational:
+    """A TOML float, exactly; for ``tomllib.loads(..., parse_float=toml_float)``.
+
+    TOML's ``nan`` and ``inf`` are refused with :class:`InputError`.
+
+    >>> import tomllib
+    >>> tomllib.loads("a = 40.96", parse_float=toml_float)
+    {'a': 1024/25}
+    >>> tomllib.loads("a = nan", parse_float=toml_float)
+    Traceback (most recent call last):
+    ...
+    synthesis.io.InputError: nan is not a finite number
+    """
+    if text.lstrip("+-") in ("nan", "inf"):
+        _reject_constant(text)
+    return sympy.Rational(text.replace("_", ""))
 
 
 def _finite(x: sympy.Expr, what: str, value) -> sympy.Expr:
