@@ -10,11 +10,25 @@ its shaft.  An idler or a motor pinion on an axis of its own stands between
 the axes it joins, or half a step before the axis it drives.
 
 The drawing is plain SVG written here, so that the same mechanism gives the
-same bytes on every run.
+same bytes on every run.  Every element's extent is recorded as it is drawn
+(text by an estimate of its width), and the ``viewBox`` is the union of them
+with a margin: motor pinions and reduction gears placed left of axis 1 are
+inside the picture, not clipped.
+
+References
+----------
+Chang & Tsai (1993), Fig. 2 and 4 (functional sketches); Chang & Tsai (1990)
+for the transmission lines of a basic mechanism.
+
+See Also
+--------
+synthesis.mechanism : the graph drawn here.
+synthesis.diagrams : the same graph as Graphviz DOT.
 """
 
 from __future__ import annotations
 
+import math
 from xml.sax.saxutils import escape
 
 from .mechanism import Mechanism, link
@@ -26,6 +40,7 @@ ROW = 60  # between transmission lines, plus STACK for each further mesh
 STACK = 14  # between the meshes of one line
 BAR = 8  # a wheel's thickness
 LEFT, TOP = 70, 46
+MARGIN = 10  # around everything drawn
 COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"]
 
 
@@ -48,20 +63,43 @@ def _axis_x(mechanism: Mechanism) -> dict[str, float]:
     return x
 
 
-def _text(x, y, text, size=11, anchor="middle", weight="normal") -> str:
-    return (
-        f'<text x="{x:g}" y="{y:g}" font-size="{size}" text-anchor="{anchor}" '
-        f'font-weight="{weight}" font-family="Helvetica, Arial, sans-serif">{escape(text)}</text>'
-    )
+class _Canvas:
+    """SVG elements and the box that holds all of them."""
 
+    def __init__(self):
+        self.items: list[str] = []
+        self.box = [math.inf, math.inf, -math.inf, -math.inf]
 
-def _wheel(cx, cy, half, colour, kind) -> str:
-    dash = ' stroke-dasharray="3 2"' if kind == "bevel" else ""
-    fill = "white" if kind == "internal" else colour
-    return (
-        f'<rect x="{cx - half:g}" y="{cy - BAR / 2:g}" width="{2 * half:g}" height="{BAR}" '
-        f'fill="{fill}" fill-opacity="0.85" stroke="{colour}" stroke-width="1.5"{dash}/>'
-    )
+    def add(self, item: str, x0: float, y0: float, x1: float, y1: float) -> None:
+        self.items.append(item)
+        b = self.box
+        self.box = [min(b[0], x0, x1), min(b[1], y0, y1), max(b[2], x0, x1), max(b[3], y0, y1)]
+
+    def rect(self, x, y, w, h, style: str) -> None:
+        self.add(f'<rect x="{x:g}" y="{y:g}" width="{w:g}" height="{h:g}" {style}/>', x, y, x + w, y + h)
+
+    def line(self, x1, y1, x2, y2, style: str, width: float = 1) -> None:
+        self.add(f'<line x1="{x1:g}" y1="{y1:g}" x2="{x2:g}" y2="{y2:g}" {style}/>',
+                 min(x1, x2) - width / 2, min(y1, y2) - width / 2, max(x1, x2) + width / 2, max(y1, y2) + width / 2)
+
+    def text(self, x, y, text, size=11, anchor="middle", weight="normal") -> None:
+        width = 0.62 * size * len(text)  # Helvetica's mean advance, generously
+        x0 = {"start": x, "middle": x - width / 2, "end": x - width}[anchor]
+        self.add(
+            f'<text x="{x:g}" y="{y:g}" font-size="{size}" text-anchor="{anchor}" '
+            f'font-weight="{weight}" font-family="Helvetica, Arial, sans-serif">{escape(text)}</text>',
+            x0, y - size, x0 + width, y + 0.3 * size,
+        )
+
+    def svg(self) -> str:
+        x0, y0, x1, y1 = (self.box[0] - MARGIN, self.box[1] - MARGIN, self.box[2] + MARGIN, self.box[3] + MARGIN)
+        w, h = x1 - x0, y1 - y0
+        return "\n".join([
+            f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:g}" height="{h:g}" viewBox="{x0:g} {y0:g} {w:g} {h:g}">',
+            f'<rect x="{x0:g}" y="{y0:g}" width="{w:g}" height="{h:g}" fill="white"/>',
+            *self.items,
+            "</svg>",
+        ]) + "\n"
 
 
 def sketch_svg(mechanism: Mechanism, title: str = "", teeth: dict[str, int] | None = None) -> str:
@@ -91,34 +129,28 @@ def sketch_svg(mechanism: Mechanism, title: str = "", teeth: dict[str, int] | No
         y += ROW + STACK * max(0, sum(1 for d in mechanism.meshes() if d["line"] == j) - 1)
     links_y = y - 10
     right = max(x.values()) + STEP
-    width, height = right + 30, links_y + 40
-    out = [
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:g}" height="{height:g}" '
-        f'viewBox="0 0 {width:g} {height:g}">',
-        f'<rect x="0" y="0" width="{width:g}" height="{height:g}" fill="white"/>',
-    ]
+    c = _Canvas()
     if title:
-        out.append(_text(12, 20, title, size=13, anchor="start", weight="bold"))
+        c.text(min(x.values()) - 40, 20, title, size=13, anchor="start", weight="bold")
     for i in range(1, n + 1):
         ax = LEFT + (i - 1) * STEP
-        out.append(
-            f'<line x1="{ax:g}" y1="{TOP:g}" x2="{ax:g}" y2="{links_y:g}" stroke="#777" '
-            f'stroke-width="1" stroke-dasharray="10 3 2 3"/>'
-        )
-        out.append(_text(ax, TOP - 6, f"axis {i}", size=10))
+        c.line(ax, TOP, ax, links_y, 'stroke="#777" stroke-width="1" stroke-dasharray="10 3 2 3"')
+        c.text(ax, TOP - 6, f"axis {i}", size=10)
     # arm links along the bottom; link i from axis i onward
-    out.append(_text(LEFT - 40, links_y + 4, "L0", size=10))
-    out.append(
+    c.text(LEFT - 40, links_y + 4, "L0", size=10)
+    c.add(
         f'<path d="M{LEFT - 24:g},{links_y + 10:g} h48 M{LEFT - 20:g},{links_y + 10:g} l-6,8 '
         f'M{LEFT - 8:g},{links_y + 10:g} l-6,8 M{LEFT + 4:g},{links_y + 10:g} l-6,8 '
-        f'M{LEFT + 16:g},{links_y + 10:g} l-6,8" stroke="black" fill="none"/>'
+        f'M{LEFT + 16:g},{links_y + 10:g} l-6,8" stroke="black" fill="none"/>',
+        LEFT - 26, links_y + 10, LEFT + 24, links_y + 18,
     )
     for i in range(1, n + 1):
         x0 = LEFT + (i - 1) * STEP
         x1 = x0 + STEP * (0.75 if i == n else 1)
-        out.append(f'<line x1="{x0:g}" y1="{links_y:g}" x2="{x1:g}" y2="{links_y:g}" stroke="black" stroke-width="5"/>')
-        out.append(f'<circle cx="{x0:g}" cy="{links_y:g}" r="5" fill="white" stroke="black" stroke-width="2"/>')
-        out.append(_text((x0 + x1) / 2, links_y + 18, f"L{i}", size=10))
+        c.line(x0, links_y, x1, links_y, 'stroke="black" stroke-width="5"', width=5)
+        c.add(f'<circle cx="{x0:g}" cy="{links_y:g}" r="5" fill="white" stroke="black" stroke-width="2"/>',
+              x0 - 6, links_y - 6, x0 + 6, links_y + 6)
+        c.text((x0 + x1) / 2, links_y + 18, f"L{i}", size=10)
     for j, (mount, driven) in enumerate(mechanism.actuators, start=1):
         colour = COLOURS[(j - 1) % len(COLOURS)]
         meshes = [d for d in mechanism.meshes() if d["line"] == j]
@@ -129,29 +161,25 @@ def sketch_svg(mechanism: Mechanism, title: str = "", teeth: dict[str, int] | No
             half = abs(x[d["q"]] - x[d["p"]]) / 2
             for body, wheel in ((d["p"], d["wheel_p"]), (d["q"], d["wheel_q"])):
                 if body in level and level[body] != y:
-                    out.append(
-                        f'<line x1="{x[body]:g}" y1="{level[body]:g}" x2="{x[body]:g}" y2="{y:g}" '
-                        f'stroke="{colour}" stroke-width="3"/>'
-                    )
-                out.append(_wheel(x[body], y, half, colour, d["kind"]))
+                    c.line(x[body], level[body], x[body], y, f'stroke="{colour}" stroke-width="3"', width=3)
+                dash = ' stroke-dasharray="3 2"' if d["kind"] == "bevel" else ""
+                fill = "white" if d["kind"] == "internal" else colour
+                c.rect(x[body] - half, y - BAR / 2, 2 * half, BAR,
+                       f'fill="{fill}" fill-opacity="0.85" stroke="{colour}" stroke-width="1.5"{dash}')
                 label = wheel if not teeth or wheel not in teeth else f"{wheel}={teeth[wheel]}"
-                out.append(_text(x[body] + 3, y - BAR / 2 - 2, label, size=9, anchor="start"))
+                c.text(x[body] + 3, y - BAR / 2 - 2, label, size=9, anchor="start")
                 level[body] = y
         # the actuator: a box on the axis it turns, and its shaft
         ax = x.get(driven, LEFT)
         box_y = y0 - 32
-        out.append(f'<rect x="{ax - 16:g}" y="{box_y:g}" width="32" height="14" fill="white" stroke="{colour}" stroke-width="1.5"/>')
-        out.append(_text(ax, box_y + 11, f"A{j}", size=10, weight="bold"))
+        c.rect(ax - 16, box_y, 32, 14, f'fill="white" stroke="{colour}" stroke-width="1.5"')
+        c.text(ax, box_y + 11, f"A{j}", size=10, weight="bold")
         end = level.get(driven, links_y if driven.startswith("L") else y0)
-        out.append(f'<line x1="{ax:g}" y1="{box_y + 14:g}" x2="{ax:g}" y2="{end:g}" stroke="{colour}" stroke-width="2"/>')
-        out.append(_text(right - 10, y0 + 4, f"line {j} on {mount}", size=9, anchor="end"))
+        c.line(ax, box_y + 14, ax, end, f'stroke="{colour}" stroke-width="2"', width=2)
+        c.text(right - 10, y0 + 4, f"line {j} on {mount}", size=9, anchor="end")
         # the output: a line's last wheel is fixed to the link it drives
         if meshes:
             last = meshes[-1]["q"]
             if last.startswith("L"):
-                out.append(
-                    f'<line x1="{x[last]:g}" y1="{level[last]:g}" x2="{x[last]:g}" y2="{links_y:g}" '
-                    f'stroke="{colour}" stroke-width="1" stroke-dasharray="2 2"/>'
-                )
-    out.append("</svg>")
-    return "\n".join(out) + "\n"
+                c.line(x[last], level[last], x[last], links_y, f'stroke="{colour}" stroke-width="1" stroke-dasharray="2 2"')
+    return c.svg()
