@@ -31,15 +31,18 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path
 
 import sympy
+from sympy.printing.latex import LatexPrinter
+from sympy.printing.str import StrPrinter
 
 __all__ = [
     "InputError", "parse_json", "parse_number", "parse_matrix", "exact_str", "exact_rows",
-    "toml_float", "atomic_open", "atomic_directory", "atomic_write", "MANIFEST", "check_output_folder", "set_aside",
+    "toml_float", "natural_key", "latex", "atomic_open", "atomic_directory", "atomic_write", "MANIFEST", "check_output_folder", "set_aside",
 ]
 
 #: The file that marks a folder as the tool's own output (JSON: ``tool``, ``files``).
@@ -164,13 +167,68 @@ def parse_matrix(value, what: str = "matrix") -> sympy.ImmutableMatrix:
     )
 
 
+def natural_key(factor: sympy.Expr) -> tuple:
+    """Sort key of a product's factor: numbers first, then symbols by their number.
+
+    ``N9`` comes before ``N11`` (sympy's own order is by name, ``N11*N9``).
+
+    >>> sorted(sympy.symbols("N11 N9 N2 a"), key=natural_key)
+    [N2, N9, N11, a]
+    """
+    names = (re.match(r"(\D*)(\d*)(.*)", s.name).groups() for s in factor.free_symbols)
+    natural = tuple(sorted((p, int(d) if d else -1, rest) for p, d, rest in names))
+    return (bool(natural), natural, sympy.default_sort_key(factor))
+
+
+class _Natural:
+    """Printing products with their factors in :func:`natural_key` order."""
+
+    def _print_Add(self, expr, order=None):
+        return super()._print_Add(expr, order=order or self._settings["order"])
+
+    def _print_Mul(self, expr):
+        coeff, factors = expr.as_coeff_mul()
+        ordered = sorted(factors, key=natural_key)
+        if list(factors) == ordered or self._settings["order"] in ("old", "none"):
+            return super()._print_Mul(expr)
+        args = ordered if coeff == 1 else [coeff, *ordered]
+        outer, self._settings["order"] = self._settings["order"], "none"
+        try:
+            return super()._print_Mul(sympy.Mul(*args, evaluate=False))
+        finally:
+            self._settings["order"] = outer
+
+
+class NaturalStrPrinter(_Natural, StrPrinter):
+    """sympy's string printer, with products in natural order (``N9*N11``)."""
+
+
+class NaturalLatexPrinter(_Natural, LatexPrinter):
+    """sympy's LaTeX printer, with products in natural order (``N_{9} N_{11}``)."""
+
+
+def latex(expr, **settings) -> str:
+    r"""LaTeX of an expression or matrix, products in natural order.
+
+    Takes the settings of :func:`sympy.latex` (``mat_str``, ``symbol_names`` ...).
+
+    >>> N9, N11 = sympy.symbols("N9 N11")
+    >>> latex(N11 * N9 / 2), sympy.latex(N11 * N9 / 2)
+    ('\\frac{N_{9} N_{11}}{2}', '\\frac{N_{11} N_{9}}{2}')
+    """
+    return NaturalLatexPrinter(settings).doprint(sympy.sympify(expr))
+
+
 def exact_str(value) -> str:
-    """An exact number or expression as a sympy-parsable string.
+    """An exact number or expression as a sympy-parsable string, products in natural order.
 
     >>> exact_str(sympy.Rational(1024, 25)), exact_str(sympy.Integer(-24))
     ('1024/25', '-24')
+    >>> N9, N11 = sympy.symbols("N9 N11")
+    >>> exact_str(-N11 * N9 / 7), str(-N11 * N9 / 7)
+    ('-N9*N11/7', '-N11*N9/7')
     """
-    return str(sympy.sympify(value))
+    return NaturalStrPrinter().doprint(sympy.sympify(value))
 
 
 def exact_rows(matrix) -> list[list[str]]:

@@ -208,3 +208,39 @@ def test_version(capsys):
     assert stop.value.code == 0
     out = capsys.readouterr().out.split()
     assert out[0] == "synthesis" and out[1].count(".") == 2
+
+
+# printing in natural order -------------------------------------------------------
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from synthesis.io import exact_str, latex  # noqa: E402
+
+N = sympy.symbols("N1:25")
+
+
+def test_products_print_in_natural_order():
+    N9, N11, N2, N12 = N[8], N[10], N[1], N[11]
+    assert exact_str(N11 * N9) == "N9*N11" and str(N11 * N9) == "N11*N9"
+    assert exact_str(-N12 * N2 / (N11 * N9)) == "-N2*N12/(N9*N11)"
+    assert latex(sympy.Matrix([[N11 * N9 / 25, 0]]), mat_str="bmatrix", mat_delim="") == \
+        r"\begin{bmatrix}\frac{N_{9} N_{11}}{25} & 0\end{bmatrix}"
+
+
+products = st.builds(
+    lambda c, ups, downs: sympy.Rational(*c) * sympy.Mul(*[N[i] for i in ups]) / sympy.Mul(*[N[i] for i in downs]),
+    st.tuples(st.integers(-50, 50).filter(bool), st.integers(1, 30)),
+    st.lists(st.integers(0, 23), max_size=4), st.lists(st.integers(0, 23), max_size=4),
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(terms=st.lists(products, min_size=1, max_size=3))
+def test_natural_order_reads_back_and_each_product_is_sorted(terms):
+    expr = sympy.Add(*terms)
+    text = exact_str(expr)
+    assert sympy.sympify(text) == expr  # the string is the same expression
+    for product in text.replace("(", " ").replace(")", " ").replace("+", " ").replace("-", " ").replace("/", " ").split():
+        numbers = [int(f[1:].split("**")[0]) for f in product.split("*") if f.startswith("N")]
+        assert numbers == sorted(numbers), (text, product)

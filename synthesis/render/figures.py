@@ -32,7 +32,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 import sympy  # noqa: E402
 
 from ..domain import torque_domain  # noqa: E402
-from ..io import InputError  # noqa: E402
+from ..io import InputError, latex  # noqa: E402
 from ..statics import _as_matrix, null_vector  # noqa: E402
 
 __all__ = ["plot_domain", "plot_actuator_box", "figure_bytes", "facet_polygons", "projected_domain"]
@@ -43,7 +43,7 @@ def _edge_label(q, side: str) -> str:
     names = {x: rf"\hat{{\xi}}_{{{str(x)[2:]}}}" for x in bound.free_symbols}
     op = r"\leq" if side == "upper" else r"\geq"
     tau = sympy.symbols(f"tau_1:{len(q.normal) + 1}")
-    return f"${sympy.latex(q.expression(tau))} {op} {sympy.latex(bound, symbol_names=names)}$"
+    return f"${latex(q.expression(tau))} {op} {latex(bound, symbol_names=names)}$"
 
 
 def plot_domain(A, limits, box=None):
