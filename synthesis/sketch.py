@@ -29,11 +29,12 @@ synthesis.diagrams : the same graph as Graphviz DOT.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
 from .mechanism import Mechanism, link
 
-__all__ = ["sketch_svg"]
+__all__ = ["sketch_svg", "Sketch"]
 
 STEP = 120  # between joint axes
 ROW = 60  # between transmission lines, plus STACK for each further mesh
@@ -183,3 +184,24 @@ def sketch_svg(mechanism: Mechanism, title: str = "", teeth: dict[str, int] | No
             if last.startswith("L"):
                 c.line(x[last], level[last], x[last], links_y, f'stroke="{colour}" stroke-width="1" stroke-dasharray="2 2"')
     return c.svg()
+
+
+@dataclass(frozen=True)
+class Sketch:
+    """A mechanism's functional sketch, shown as SVG by a notebook.
+
+    The mechanism graph does not draw itself (this module depends on
+    :mod:`synthesis.mechanism`, not the other way round); wrap it here.
+
+    >>> from synthesis.construction import basic_mechanism
+    >>> from synthesis.patterns import pattern_from_name
+    >>> Sketch(basic_mechanism(pattern_from_name("g2s-2")))._repr_svg_().startswith("<svg")
+    True
+    """
+
+    mechanism: Mechanism
+    title: str = ""
+    teeth: dict[str, int] | None = None
+
+    def _repr_svg_(self) -> str:
+        return sketch_svg(self.mechanism, self.title, self.teeth)

@@ -146,7 +146,9 @@ def test_notebook_representations():
 
     p = pattern_from_name("g2s-2")
     assert p._repr_latex_() == r"$\text{g2s-2}:\ \begin{bmatrix}\# & \# & 0 \\ \# & 0 & \#\end{bmatrix}$"
-    svg = basic_mechanism(p)._repr_svg_()
+    from synthesis.sketch import Sketch  # the graph no longer draws itself (no mechanism -> sketch import)
+
+    svg = Sketch(basic_mechanism(p))._repr_svg_()
     assert svg.startswith("<svg") and "A3" in svg
     tex = torque_domain([[40, -40, 0], [5, 0, -24]])._repr_latex_()
     assert tex.startswith(r"\begin{align*}") and r"\hat{\xi}_{1}" in tex and "%" not in tex
