@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set the toolkit up on a Debian machine with Python >= 3.11:
 #   - the Debian packages it uses, where missing (graphviz for `dot`,
-#     texlive-latex-base for `pdflatex`, python3-venv for a virtual environment);
+#     texlive-latex-base for `pdflatex`, poppler-utils for
+#     `pdftotext` in the tests, python3-venv for a virtual environment);
 #   - a virtual environment .venv/ with the toolkit and its test tools.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,6 +10,7 @@ cd "$(dirname "$0")/.."
 need=()
 command -v dot >/dev/null || need+=(graphviz)
 command -v pdflatex >/dev/null || need+=(texlive-latex-base)
+command -v pdftotext >/dev/null || need+=(poppler-utils)  # the tests read the PDFs' text
 python3 -c 'import ensurepip, venv' 2>/dev/null || need+=(python3-venv)
 if [ ${#need[@]} -gt 0 ]; then
     sudo=""; [ "$(id -u)" = 0 ] || sudo="sudo"

@@ -6,8 +6,20 @@ driven pair (an actuator) is drawn bold and blue and labelled ``φj``.  Thick
 edges are meshes, labelled with their wheels (and tooth numbers when known),
 their kind when it is not external, and their carrier (``c = L1``); each
 thick edge is also tied to its carrier by a dotted line through a small
-point, so carriers show in the drawing.  The text is deterministic: bodies
-and edges in a fixed order.
+point, so carriers show in the drawing.  Ranks and nodes are packed closely
+(``ranksep=0.3, nodesep=0.2``) so that a page-wide graph keeps readable
+labels.  The text is deterministic: bodies and edges in a fixed order.
+
+References
+----------
+Chang & Tsai (1990): the graph of an articulated gear mechanism (thin edges
+turning pairs, thick edges gear meshes, fundamental circuits).
+
+See Also
+--------
+synthesis.mechanism : the graph written here.
+synthesis.render.dot : renders this text with Graphviz.
+synthesis.sketch : the functional sketch of the same mechanism.
 """
 
 from __future__ import annotations
@@ -41,6 +53,7 @@ def to_dot(mechanism: Mechanism, teeth: dict | None = None, name: str = "mechani
     >>> from synthesis.construction import transmission_line
     >>> print(to_dot(transmission_line((1, 2))), end="")
     graph "mechanism" {
+      graph [ranksep=0.3, nodesep=0.2];
       node [fontname="Helvetica"];
       edge [fontname="Helvetica"];
       "L0" [label="L0 (ground)", shape=box, peripheries=2];
@@ -58,7 +71,8 @@ def to_dot(mechanism: Mechanism, teeth: dict | None = None, name: str = "mechani
     """
     teeth = teeth or {}
     drives = {pair: j for j, pair in enumerate(mechanism.actuators, start=1)}
-    lines = [f'graph "{name}" {{', '  node [fontname="Helvetica"];', '  edge [fontname="Helvetica"];']
+    lines = [f'graph "{name}" {{', "  graph [ranksep=0.3, nodesep=0.2];", '  node [fontname="Helvetica"];',
+             '  edge [fontname="Helvetica"];']
     lines += [_node(b) for b in mechanism.bodies()]
     for d in mechanism.turning_pairs():
         label = f"axis {d['axis']}"

@@ -1,8 +1,13 @@
 """``synthesis report``: the derivation for the experimental arm."""
 
 import hashlib
+import shutil
+import struct
+import subprocess
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import pytest
 import sympy
 
 from synthesis.cli import main
@@ -11,6 +16,12 @@ from synthesis.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "experimental-arm.toml"
+
+
+def pdf_text(pdf: Path) -> str:
+    """The PDF's text in reading order, white space collapsed (pdftotext, poppler-utils)."""
+    done = subprocess.run(["pdftotext", "-layout", str(pdf), "-"], capture_output=True, text=True, check=True)
+    return " ".join(done.stdout.split())
 
 
 def test_report_data_reproduces_eq_15_to_19_and_25():
@@ -33,10 +44,20 @@ def test_report_data_reproduces_eq_15_to_19_and_25():
 def test_report_folder_compiles_and_is_reproducible(tmp_path, capsys):
     assert main(["report", str(EXAMPLE), "--out", str(tmp_path / "a")]) == 0
     out = tmp_path / "a"
-    for name in ("report.md", "report.tex", "report.pdf", "mechanism.svg", "mechanism.pdf", "sketch.svg",
-                 "domain.png", "actuators.png"):
-        assert (out / name).stat().st_size > 200, name
-    assert (out / "report.pdf").read_bytes().startswith(b"%PDF")
+    text = pdf_text(out / "report.pdf")
+    for words in ("experimental 2-DOF arm (Fig. 3)", "Structure matrix", "Available joint-torque domain",
+                  "The required joint torques are the box", "its 4 corners are the samples", "sample 2 is",
+                  "Facet omitting drives 1, 2:", "Fail-safe (Sec. 7)"):
+        assert words in text, words
+    assert "Facet omitting drives 2, 1" not in text  # drives in natural order
+    graph = ET.parse(out / "mechanism.svg").getroot()
+    labels = {t.text for t in graph.iter("{http://www.w3.org/2000/svg}text")}
+    assert {"L0 (ground)", "L1", "L2", "N5 = 64", "φ1"} <= labels
+    sketch = ET.parse(out / "sketch.svg").getroot()
+    assert {f"A{j}" for j in (1, 2, 3)} <= {t.text for t in sketch.iter("{http://www.w3.org/2000/svg}text")}
+    for name in ("domain.png", "actuators.png"):
+        head = (out / name).read_bytes()[:24]
+        assert head[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", head[16:24]) == (600, 500 if name == "domain.png" else 600)
     md = (out / "report.md").read_text()
     assert "[1024/25, -1024/25, 0]" in md and "Null vector: [75, 75, 16]" in md
     build_report(EXAMPLE, tmp_path / "b")
@@ -67,3 +88,31 @@ def test_requirements_are_checked_by_the_shared_readers():
             assert "s.toml: [requirements]." in str(err) and words in str(err), err
         else:
             raise AssertionError(f"{table} was accepted")
+
+
+def test_fresh_report_has_no_overfull_box(tmp_path):
+    from synthesis.render.latex import compile_latex, overfull_boxes
+
+    out = build_report(EXAMPLE, tmp_path / "r", pdf=False)
+    compile_latex(out / "report.tex", keep_log=True)
+    log = (out / "report.log").read_text(errors="replace")
+    assert "Output written on report.pdf" in log
+    assert overfull_boxes(log) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("folder", [
+    "2dof", "3dof",
+    pytest.param("reports/experimental-arm", marks=pytest.mark.xfail(
+        strict=True, reason="the committed report predates the derivation.tex layout (overfull 148-185 pt); "
+        "regenerated at integration (bash scripts/main.sh), then remove this mark")),
+])
+def test_committed_documents_have_no_overfull_box(tmp_path, folder):
+    from synthesis.render.latex import compile_latex, overfull_boxes
+
+    shutil.copytree(ROOT / "catalogs" / folder, tmp_path / "d")
+    (tex,) = (tmp_path / "d").glob("*.tex")
+    compile_latex(tex, keep_log=True)
+    log = tex.with_suffix(".log").read_text(errors="replace")
+    assert f"Output written on {tex.stem}.pdf" in log
+    assert overfull_boxes(log) == []
