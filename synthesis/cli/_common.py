@@ -1,4 +1,12 @@
-"""Pieces every command shares: output formats, output files, progress."""
+"""Pieces every command shares: output formats, output files, progress.
+
+``--out FILE`` is written with :func:`synthesis.io.atomic_open` (atomic,
+honouring the umask; an unwritable path is one line and exit status 2).
+
+See Also
+--------
+synthesis.io : the atomic writers and the output-folder manifest.
+"""
 
 from __future__ import annotations
 

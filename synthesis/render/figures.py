@@ -22,12 +22,14 @@ from __future__ import annotations
 
 import io
 import itertools
+from collections.abc import Sequence
 
 import matplotlib
 
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 import sympy  # noqa: E402
 
@@ -46,7 +48,7 @@ def _edge_label(q, side: str) -> str:
     return f"${latex(q.expression(tau))} {op} {latex(bound, symbol_names=names)}$"
 
 
-def plot_domain(A, limits, box=None):
+def plot_domain(A, limits: Sequence, box: Sequence | None = None) -> Figure:
     """The available joint-torque domain for n = 2 (Fig. 9) or n = 3 (a 3-D view).
 
     For n = 2 each edge is labelled with its facet inequality in the limits
@@ -99,7 +101,7 @@ def plot_domain(A, limits, box=None):
     return fig
 
 
-def facet_polygons(points) -> list[list[list[float]]]:
+def facet_polygons(points: Sequence[Sequence[float]]) -> list[list[list[float]]]:
     """The facets of a 3-D convex hull as polygons, each in cyclic order.
 
     scipy's hull is triangulated; the triangles of one facet (equal
@@ -133,7 +135,7 @@ def facet_polygons(points) -> list[list[list[float]]]:
     return polygons
 
 
-def _plot_3d(domain, box):
+def _plot_3d(domain, box: Sequence | None) -> Figure:
 
     pts = [[float(x) for x in v] for v in domain.vertices]
     fig = plt.figure(figsize=(6, 6))
@@ -154,7 +156,7 @@ def _plot_3d(domain, box):
     return fig
 
 
-def projected_domain(corners, mu) -> list[list[float]]:
+def projected_domain(corners: Sequence[Sequence[float]], mu: Sequence[float]) -> list[list[float]]:
     """The projection D_p of a box along μ onto the plane μ·ξ = 0 (Fig. 8).
 
     Six of the box's twelve edges bound it, so for a box in general position
@@ -177,7 +179,7 @@ def projected_domain(corners, mu) -> list[list[float]]:
     return [[float(c) for c in flat[i, 0] * u + flat[i, 1] * v] for i in hull.vertices]
 
 
-def plot_actuator_box(A, limits):
+def plot_actuator_box(A, limits: Sequence) -> Figure:
     """The actuator domain 0 ≤ ξ ≤ ξ̂, the null vector μ and D_p for k = 3 (Fig. 8).
 
     D_p is the box projected along μ onto the particular-solution plane
@@ -216,7 +218,7 @@ def plot_actuator_box(A, limits):
     return fig
 
 
-def figure_bytes(fig, fmt: str) -> bytes:
+def figure_bytes(fig: Figure, fmt: str) -> bytes:
     """The figure as SVG or PNG bytes, deterministic; the figure is closed.
 
     >>> fig = plot_domain([[40, -40, 0], [5, 0, -24]], [10, 12, 6])

@@ -6,6 +6,15 @@ braces: ``<< value >>`` for a value, ``<% for ... %>`` for a statement and
 ``<# ... #>`` for a comment.  The filter ``tex`` escapes TeX's special
 characters in plain text; a user's own folder of templates with the same
 names takes precedence over the shipped ones.
+
+References
+----------
+Chang & Tsai (1993): the shipped templates typeset Eq. 15-17 (structure
+matrices), 19/23 (domains), 25 (sizing) and 26-44 (end-effector sizing).
+
+See Also
+--------
+synthesis.render.latex : compiles the LaTeX these templates produce.
 """
 
 from __future__ import annotations
