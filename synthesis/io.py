@@ -168,35 +168,50 @@ def parse_matrix(value, what: str = "matrix") -> sympy.ImmutableMatrix:
 
 
 def natural_key(factor: sympy.Expr) -> tuple:
-    """Sort key of a product's factor: numbers first, then symbols by their number.
+    """Sort key of a product's factor: numbers, then symbols (and their powers)
+    by name and number, then everything else in sympy's order.
 
     ``N9`` comes before ``N11`` (sympy's own order is by name, ``N11*N9``).
 
     >>> sorted(sympy.symbols("N11 N9 N2 a"), key=natural_key)
     [N2, N9, N11, a]
     """
-    names = (re.match(r"(\D*)(\d*)(.*)", s.name).groups() for s in factor.free_symbols)
-    natural = tuple(sorted((p, int(d) if d else -1, rest) for p, d, rest in names))
-    return (bool(natural), natural, sympy.default_sort_key(factor))
+    base = factor.base if factor.is_Pow else factor
+    if factor.is_Number:
+        return (0, (), sympy.default_sort_key(factor))
+    if base.is_Symbol:
+        prefix, digits, rest = re.match(r"(\D*)(\d*)(.*)", base.name).groups()
+        return (1, (prefix, int(digits) if digits else -1, rest), sympy.default_sort_key(factor))
+    return (2, (), sympy.default_sort_key(factor))
 
 
 class _Natural:
     """Printing products with their factors in :func:`natural_key` order."""
 
+    _outer = ()  # (the order setting,) while a product is printed with order "none"
+
     def _print_Add(self, expr, order=None):
-        return super()._print_Add(expr, order=order or self._settings["order"])
+        if order is None and self._outer:
+            saved, self._settings["order"] = self._settings["order"], self._outer[0]
+            try:
+                return super()._print_Add(expr)
+            finally:
+                self._settings["order"] = saved
+        return super()._print_Add(expr, order=order)
 
     def _print_Mul(self, expr):
+        order = self._outer[0] if self._outer else self._settings["order"]
+        if order in ("old", "none"):
+            return super()._print_Mul(expr)
         coeff, factors = expr.as_coeff_mul()
         ordered = sorted(factors, key=natural_key)
-        if list(factors) == ordered or self._settings["order"] in ("old", "none"):
-            return super()._print_Mul(expr)
         args = ordered if coeff == 1 else [coeff, *ordered]
-        outer, self._settings["order"] = self._settings["order"], "none"
+        saved = self._outer, self._settings["order"]
+        self._outer, self._settings["order"] = (order,), "none"
         try:
             return super()._print_Mul(sympy.Mul(*args, evaluate=False))
         finally:
-            self._settings["order"] = outer
+            self._outer, self._settings["order"] = saved
 
 
 class NaturalStrPrinter(_Natural, StrPrinter):
