@@ -46,7 +46,7 @@ from functools import cached_property
 import sympy
 
 from .exact import MatrixLike, as_matrix, domain_matrix, exact_linprog, is_zero, primitive_vector, signed_minors
-from .io import InputError, exact_rows, exact_str
+from .io import InputError, exact_rows, exact_str, latex
 
 __all__ = ["Controllability", "Analysis", "analyze", "null_basis", "sign_flips"]
 
@@ -275,7 +275,7 @@ class Analysis:
 
     def to_latex(self) -> str:
         """A, μ (or the null space) and the Eq. 17 matrix as a LaTeX ``align*`` (needs amsmath)."""
-        tex = lambda M: sympy.latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")  # noqa: E731
+        tex = lambda M: latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")  # noqa: E731
         rows = [rf"  A &= {tex(self.structure_matrix)}, & \text{{null space}} &= {tex(self.null_space)}"]
         if self.normalized_matrix is not None and self.flipped_drives:
             rows.append(rf"  A' &= {tex(self.normalized_matrix)}, & \mu' &= {tex(self.normalized_null_vector)}")

@@ -26,37 +26,34 @@ from __future__ import annotations
 
 import json
 import multiprocessing
-import os
 import re
 import shutil
-import subprocess
-import sys
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Callable
 
 import sympy
-from sympy.printing.latex import LatexPrinter
 
 from .construction import basic_mechanism
 from .diagrams import to_dot
 from .domain import limit_symbols
-from .io import InputError, atomic_directory, exact_rows, exact_str
+from .io import InputError, NaturalLatexPrinter, atomic_directory, exact_rows, exact_str, latex
 from .kinematics import stage_ratios, structure_matrix, structure_matrix_ratios
 from .minors import MinorForm, expand_names, minor_form, name_latex
 from .patterns import Pattern, admissible_patterns, family_latex
 from .sketch import sketch_svg
 from .failsafe import failsafe
 from .statics import null_space
-from .templating import render
+from .render.dot import render_dot
+from .render.latex import compile_latex
+from .render.templates import render
 
-__all__ = ["catalog_entry", "build_catalog", "catalog_schema", "compile_latex", "render_dot", "least_coupled",
+__all__ = ["catalog_entry", "build_catalog", "catalog_schema", "least_coupled",
            "where_lines"]
 
 #: Fixed dates, so that the PDFs of pdflatex and of Graphviz's cairo are the
 #: same bytes on every run.
-_REPRODUCIBLE = {"SOURCE_DATE_EPOCH": "0", "FORCE_SOURCE_DATE": "1"}
 
 
 def _sign(x: sympy.Expr) -> str:
@@ -70,7 +67,7 @@ def _sign(x: sympy.Expr) -> str:
 
 
 def _latex(x: sympy.Expr) -> str:
-    return sympy.latex(x, symbol_names={s: name_latex(s) for s in x.free_symbols})
+    return latex(x, symbol_names={s: name_latex(s) for s in x.free_symbols})
 
 
 #: Visible characters of a displayed line of catalog.tex (10 pt, A4, 2 cm margins).
@@ -88,7 +85,7 @@ def where_lines(expr: sympy.Expr, width: int = LINE_WIDTH) -> list[str]:
     >>> where_lines(a * (b + c), width=3)
     ['a (b', '+ c)']
     """
-    printer = LatexPrinter({"symbol_names": {s: name_latex(s) for s in expr.free_symbols}})
+    printer = NaturalLatexPrinter({"symbol_names": {s: name_latex(s) for s in expr.free_symbols}})
     inner = next((f for f in sympy.Mul.make_args(expr) if isinstance(f, sympy.Add)), None)
     if inner is None or _visible(printer.doprint(expr)) <= width:
         return [printer.doprint(expr)]
@@ -243,9 +240,9 @@ def catalog_entry(pattern: Pattern) -> dict:
     data = pattern.to_dict()
     data["index"] = pattern.index
     data["structure_matrix"] = exact_rows(A)
-    data["structure_matrix_latex"] = sympy.latex(A, mat_str="bmatrix", mat_delim="")
+    data["structure_matrix_latex"] = latex(A, mat_str="bmatrix", mat_delim="")
     data["structure_matrix_ratios"] = exact_rows(R)
-    data["structure_matrix_ratios_latex"] = sympy.latex(
+    data["structure_matrix_ratios_latex"] = latex(
         R, mat_str="bmatrix", mat_delim="", symbol_names={r.symbol: r.latex for r in ratios})
     data["definitions"] = {str(x): exact_str(v) for x, v in definitions.items()}
     data["definitions_latex"] = {str(x): [name_latex(x), _latex(v)] for x, v in definitions.items()}
@@ -262,7 +259,7 @@ def catalog_entry(pattern: Pattern) -> dict:
             null_vector=[exact_str(m) for m in mu],
             null_vector_signs=signs,
             senses=[exact_str(sympy.sign(m)) if x.is_Symbol else exact_str(x) for m, x in zip(mu, sigma)],
-            senses_latex=[sympy.latex(x) for x in sigma],
+            senses_latex=[latex(x) for x in sigma],
         )
     else:
         data.update(null_space_dimension=null_space(R).cols, null_vector=None, null_vector_signs=None,
@@ -296,17 +293,6 @@ class _Options:
     sketches: bool
 
 
-def render_dot(dot: str, fmt: str) -> bytes:
-    """Render DOT text with Graphviz's `dot -T<fmt>`, reproducibly (fixed PDF dates)."""
-    done = subprocess.run(
-        ["dot", f"-T{fmt}"], input=dot.encode(), capture_output=True, env={**os.environ, **_REPRODUCIBLE}
-    )
-    if done.returncode != 0:
-        raise RuntimeError(f"dot -T{fmt} failed: {done.stderr.decode(errors='replace').strip()}")
-    # Graphviz's cairo stamps the PDF with the time; fix it, keeping the length (and so the xref).
-    return re.sub(rb"/CreationDate \(D:\d{14}Z\)", b"/CreationDate (D:19700101000000Z)", done.stdout)
-
-
 def _work(args: tuple[Pattern, _Options]) -> dict:
     """One entry with its rendered files (runs in a worker process)."""
     pattern, options = args
@@ -331,6 +317,7 @@ def _entries(patterns: list[Pattern], options: _Options, jobs: int):
 def build_catalog(
     dof: int,
     out,
+    *,
     drives: int | None = None,
     jobs: int = 1,
     templates=None,
@@ -430,31 +417,3 @@ def least_coupled(entries: list[dict]) -> set[str]:
     for e in entries:
         best[e["family"]] = min(best.get(e["family"], key(e)), key(e))
     return {e["name"] for e in entries if key(e) == best[e["family"]]}
-
-
-def compile_latex(tex: Path, *, runs: int = 2) -> Path:
-    """Compile a standalone LaTeX file with pdflatex, reproducibly.
-
-    Runs ``runs`` times (twice for references), in the file's folder, with
-    fixed dates; says on stderr how many lines are too wide for the page
-    (overfull boxes: nothing is scaled down to fit); removes the auxiliary
-    files; raises RuntimeError with the log's first error when the
-    compilation fails.
-    """
-    tex = Path(tex)
-    env = {**os.environ, **_REPRODUCIBLE}
-    for _ in range(runs):
-        done = subprocess.run(
-            ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex.name],
-            cwd=tex.parent, capture_output=True, text=True, env=env,
-        )
-        if done.returncode != 0:
-            error = next((line for line in done.stdout.splitlines() if line.startswith("!")), "unknown error")
-            raise RuntimeError(f"pdflatex failed on {tex.name}: {error}")
-    overfull = re.findall(r"^Overfull \\hbox \((.*?)pt too wide\)", done.stdout, flags=re.M)
-    if overfull:
-        print(f"{tex.name}: {len(overfull)} line(s) wider than the page, up to {max(map(float, overfull)):g} pt: "
-              "they are not scaled down", file=sys.stderr)
-    for suffix in (".aux", ".log", ".out", ".toc"):
-        tex.with_suffix(suffix).unlink(missing_ok=True)
-    return tex.with_suffix(".pdf")

@@ -31,11 +31,11 @@ from dataclasses import dataclass
 
 import sympy
 
-from .io import InputError, exact_str
+from .io import InputError, exact_str, latex
 from .analysis import Analysis, analyze
 from .exact import as_matrix, broadcast, cofactor_normal, domain_matrix, primitive_vector
 from .minors import minor_form, name_latex
-from .templating import render
+from .render.templates import render
 
 __all__ = [
     "limit_symbols",
@@ -203,9 +203,9 @@ class TorqueDomain:
         names = {x: rf"\hat{{\xi}}_{{{j}}}" for j, x in enumerate(limit_symbols(len(self.limits)), 1)}
         rows = [
             (
-                sympy.latex(q.lower, symbol_names=names),
-                sympy.latex(q.expression(_tau_symbols(len(q.normal)))),
-                sympy.latex(q.upper, symbol_names=names),
+                latex(q.lower, symbol_names=names),
+                latex(q.expression(_tau_symbols(len(q.normal)))),
+                latex(q.upper, symbol_names=names),
             )
             for q in self.inequalities
         ]
@@ -353,9 +353,9 @@ class BoundaryPlane:
     def latex(self, *, named: bool = False) -> str:
         r"""``c^T \tau`` between its bounds, as LaTeX (by name with ``named``)."""
         normal = self.named_normal if named else self.normal
-        lhs = sympy.latex(facet_expression(list(normal), _tau_symbols(len(normal))), symbol_names=_latex_names(normal))
+        lhs = latex(facet_expression(list(normal), _tau_symbols(len(normal))), symbol_names=_latex_names(normal))
         terms = [
-            (sympy.latex(d, symbol_names=_latex_names([d])), j)
+            (latex(d, symbol_names=_latex_names([d])), j)
             for d, j in zip(self.named_coefficients if named else self.coefficients, self.omitted)
         ]
         if len(terms) == 2:
@@ -420,7 +420,7 @@ class ClosedForm:
 
     def to_latex(self) -> str:
         """The hyperplanes by name and their definitions, as a LaTeX fragment (amsmath)."""
-        where = [(name_latex(s), sympy.latex(x, symbol_names=_latex_names([x]))) for s, x in self.definitions.items()]
+        where = [(name_latex(s), latex(x, symbol_names=_latex_names([x]))) for s, x in self.definitions.items()]
         return render("closed_form.tex", rows=[p.latex(named=True) for p in self.planes], where=where)
 
 

@@ -34,7 +34,7 @@ from .dynamics import Arm, EffectorTerms, equations_of_motion, numeric_effector_
 from .io import InputError, atomic_write, parse_number
 from .sizing import drive_bounds
 from .statics import normalize_signs
-from .templating import render
+from .render.templates import render
 
 __all__ = [
     "Term",

@@ -45,6 +45,8 @@ from dataclasses import dataclass
 import sympy
 from sympy.polys.matrices import DomainMatrix
 
+from .io import latex
+
 __all__ = ["NamedPlane", "MinorForm", "minor_form", "expand_names", "name_latex"]
 
 
@@ -173,7 +175,7 @@ def name_latex(name: sympy.Symbol) -> str:
         return rf"\sigma_{{{text[5:]}}}"
     if text.startswith("xi"):
         return rf"\hat{{\xi}}_{{{text[2:]}}}"
-    return sympy.latex(name)
+    return latex(name)
 
 
 def minor_form(A) -> MinorForm:

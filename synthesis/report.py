@@ -24,25 +24,26 @@ from pathlib import Path
 
 import sympy
 
-from .catalog import compile_latex, render_dot
+from .render.dot import render_dot
+from .render.latex import compile_latex
 from .diagrams import to_dot
 from .domain import torque_domain
 from .dynamics import effector_terms, equations_of_motion
 from .effector import derivation_latex, end_effector_ratings
 from .failsafe import failsafe
-from .io import InputError, atomic_directory, exact_rows, exact_str
+from .io import InputError, atomic_directory, exact_rows, exact_str, latex
 from .kinematics import singular_drives
-from .plots import figure_bytes, plot_actuator_box, plot_domain
+from .render.figures import figure_bytes, plot_actuator_box, plot_domain
 from .sizing import size_actuators
 from .sketch import sketch_svg
 from .spec import MechanismSpec, load_spec
-from .templating import render
+from .render.templates import render
 
 __all__ = ["report_data", "build_report"]
 
 
 def _latex(M) -> str:
-    return sympy.latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")
+    return latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")
 
 
 def report_data(spec: MechanismSpec) -> dict:
@@ -116,7 +117,7 @@ def _failsafeexact_rows(data: dict) -> list[dict]:
     ]
 
 
-def build_report(spec_path, out, templates=None, pdf: bool = True) -> Path:
+def build_report(spec_path, out, *, templates=None, pdf: bool = True) -> Path:
     """Write the report folder of one mechanism spec.
 
     Parameters

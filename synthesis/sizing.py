@@ -48,10 +48,10 @@ import sympy
 from .analysis import Analysis, analyze
 from .domain import facet_expression, hyperplanes
 from .exact import MatrixLike, cofactor_normal, column, exact_linprog, primitive_vector
-from .io import InputError, exact_str
+from .io import InputError, exact_str, latex
 from .requirements import Requirements, box_vertices, read_samples, requirements_from_table, vertex_torques
 from .statics import solve_torques
-from .templating import render
+from .render.templates import render
 
 __all__ = [
     "DriveBound",
@@ -235,8 +235,8 @@ class Sizing:
 
     def to_latex(self) -> str:
         """The limits as a LaTeX table (the ``sizing.tex`` template)."""
-        rows = [(j, sympy.latex(x), b) for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1)]
-        return render("sizing.tex", rows=rows, facet=lambda c: sympy.latex(facet_expression(c, sympy.symbols(f"tau_1:{len(c) + 1}"))), objective=self.objective)
+        rows = [(j, latex(x), b) for j, (x, b) in enumerate(zip(self.actuator_limits, self.binding), start=1)]
+        return render("sizing.tex", rows=rows, facet=lambda c: latex(facet_expression(c, sympy.symbols(f"tau_1:{len(c) + 1}"))), objective=self.objective)
 
 
 

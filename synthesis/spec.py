@@ -60,12 +60,12 @@ import sympy
 
 from .analysis import Analysis, analyze
 from .construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
-from .io import InputError, exact_rows, exact_str
+from .io import InputError, exact_rows, exact_str, latex, toml_float
 from .kinematics import singular_drives, structure_matrix, substitute_teeth
 from .mechanism import Mechanism, graph_dict, wheels
 from .patterns import Pattern, check_pattern, pattern_from_name
 from .requirements import Requirements, requirements_from_table
-from .templating import render
+from .render.templates import render
 
 __all__ = ["MechanismSpec", "load_spec", "spec_from_text", "centre_distance", "MechanismSummary", "summarize"]
 
@@ -240,7 +240,7 @@ def spec_from_text(text: str, source: str = "<string>") -> MechanismSpec:
     synthesis.io.InputError: <string>: unknown key 'colour' (allowed: arm, columns, line, module, name, offsets, pattern, requirements, teeth)
     """
     try:
-        data = tomllib.loads(text, parse_float=sympy.Rational)
+        data = tomllib.loads(text, parse_float=toml_float)
     except tomllib.TOMLDecodeError as err:
         raise InputError(f"{source}: malformed TOML: {err}") from None
     _known(data, _TOP, source, "")
@@ -470,7 +470,7 @@ class MechanismSummary:
 
     def to_latex(self) -> str:
         """Eq. 15–17 for this spec (the ``mechanism.tex`` template; needs amsmath)."""
-        tex = lambda M: None if M is None else sympy.latex(M, mat_str="bmatrix", mat_delim="")  # noqa: E731
+        tex = lambda M: None if M is None else latex(M, mat_str="bmatrix", mat_delim="")  # noqa: E731
         a, spec = self.analysis, self.spec
         return render(
             "mechanism.tex",

@@ -41,8 +41,8 @@ import sympy
 from .analysis import Analysis, Controllability, analyze
 from .exact import MatrixLike, Number, as_matrix, broadcast, column, exact_linprog
 from .failsafe import LostDrive, failsafe
-from .io import InputError, exact_rows, exact_str
-from .templating import render
+from .io import InputError, exact_rows, exact_str, latex
+from .render.templates import render
 
 __all__ = [
     "null_vector",
@@ -60,10 +60,6 @@ __all__ = [
     "statics_report",
     "exact_linprog",
 ]
-
-#: plots.py still imports this private name; it goes when plots uses synthesis.exact.as_matrix.
-_as_matrix = as_matrix
-
 
 def null_vector(A: Analysis | MatrixLike) -> sympy.ImmutableMatrix:
     """The null vector μ of an n × (n+1) structure matrix, A μ = 0 (Eq. 16).
@@ -138,7 +134,7 @@ class Normalized:
 
     def to_latex(self) -> str:
         """A' and μ' as one LaTeX equation (needs amsmath)."""
-        tex = lambda M: sympy.latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")  # noqa: E731
+        tex = lambda M: latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")  # noqa: E731
         return f"\\begin{{equation}}\n  A' = {tex(self.structure_matrix)}, \\qquad \\mu' = {tex(self.null_vector)}\n\\end{{equation}}\n"
 
 
@@ -375,7 +371,7 @@ class TorqueSolution:
 
     def to_latex(self) -> str:
         """ξ = A⁺τ + homogeneous part, as one LaTeX equation."""
-        col = lambda M: sympy.latex(sympy.Matrix(M))  # noqa: E731
+        col = lambda M: latex(sympy.Matrix(M))  # noqa: E731
         return (f"\\begin{{equation}}\n  \\xi = A^{{+}}\\tau + \\lambda\\mu = {col(self.particular)} + "
                 f"{col(self.homogeneous)} = {col(self.drive_torques)}\n\\end{{equation}}\n")
 
@@ -517,11 +513,11 @@ class StaticsReport:
     def to_latex(self) -> str:
         """The report as a LaTeX ``align*`` (the ``statics.tex`` template; needs amsmath)."""
         r = self.to_dict()
-        mat = lambda rows: sympy.latex(sympy.Matrix([[sympy.sympify(x) for x in row] for row in rows]))  # noqa: E731
-        col = lambda xs: sympy.latex(sympy.Matrix([sympy.sympify(x) for x in xs]))  # noqa: E731
+        mat = lambda rows: latex(sympy.Matrix([[sympy.sympify(x) for x in row] for row in rows]))  # noqa: E731
+        col = lambda xs: latex(sympy.Matrix([sympy.sympify(x) for x in xs]))  # noqa: E731
         return render(
             "statics.tex",
-            A=sympy.latex(self.analysis.structure_matrix),
+            A=latex(self.analysis.structure_matrix),
             null_space=mat(r["null_space"]),
             normalized=mat(r["normalized_matrix"]) if "normalized_matrix" in r else None,
             pinv=mat(r["pseudo_inverse"]),

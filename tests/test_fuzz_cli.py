@@ -253,10 +253,8 @@ def test_mutated_specs_never_crash_report(spec, data):
         assert left == (["out", "spec.toml"] if code == 0 else ["spec.toml"]), (left, err)
 
 
-# failures in modules this engineer does not own, pinned for the integrator ---------
+# non-finite TOML floats, and a note that must not make an error two lines ---------
 
-@pytest.mark.xfail(strict=True, reason="spec.py reads TOML floats with parse_float=sympy.Rational, which raises "
-                   "TypeError('invalid input: nan') for nan/inf: a traceback, not one line (io.toml_float is the fix: tomllib.loads(text, parse_float=toml_float))")
 @pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
 def test_spec_with_a_non_finite_float(tmp_path, value):
     doc = tomllib.loads((ROOT / "examples" / "one-dof.toml").read_text())
@@ -266,8 +264,6 @@ def test_spec_with_a_non_finite_float(tmp_path, value):
     assert code == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
 
 
-@pytest.mark.xfail(strict=True, reason="cli/statics.py prints the 'motor senses redefined' note on stderr before "
-                   "the work, so a later error makes two lines")
 def test_note_and_error_are_two_lines():
     code, err = run(["statics", "--spec", str(ROOT / "examples" / "experimental-arm.toml"), "--torque", "[1]"], None)
     assert code == 2 and len(err.strip().splitlines()) == 1, err

@@ -8,7 +8,7 @@ import sympy
 from sympy import Rational as R
 
 from synthesis.failsafe import failsafe
-from synthesis.plots import figure_bytes, plot_actuator_box, plot_domain
+from synthesis.render.figures import figure_bytes, plot_actuator_box, plot_domain
 
 EQ17 = sympy.Matrix([[R(1024, 25), R(-1024, 25), 0], [R(128, 25), 0, -24]])
 

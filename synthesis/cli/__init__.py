@@ -72,8 +72,9 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     parser = build_parser(next((a for a in argv if not a.startswith("-")), None))
     args = parser.parse_args(argv)
+    args.notes = []  # lines a command says on stderr once it has succeeded
     try:
-        return args.func(args) or 0
+        code = args.func(args) or 0
     except InputError as err:
         print(f"synthesis {args.command}: error: {err}", file=sys.stderr)
         return 2
@@ -86,3 +87,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("synthesis: interrupted", file=sys.stderr)
         return 130
+    for note in args.notes:
+        print(note, file=sys.stderr)
+    return code

@@ -45,7 +45,7 @@ import argparse
 import numpy as np
 
 from ..io import InputError, exact_rows, parse_json
-from ..plots import figure_bytes
+from ..render.figures import figure_bytes
 from ..simulate import Parameters, bidirectional_moves, plot_simulations, simulate
 from ._common import add_output, emit, to_json
 

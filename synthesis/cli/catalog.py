@@ -37,7 +37,8 @@ def run_catalog(args: argparse.Namespace) -> int:
         check_output_folder(args.out)  # before the work, not after it
     total = sum(count_patterns(args.dof, args.drives).values())
     with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar, set_aside(args.out) if args.force else nullcontext():
-        build_catalog(args.dof, args.out, args.drives, args.jobs, args.templates, args.pdf, args.sketches,
+        build_catalog(args.dof, args.out, drives=args.drives, jobs=args.jobs, templates=args.templates,
+                      pdf=args.pdf, sketches=args.sketches,
                       on_entry=lambda _: bar.step())
     print(f"{args.out}: {total} entries")
     return 0

@@ -9,7 +9,7 @@ import io
 from ..gears import BUDGET, parse_teeth, parse_vary, plot_sweep, realise, sweep
 from ..io import InputError, exact_str, parse_json, parse_matrix
 from ..patterns import pattern_from_name
-from ..plots import figure_bytes
+from ..render.figures import figure_bytes
 from ..spec import load_spec
 from ._common import add_output, emit, to_json
 

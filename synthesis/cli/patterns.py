@@ -6,7 +6,7 @@ import argparse
 
 from ..io import InputError, parse_json
 from ..patterns import Pattern, admissible_patterns, check_pattern, dump_json
-from ..templating import render
+from ..render.templates import render
 from ._common import Progress, add_output, emit, output, progress, to_json
 
 

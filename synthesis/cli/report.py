@@ -33,6 +33,6 @@ def run_report(args: argparse.Namespace) -> int:
     if not args.force:
         check_output_folder(args.out)  # before the work, not after it
     with set_aside(args.out) if args.force else nullcontext():
-        out = build_report(args.spec, args.out, args.templates, args.pdf)
+        out = build_report(args.spec, args.out, templates=args.templates, pdf=args.pdf)
     print(f"{out}: report.md, report.tex" + (", report.pdf" if (out / "report.pdf").exists() else ""))
     return 0

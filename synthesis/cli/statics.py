@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import sympy
@@ -11,12 +10,12 @@ import sympy
 from ..analysis import Analysis, analyze
 from ..domain import closed_form, facet_expression, torque_domain
 from ..io import InputError, parse_json, parse_matrix, parse_number
-from ..plots import figure_bytes, plot_actuator_box, plot_domain
+from ..render.figures import figure_bytes, plot_actuator_box, plot_domain
 from ..requirements import box_vertices, read_samples, vertex_torques
 from ..sizing import size_actuators
 from ..spec import MechanismSpec, load_spec
 from ..statics import statics_report
-from ..templating import render
+from ..render.templates import render
 from ._common import add_output, emit, to_json
 from ._dynamics import add_end_effector_arguments, run_end_effector
 
@@ -76,14 +75,19 @@ def read_matrix(args) -> Analysis:
     """The analysis of ``--matrix`` (JSON) or ``--spec`` (the one place it is read)."""
     if args.matrix is not None:
         return analyze(parse_matrix(args.matrix, "--matrix"))
-    return spec_analysis(load_spec(args.spec))
+    return spec_analysis(load_spec(args.spec), args)
 
 
-def spec_analysis(spec: MechanismSpec) -> Analysis:
-    """A spec's analysis in Eq. 17's motor senses; the redefined drives are named on stderr."""
+def spec_analysis(spec: MechanismSpec, args: argparse.Namespace) -> Analysis:
+    """A spec's analysis in Eq. 17's motor senses.
+
+    The note naming the redefined drives goes to ``args.notes``, which
+    :func:`synthesis.cli.main` prints on stderr once the command has
+    succeeded (so that an error stays one line).
+    """
     analysis, note = spec.sign_normalized()
     if note:
-        print(note, file=sys.stderr)
+        args.notes.append(note)
     return analysis
 
 
@@ -197,7 +201,7 @@ def required_torques(args, n: int, spec: MechanismSpec | None = None) -> list:
 
 def run_size(args: argparse.Namespace) -> int:
     spec = load_spec(args.spec) if args.spec is not None else None
-    analysis = analyze(parse_matrix(args.matrix, "--matrix")) if spec is None else spec_analysis(spec)
+    analysis = analyze(parse_matrix(args.matrix, "--matrix")) if spec is None else spec_analysis(spec, args)
     if any(v is not None for v in (args.pose, args.accel, args.vel, args.over_workspace)):
         if spec is None or spec.arm_model is None:
             raise InputError("end-effector sizing needs --spec with an [arm] table")

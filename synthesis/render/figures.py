@@ -35,7 +35,8 @@ import sympy  # noqa: E402
 
 from ..domain import torque_domain  # noqa: E402
 from ..io import InputError, latex  # noqa: E402
-from ..statics import _as_matrix, null_vector  # noqa: E402
+from ..exact import as_matrix  # noqa: E402
+from ..statics import null_vector  # noqa: E402
 
 __all__ = ["plot_domain", "plot_actuator_box", "figure_bytes", "facet_polygons", "projected_domain"]
 
@@ -70,7 +71,7 @@ def plot_domain(A, limits: Sequence, box: Sequence | None = None) -> Figure:
     >>> len(fig.axes[0].texts)
     6
     """
-    A = _as_matrix(A)
+    A = as_matrix(A)
     n = A.rows
     if n not in (2, 3):
         raise InputError(f"the domain plot is for n = 2 or 3 joints, this matrix has {n}")
@@ -191,7 +192,7 @@ def plot_actuator_box(A, limits: Sequence) -> Figure:
     >>> fig.axes[0].get_title()
     'Actuator torque domain and null vector'
     """
-    A = _as_matrix(A)
+    A = as_matrix(A)
     if A.cols != 3:
         raise InputError(f"the actuator box is drawn for k = 3 drives, this matrix has {A.cols}")
     mu = [float(x) for x in null_vector(A)]

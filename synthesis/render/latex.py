@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 from . import REPRODUCIBLE_ENV
@@ -24,16 +25,20 @@ __all__ = ["compile_latex", "overfull_boxes"]
 _AUXILIARY = (".aux", ".log", ".out", ".toc")
 
 
-def compile_latex(tex: str | os.PathLike, *, keep_log: bool = False) -> Path:
+def compile_latex(tex: str | os.PathLike, *, runs: int = 2, keep_log: bool = False) -> Path:
     """Compile a standalone LaTeX file with pdflatex, reproducibly.
 
-    Runs twice (for references), in the file's folder, with fixed dates;
-    removes the auxiliary files (the ``.log`` too unless ``keep_log``).
+    Runs ``runs`` times (twice for references), in the file's folder, with
+    fixed dates; says on stderr how many lines are too wide for the page
+    (overfull boxes: nothing is scaled down to fit); removes the auxiliary
+    files (the ``.log`` too unless ``keep_log``).
 
     Parameters
     ----------
     tex : path
         The ``.tex`` file.
+    runs : int, optional (default 2)
+        How many pdflatex passes (one is enough without cross-references).
     keep_log : bool, optional (default False)
         Keep pdflatex's ``.log`` beside the PDF (for :func:`overfull_boxes`).
 
@@ -49,7 +54,7 @@ def compile_latex(tex: str | os.PathLike, *, keep_log: bool = False) -> Path:
     """
     tex = Path(tex)
     env = {**os.environ, **REPRODUCIBLE_ENV}
-    for _ in range(2):
+    for _ in range(runs):
         done = subprocess.run(
             ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex.name],
             cwd=tex.parent, capture_output=True, text=True, env=env,
@@ -57,6 +62,10 @@ def compile_latex(tex: str | os.PathLike, *, keep_log: bool = False) -> Path:
         if done.returncode != 0:
             error = next((line for line in done.stdout.splitlines() if line.startswith("!")), "unknown error")
             raise RuntimeError(f"pdflatex failed on {tex.name}: {error}")
+    overfull = re.findall(r"^Overfull \\hbox \((.*?)pt too wide\)", done.stdout, flags=re.M)
+    if overfull:
+        print(f"{tex.name}: {len(overfull)} line(s) wider than the page, up to {max(map(float, overfull)):g} pt: "
+              "they are not scaled down", file=sys.stderr)
     for suffix in _AUXILIARY:
         if not (keep_log and suffix == ".log"):
             tex.with_suffix(suffix).unlink(missing_ok=True)
