@@ -35,6 +35,8 @@ Poses come in radians, exactly: ``[0.5, "pi/3"]`` is (1/2, π/3).
 
 from __future__ import annotations
 
+import functools
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -250,48 +252,96 @@ class Dynamics:
     hessians: tuple
 
 
-def _planar_bodies(arm: Arm, q):
-    """Centre-of-mass positions, angular velocities (per unit q̇) and inertias; tip."""
-    bodies, joint, angle = [], sympy.zeros(3, 1), 0
-    for i, link in enumerate(arm.links):
-        angle += q[i]
-        along = sympy.Matrix([sympy.cos(angle), sympy.sin(angle), 0])
-        omega = sympy.Matrix([[0] * arm.dof, [0] * arm.dof, [1] * (i + 1) + [0] * (arm.dof - i - 1)])
-        bodies.append((link.mass, joint + link.com * along, omega, sympy.diag(0, 0, link.inertia[0])))
-        joint = joint + link.length * along
-    tip = [joint[0], joint[1]] + ([angle] if arm.dof == 3 else [])
-    return bodies, sympy.Matrix(tip)
+def _levers(links: tuple, q: tuple) -> tuple[list, list]:
+    """A chain of links in one plane: absolute angles φ_a = q_1 + … + q_a and lever arms.
+
+    Link i's centre of mass lies at Σ_{a ≤ i} r_ia (cos φ_a, sin φ_a) from
+    the chain's base, with r_ia = l_a for a < i and r_ii = c_i.
+    """
+    phi = list(itertools.accumulate(q))
+    levers = [[links[a].length if a < i else links[i].com for a in range(i + 1)] for i in range(len(links))]
+    return phi, levers
 
 
-def _spatial_bodies(arm: Arm, q):
-    """The waist–shoulder–elbow arm of Fig. 5 (angular velocities in link frames)."""
-    turret, upper, fore = arm.links
-    radial = sympy.Matrix([sympy.cos(q[0]), sympy.sin(q[0]), 0])
-    up = sympy.Matrix([0, 0, 1])
-    bodies = [(turret.mass, turret.com * up, sympy.Matrix([[1, 0, 0], [0, 0, 0], [0, 0, 0]]), sympy.diag(*turret.inertia))]
-    shoulder, angle, rates = turret.length * up, 0, [0, 0, 0]
-    for i, link in ((1, upper), (2, fore)):
-        angle += q[i]
-        rates[i] = 1
-        along = sympy.cos(angle) * radial + sympy.sin(angle) * up
-        # waist rate seen in the link frame (x along the link, y in the arm's plane, z the joint axis)
-        omega = sympy.Matrix([[sympy.sin(angle), 0, 0], [sympy.cos(angle), 0, 0], [0] + rates[1:]])
-        bodies.append((link.mass, shoulder + link.com * along, omega, sympy.diag(*link.inertia)))
-        shoulder = shoulder + link.length * along
-    return bodies, shoulder
+def _chain_mass_matrix(links: tuple, q: tuple, normal_inertia) -> sympy.Matrix:
+    """M of a planar chain in closed form: ∂p_i/∂q_k = Σ_{a ≥ k} r_ia (−sin φ_a, cos φ_a), so
+
+    M_kl = Σ_{i ≥ k, l} (m_i Σ_{a=k..i} Σ_{b=l..i} r_ia r_ib cos(φ_a − φ_b) + I_i).
+    """
+    phi, levers = _levers(links, q)
+    m = len(links)
+    M = sympy.zeros(m, m)
+    for i, link in enumerate(links):
+        r = levers[i]
+        for k in range(i + 1):
+            for l in range(i + 1):
+                dots = sum(r[a] * r[b] * sympy.cos(phi[a] - phi[b]) for a in range(k, i + 1) for b in range(l, i + 1))
+                M[k, l] += link.mass * dots + normal_inertia(link)
+    return M
 
 
+def _planar_model(arm: Arm, q: tuple):
+    """M, the potential V and x for the planar nR arm (all axes normal to the plane)."""
+    phi, levers = _levers(arm.links, q)
+    gx, gy = arm.gravity
+    M = _chain_mass_matrix(arm.links, q, lambda link: link.inertia[0])
+    V = -sum(
+        link.mass * sum(ri * (gx * sympy.cos(pa) + gy * sympy.sin(pa)) for ri, pa in zip(r, phi))
+        for link, r in zip(arm.links, levers)
+    )
+    tip = [sum(l.length * sympy.cos(pa) for l, pa in zip(arm.links, phi)), sum(l.length * sympy.sin(pa) for l, pa in zip(arm.links, phi))]
+    return M, V, sympy.Matrix(tip + ([phi[-1]] if arm.dof == 3 else []))
+
+
+def _spatial_model(arm: Arm, q: tuple):
+    """M, V and x for the waist–shoulder–elbow arm of Fig. 5.
+
+    Links 2 and 3 form a planar chain in the vertical plane that turns with
+    the waist; a point at radius ρ and height z in it moves at
+    ρ̇² + ż² + ρ² q̇₁², and a link's rate in its own frame (x along the link,
+    z the joint axis) is (q̇₁ sin φ, q̇₁ cos φ, φ̇).  So M splits: the
+    chain's planar M (moments I_z) for q₂, q₃, no coupling to the waist, and
+
+        M_11 = I_x,1 + Σ_i (m_i ρ_i² + I_x,i sin² φ_i + I_y,i cos² φ_i).
+    """
+    turret, chain = arm.links[0], arm.links[1:]
+    phi, levers = _levers(chain, q[1:])
+    h = turret.length
+    rho = [sum(ri * sympy.cos(pa) for ri, pa in zip(r, phi)) for r in levers]
+    z = [h + sum(ri * sympy.sin(pa) for ri, pa in zip(r, phi)) for r in levers]
+    M = sympy.diag(0, _chain_mass_matrix(chain, q[1:], lambda link: link.inertia[2]))
+    M[0, 0] = turret.inertia[0] + sum(
+        link.mass * ri**2 + link.inertia[0] * sympy.sin(pa) ** 2 + link.inertia[1] * sympy.cos(pa) ** 2
+        for link, ri, pa in zip(chain, rho, phi)
+    )
+    gx, gy, gz = arm.gravity
+    V = -turret.mass * gz * turret.com - sum(
+        link.mass * (ri * (gx * sympy.cos(q[0]) + gy * sympy.sin(q[0])) + gz * zi) for link, ri, zi in zip(chain, rho, z)
+    )
+    reach = sum(l.length * sympy.cos(pa) for l, pa in zip(chain, phi))
+    height = h + sum(l.length * sympy.sin(pa) for l, pa in zip(chain, phi))
+    return M, V, sympy.Matrix([reach * sympy.cos(q[0]), reach * sympy.sin(q[0]), height])
+
+
+@functools.cache
 def equations_of_motion(arm: Arm) -> Dynamics:
     """Lagrange's equations (Eq. 6–7) and the end-effector kinematics of an arm.
 
-    M = Σ (m J_cᵀ J_c + J_ωᵀ I J_ω) from the kinetic energy; the velocity
-    terms c_i = Σ_jk Γ_ijk q̇_j q̇_k with Γ_ijk = ½(∂M_ij/∂q_k + ∂M_ik/∂q_j −
-    ∂M_jk/∂q_i); gravity f = ∂V/∂q with V = −Σ m gᵀ p_c.
+    M from the kinetic energy in closed form (the dot products of the
+    centre-of-mass Jacobians are cos(φ_a − φ_b) by construction, so no
+    trigonometric simplification is needed); the velocity terms
+    c_i = Σ_jk Γ_ijk q̇_j q̇_k with Γ_ijk = ½(∂M_ij/∂q_k + ∂M_ik/∂q_j −
+    ∂M_jk/∂q_i); gravity f = ∂V/∂q with V = −Σ m gᵀ p_c.  Derived once per
+    arm in a process (the result is cached; :class:`Arm` is a frozen value).
 
     Parameters
     ----------
     arm : Arm
         Its parameters may be numbers or sympy symbols.
+
+    Returns
+    -------
+    Dynamics
 
     Examples
     --------
@@ -309,14 +359,8 @@ def equations_of_motion(arm: Arm) -> Dynamics:
     n = arm.dof
     q = sympy.symbols(f"q1:{n + 1}", real=True)
     qd = sympy.symbols(f"qd1:{n + 1}", real=True)
-    bodies, x = (_planar_bodies if arm.kind == "planar" else _spatial_bodies)(arm, q)
-    g = sympy.Matrix(list(arm.gravity) + [0] * (3 - len(arm.gravity)))
-    M, V = sympy.zeros(n, n), 0
-    for mass, p, omega, inertia in bodies:
-        Jc = p.jacobian(q)
-        M += mass * Jc.T * Jc + omega.T * inertia * omega
-        V -= mass * (g.T * p)[0]
-    M = M.applyfunc(lambda e: sympy.trigsimp(sympy.expand(e)))
+    M, V, x = (_planar_model if arm.kind == "planar" else _spatial_model)(arm, q)
+    M = M.applyfunc(sympy.expand)
     christoffel = tuple(
         sympy.ImmutableMatrix(
             n, n, lambda j, k: sympy.expand((M[i, j].diff(q[k]) + M[i, k].diff(q[j]) - M[j, k].diff(q[i])) / 2)
@@ -325,7 +369,7 @@ def equations_of_motion(arm: Arm) -> Dynamics:
     )
     qdv = sympy.Matrix(qd)
     c = sympy.Matrix([sympy.expand((qdv.T * C * qdv)[0]) for C in christoffel])
-    f = sympy.Matrix([sympy.trigsimp(sympy.expand(V.diff(qi))) for qi in q])
+    f = sympy.Matrix([sympy.expand(V.diff(qi)) for qi in q])
     J = x.jacobian(q)
     hessians = tuple(sympy.ImmutableMatrix(sympy.hessian(xr, q)) for xr in x)
     Jd = sum((J.diff(qk) * qdk for qk, qdk in zip(q, qd)), sympy.zeros(n, n))
