@@ -2,35 +2,36 @@
 
 The joint torques τ are the generalised active forces of the equivalent
 open-loop chain (Eq. 6–10), so the arm's dynamics are those of a serial chain
-driven by τ.  This module holds two arm models, derives Lagrange's equations
-with sympy (Eq. 6–7) and rewrites them in end-effector terms (Eq. 13):
+driven by τ.  This module derives Lagrange's equations of an
+:class:`~synthesis.arm.Arm` with sympy in closed form (Eq. 6–7) and rewrites
+them in end-effector terms (Eq. 13):
 
     τ_i = G_iᵀ α + vᵀ P_i v + f_i,   θ̇ = J⁻¹ v,   θ̈ = J⁻¹ (α − J̇ θ̇).
 
-Models (the end-effector vector ``x`` whose rates are v and α):
+Two routes to Eq. 13 at a pose (:func:`terms_at_pose` picks one):
 
-``planar``
-    a serial nR arm moving in a plane, n = 2 or 3, all axes normal to the
-    plane.  For n = 2, x is the tip position (x, y); for n = 3, x is the tip
-    position and the orientation φ = θ₁ + θ₂ + θ₃ of the last link, so v
-    mixes a linear and an angular rate (weigh them with W_v, W_a).
-``spatial``
-    the waist–shoulder–elbow 3-DOF arm of Fig. 5: axis 1 vertical, axes 2
-    and 3 horizontal and parallel; x is the 3-D tip position.  Link 1 is the
-    turret, its ``length`` the height of the shoulder above the base.
+exact
+    :func:`effector_terms`, sympy, at an algebraic pose (multiples of π, where
+    sin and cos are radicals) or on request at any pose (then sin(1/2) stays).
+numeric
+    :meth:`NumericModel.effector_terms`, floats, from the arm's equations
+    lambdified once (:func:`numeric_model`); the simulator uses the same
+    compiled M(q) and h(q, q̇).
 
-Link parameters: ``length`` (joint to next joint, or to the tip), ``mass``,
-``com`` (distance of the centre of mass from the link's joint, along the
-link) and ``inertia`` about the centre of mass.  Planar: one moment about the
-axis normal to the plane.  Spatial: the principal moments
-(I_x, I_y, I_z) in the link frame, x along the link, z along the joint axis
-(for the turret, x is the vertical waist axis, so only I_x acts).
-Angles are measured from the horizontal (planar: from the base x axis; the
-shoulder angle θ₂ from the horizontal, the elbow angle θ₃ relative to link 2).
-Gravity is a base-frame vector: planar (g_x, g_y), spatial (g_x, g_y, g_z);
-``[0, -9.81]`` for a vertical planar arm, ``[0, 0]`` for a horizontal one.
+Poses come in radians, exactly: ``[0.5, "pi/3"]`` is (1/2, π/3).  The arm
+models and their parameters are described in :mod:`synthesis.arm`.
 
-Poses come in radians, exactly: ``[0.5, "pi/3"]`` is (1/2, π/3).
+References
+----------
+Chang & Tsai 1993, Sec. 4: Eq. 6–10 (the equivalent open-loop chain),
+Eq. 13 (τ in end-effector terms), Eq. 14 (the ellipsoids of α and v).
+M. W. Spong, S. Hutchinson, M. Vidyasagar, Robot Modeling and Control,
+Sec. 7.4 (the Christoffel symbols and the planar 2R arm).
+
+See Also
+--------
+synthesis.arm : the arm models and the ``[arm]`` table.
+synthesis.effector : Eq. 26–44, the drive ratings from these terms.
 """
 
 from __future__ import annotations
@@ -38,10 +39,12 @@ from __future__ import annotations
 import functools
 import itertools
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 import sympy
 
+from .arm import Arm, Link, arm_from_table
 from .io import InputError, parse_number
 
 __all__ = [
@@ -52,166 +55,11 @@ __all__ = [
     "equations_of_motion",
     "EffectorTerms",
     "effector_terms",
-    "numeric_effector_terms",
+    "is_algebraic_pose",
+    "NumericModel",
+    "numeric_model",
+    "terms_at_pose",
 ]
-
-_KINDS = {"planar": (2, 3), "spatial": (3,)}
-
-
-@dataclass(frozen=True)
-class Link:
-    """One rigid link of a serial arm.
-
-    Attributes
-    ----------
-    length, mass, com : sympy.Expr
-        Joint-to-joint length, mass, distance of the centre of mass from the
-        link's joint along the link.
-    inertia : tuple of sympy.Expr
-        About the centre of mass: one moment (planar) or the principal
-        moments (I_x, I_y, I_z) in the link frame (spatial).
-    limits : tuple of sympy.Expr
-        The joint's range (lower, upper) in radians, for workspace sweeps.
-    """
-
-    length: sympy.Expr
-    mass: sympy.Expr
-    com: sympy.Expr
-    inertia: tuple
-    limits: tuple = (-sympy.pi, sympy.pi)
-
-
-@dataclass(frozen=True)
-class Arm:
-    """A serial arm: its kind (``planar`` or ``spatial``), links and gravity.
-
-    Examples
-    --------
-    >>> arm = Arm("planar", (Link(1, 2, "1/2", (0,)), Link(1, 1, "1/2", (0,))), (0, -10))
-    >>> arm.dof, arm.links[0].com
-    (2, 1/2)
-    """
-
-    kind: str
-    links: tuple
-    gravity: tuple
-
-    def __post_init__(self):
-        fix = lambda xs: tuple(sympy.sympify(x, rational=True) for x in xs)  # noqa: E731
-        links = tuple(
-            Link(*fix((l.length, l.mass, l.com)), fix(l.inertia), fix(l.limits)) for l in self.links
-        )
-        object.__setattr__(self, "links", links)
-        object.__setattr__(self, "gravity", fix(self.gravity))
-        if self.kind not in _KINDS:
-            raise InputError(f"arm type must be one of {', '.join(_KINDS)}, got {self.kind!r}")
-        if self.dof not in _KINDS[self.kind]:
-            sizes = " or ".join(map(str, _KINDS[self.kind]))
-            raise InputError(f"a {self.kind} arm has {sizes} links, got {self.dof}")
-
-    @property
-    def dof(self) -> int:
-        """The number of joints n."""
-        return len(self.links)
-
-
-_ARM_KEYS = {"type", "gravity", "links"}
-_LINK_KEYS = {"length", "mass", "com", "inertia", "limits"}
-
-
-def _real(value, what: str, *, positive=False, nonnegative=False) -> sympy.Expr:
-    x = parse_number(value, what)
-    if x.free_symbols or not x.is_real:
-        raise InputError(f"{what} must be a real number, got {value!r}")
-    if positive and not x.is_positive:
-        raise InputError(f"{what} must be positive, got {x}")
-    if nonnegative and x.is_negative:
-        raise InputError(f"{what} must not be negative, got {x}")
-    return x
-
-
-def _vector(value, size: int, what: str, **sign) -> tuple:
-    if not isinstance(value, list) or len(value) != size:
-        raise InputError(f"{what} must be a list of {size} numbers")
-    return tuple(_real(x, f"{what}[{i}]", **sign) for i, x in enumerate(value))
-
-
-def _link_from_table(table, kind: str, where: str) -> Link:
-    if not isinstance(table, dict):
-        raise InputError(f"{where} must be a table")
-    unknown = sorted(set(table) - _LINK_KEYS)
-    if unknown:
-        raise InputError(f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(_LINK_KEYS))})")
-    missing = sorted(_LINK_KEYS - {"limits"} - set(table))
-    if missing:
-        raise InputError(f"{where}: missing key {missing[0]!r}")
-    length = _real(table["length"], f"{where}.length", positive=True)
-    mass = _real(table["mass"], f"{where}.mass", nonnegative=True)
-    com = _real(table["com"], f"{where}.com")
-    if kind == "planar":
-        inertia = (_real(table["inertia"], f"{where}.inertia", nonnegative=True),)
-    else:
-        inertia = _vector(table["inertia"], 3, f"{where}.inertia", nonnegative=True)
-    limits = _vector(table.get("limits", ["-pi", "pi"]), 2, f"{where}.limits")
-    if not limits[0] < limits[1]:
-        raise InputError(f"{where}.limits must be [lower, upper] with lower < upper")
-    return Link(length, mass, com, inertia, limits)
-
-
-def arm_from_table(table: dict, source: str) -> Arm:
-    """An :class:`Arm` from the ``[arm]`` table of a mechanism spec, strictly.
-
-    Keys: ``type`` (``"planar"`` or ``"spatial"``), ``gravity`` (a base-frame
-    vector of 2 or 3 numbers), ``links`` (an array of tables with
-    ``length``, ``mass``, ``com``, ``inertia`` and optional ``limits``, the
-    joint range in radians, default [-pi, pi]).  Numbers may be decimals,
-    ``"p/q"`` strings or expressions such as ``"pi/2"``; all are kept exact.
-
-    Parameters
-    ----------
-    table : dict
-        The parsed ``[arm]`` table.
-    source : str
-        Where it came from, for messages (a file name).
-
-    Raises
-    ------
-    InputError
-        Naming the key: an unknown or missing key, a value of the wrong type
-        or sign.
-
-    Examples
-    --------
-    >>> link = {"length": 0.3, "mass": 1, "com": 0.15, "inertia": 0.0075}
-    >>> arm = arm_from_table({"type": "planar", "gravity": [0, -9.81], "links": [link, link]}, "spec.toml")
-    >>> arm.links[0].length, arm.gravity
-    (3/10, (0, -981/100))
-    >>> arm_from_table({"type": "planar", "mass": 1}, "spec.toml")
-    Traceback (most recent call last):
-    ...
-    synthesis.io.InputError: spec.toml: [arm]: unknown key 'mass' (allowed: gravity, links, type)
-    """
-    try:
-        if not isinstance(table, dict):
-            raise InputError("[arm] must be a table")
-        unknown = sorted(set(table) - _ARM_KEYS)
-        if unknown:
-            raise InputError(f"[arm]: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(_ARM_KEYS))})")
-        missing = sorted(_ARM_KEYS - set(table))
-        if missing:
-            raise InputError(f"[arm]: missing key {missing[0]!r}")
-        kind = table["type"]
-        if kind not in _KINDS:
-            raise InputError(f"[arm].type must be one of {', '.join(map(repr, _KINDS))}, got {kind!r}")
-        links = table["links"]
-        if not isinstance(links, list) or not links:
-            raise InputError("[arm].links must be a non-empty array of tables")
-        links = tuple(_link_from_table(t, kind, f"[arm].links[{i}]") for i, t in enumerate(links))
-        gravity = _vector(table["gravity"], 2 if kind == "planar" else 3, "[arm].gravity")
-        return Arm(kind, links, gravity)
-    except InputError as err:
-        raise InputError(f"{source}: {err}") from None
-
 
 @dataclass(frozen=True)
 class Dynamics:
@@ -383,26 +231,35 @@ def equations_of_motion(arm: Arm) -> Dynamics:
 class EffectorTerms:
     """Eq. 13 at one pose: τ_i = G_iᵀ α + vᵀ P_i v + f_i.
 
+    Exact (sympy matrices) from :func:`effector_terms`, or floats (numpy
+    arrays of the same shapes, flattened: G_i (n,), P_i (n, n), f (n,)) from
+    the numeric route of :func:`terms_at_pose`.
+
     Attributes
     ----------
     pose : tuple of sympy.Expr
-        The joint angles.
-    G : tuple of sympy.ImmutableMatrix
+        The joint angles, as given (exact).
+    G : tuple of sympy.ImmutableMatrix or numpy.ndarray
         G_i, n × 1 each: row i of M J⁻¹.
-    P : tuple of sympy.ImmutableMatrix
+    P : tuple of sympy.ImmutableMatrix or numpy.ndarray
         P_i, n × n each, symmetric (only vᵀ P_i v is defined by Eq. 13, so
         the symmetric one is chosen): J⁻ᵀ (C_i − Σ_r (M J⁻¹)_ir ∂²x_r/∂q²) J⁻¹.
-    f : sympy.ImmutableMatrix
+    f : sympy.ImmutableMatrix or numpy.ndarray
         f_i, n × 1: the gravity torques.
-    jacobian : sympy.ImmutableMatrix
+    jacobian : sympy.ImmutableMatrix or numpy.ndarray
         J at the pose.
     """
 
     pose: tuple
     G: tuple
     P: tuple
-    f: sympy.ImmutableMatrix
-    jacobian: sympy.ImmutableMatrix
+    f: sympy.ImmutableMatrix | np.ndarray
+    jacobian: sympy.ImmutableMatrix | np.ndarray
+
+    @property
+    def exact(self) -> bool:
+        """True on the exact route (sympy entries), False on the numeric one (floats)."""
+        return not isinstance(self.f, np.ndarray)
 
 
 def _pose(dyn: Dynamics, pose) -> tuple:
@@ -483,40 +340,179 @@ def effector_terms(dyn: Dynamics, pose) -> EffectorTerms:
     return EffectorTerms(q, tuple(G), tuple(P), f[0], J[0])
 
 
-def numeric_effector_terms(dyn: Dynamics):
-    """A fast numeric form of :func:`effector_terms` for sweeps: q ↦ (G, P, f).
+def is_algebraic_pose(pose) -> bool:
+    """Whether every joint angle is a rational multiple of π (0, ``"pi/3"``, ``"-3*pi/4"``).
 
-    Returns a function of a pose (a float sequence) giving numpy arrays: G
-    (n × n, row i is G_iᵀ), P (n × n × n, P[i] = P_i) and f (n,).  It raises
-    :class:`InputError` where the Jacobian is singular to working precision.
+    There sin and cos are algebraic numbers and Eq. 13 has a closed exact
+    form; any other angle (0.5 rad) makes them transcendental.
+
+    Examples
+    --------
+    >>> is_algebraic_pose([0, "pi/2"]), is_algebraic_pose([0.5, "pi/2"])
+    (True, False)
+    """
+    return all((sympy.sympify(x, rational=True) / sympy.pi).is_rational for x in pose)
+
+
+@dataclass(frozen=True)
+class NumericModel:
+    """An arm's dynamics compiled to float functions (numpy), for sweeps and simulation.
+
+    The same equations as :func:`equations_of_motion`, lambdified once per
+    arm (:func:`numeric_model` caches it).  Every callable takes plain
+    sequences or numpy arrays of length n and returns fresh float arrays.
+
+    Attributes
+    ----------
+    dof : int
+        n.
+    mass_matrix : callable
+        ``mass_matrix(q)`` → M(q), (n, n), symmetric positive definite.
+    bias : callable
+        ``bias(q, qd)`` → h(q, q̇) = c(q, q̇) + f(q), (n,): the velocity and
+        gravity terms, so that the forward dynamics are q̈ = M⁻¹(τ − h).
+    gravity : callable
+        ``gravity(q)`` → f(q), (n,).
+    christoffel : callable
+        ``christoffel(q)`` → C, (n, n, n), C[i] = C_i with c_i = q̇ᵀ C_i q̇.
+    tip : callable
+        ``tip(q)`` → x(q), (n,): the end-effector vector (tip position, and
+        for the planar 3R arm the last link's orientation).
+    jacobian : callable
+        ``jacobian(q)`` → J = ∂x/∂q, (n, n).
+    hessians : callable
+        ``hessians(q)`` → (n, n, n), [r] = ∂²x_r/∂q².
+
+    Examples
+    --------
+    >>> arm = Arm("planar", (Link(1, 1, 1, (0,)), Link(1, 1, 1, (0,))), (0, -10))
+    >>> model = numeric_model(arm)
+    >>> model.mass_matrix([0.0, np.pi / 2]).round(12).tolist()
+    [[3.0, 1.0], [1.0, 1.0]]
+    >>> model.bias([0.0, np.pi / 2], [1.0, 0.0]).round(12).tolist()
+    [20.0, 1.0]
+    >>> model.tip([0.0, np.pi / 2]).round(12).tolist()
+    [1.0, 1.0]
+    """
+
+    dof: int
+    mass_matrix: Callable
+    bias: Callable
+    gravity: Callable
+    christoffel: Callable
+    tip: Callable
+    jacobian: Callable
+    hessians: Callable
+
+    def effector_terms(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Eq. 13 at a pose in floats: G (n × n, row i is G_iᵀ), P (n × n × n, P[i] = P_i), f (n,).
+
+        The same algebra as :func:`effector_terms`: G_i is row i of M J⁻¹,
+        P_i = J⁻ᵀ (C_i − Σ_r (M J⁻¹)_ir ∂²x_r/∂q²) J⁻¹.
+
+        Raises
+        ------
+        InputError
+            Where J is singular to working precision (condition number > 1e10).
+
+        Examples
+        --------
+        >>> arm = Arm("planar", (Link(1, 1, 1, (0,)), Link(1, 1, 1, (0,))), (0, -10))
+        >>> G, P, f = numeric_model(arm).effector_terms([0.0, np.pi / 2])
+        >>> G.round(12).tolist(), f.round(12).tolist()
+        ([[-1.0, 2.0], [-1.0, 0.0]], [20.0, 0.0])
+        """
+        q = np.asarray(q, dtype=float)
+        J = self.jacobian(q)
+        if np.linalg.cond(J) > 1e10:
+            raise InputError(f"singular pose q = {tuple(q.tolist())}: the end-effector Jacobian is singular")
+        Jinv = np.linalg.inv(J)
+        MJ = self.mass_matrix(q) @ Jinv
+        K = self.christoffel(q) - np.einsum("ir,rkl->ikl", MJ, self.hessians(q))
+        return MJ, np.einsum("ka,ikl,lb->iab", Jinv, K, Jinv), self.gravity(q)
+
+
+def _compiled(args: list, expr, shape: tuple) -> Callable:
+    """A float function of ``args`` evaluating ``expr`` (lambdify with common subexpressions)."""
+    fn = sympy.lambdify(args, expr, "numpy", cse=True)
+    return lambda *values: np.asarray(fn(*values), dtype=float).reshape(shape)
+
+
+@functools.cache
+def numeric_model(arm: Arm) -> NumericModel:
+    """The compiled float model of an arm: M, h, f, C, x, J and ∂²x (cached per arm).
+
+    Parameters
+    ----------
+    arm : Arm
+        With numeric parameters.
+
+    Returns
+    -------
+    NumericModel
 
     Raises
     ------
     InputError
         When the arm has symbolic parameters.
 
-    Examples
+    See Also
     --------
-    >>> arm = Arm("planar", (Link(1, 1, 1, (0,)), Link(1, 1, 1, (0,))), (0, -10))
-    >>> G, P, f = numeric_effector_terms(equations_of_motion(arm))([0.0, np.pi / 2])
-    >>> G.round(12).tolist(), f.round(12).tolist()
-    ([[-1.0, 2.0], [-1.0, 0.0]], [20.0, 0.0])
+    equations_of_motion : the exact equations this model evaluates.
     """
+    dyn = equations_of_motion(arm)
     free = set().union(*(e.free_symbols for e in (dyn.mass_matrix, dyn.gravity, dyn.position))) - set(dyn.q)
     if free:
         raise InputError(f"numeric dynamics need numeric arm parameters; free symbols: {sorted(map(str, free))}")
-    q = dyn.q
-    parts = sympy.lambdify(
-        [q], [dyn.mass_matrix, sympy.Array([C.tolist() for C in dyn.christoffel]), dyn.gravity, dyn.jacobian, sympy.Array([H.tolist() for H in dyn.hessians])], "numpy"
+    n, q, qd = arm.dof, [dyn.q], [dyn.q, dyn.qd]
+    return NumericModel(
+        dof=n,
+        mass_matrix=_compiled(q, dyn.mass_matrix, (n, n)),
+        bias=_compiled(qd, dyn.velocity_terms + dyn.gravity, (n,)),
+        gravity=_compiled(q, dyn.gravity, (n,)),
+        christoffel=_compiled(q, [C.tolist() for C in dyn.christoffel], (n, n, n)),
+        tip=_compiled(q, dyn.position, (n,)),
+        jacobian=_compiled(q, dyn.jacobian, (n, n)),
+        hessians=_compiled(q, [H.tolist() for H in dyn.hessians], (n, n, n)),
     )
 
-    def terms(pose):
-        M, C, f, J, H = (np.asarray(a, dtype=float) for a in parts(np.asarray(pose, dtype=float)))
-        if np.linalg.cond(J) > 1e10:
-            raise InputError(f"singular pose q = {tuple(pose)}: the end-effector Jacobian is singular")
-        Jinv = np.linalg.inv(J)
-        MJ = M @ Jinv
-        K = C - np.einsum("ir,rkl->ikl", MJ, H)
-        return MJ, np.einsum("ka,ikl,lb->iab", Jinv, K, Jinv), f.reshape(-1)
 
-    return terms
+def terms_at_pose(arm: Arm, pose, *, exact: bool | None = None) -> EffectorTerms:
+    """Eq. 13 at a pose, by the route the pose calls for.
+
+    An algebraic pose (:func:`is_algebraic_pose`: every angle a rational
+    multiple of π) takes the exact route, :func:`effector_terms`; any other
+    (plain numbers such as 0.5 rad) the numeric one, :meth:`NumericModel.effector_terms`,
+    in floats.  Both agree to about 1e-12 where both exist.
+
+    Parameters
+    ----------
+    arm : Arm
+    pose : sequence
+        n joint angles (numbers or strings such as ``"pi/3"``).
+    exact : bool, optional (default None: by the pose)
+        Force the exact (True) or the numeric (False) route.
+
+    Returns
+    -------
+    EffectorTerms
+        Exact (sympy) entries on the exact route; float numpy arrays on the
+        numeric one (``G`` and ``P`` tuples of arrays, ``f`` a vector), with
+        :attr:`EffectorTerms.exact` saying which.
+
+    Examples
+    --------
+    >>> arm = Arm("planar", (Link(1, 1, 1, (0,)), Link(1, 1, 1, (0,))), (0, -10))
+    >>> terms_at_pose(arm, [0, "pi/2"]).f.T
+    Matrix([[20, 0]])
+    >>> terms = terms_at_pose(arm, [0.5, 1])
+    >>> terms.exact, terms.pose, terms.f.round(6).tolist()
+    (False, (1/2, 1), [18.259023, 0.707372])
+    """
+    dyn = equations_of_motion(arm)
+    q = _pose(dyn, pose)
+    if exact if exact is not None else is_algebraic_pose(q):
+        return effector_terms(dyn, q)
+    G, P, f = numeric_model(arm).effector_terms([float(x) for x in q])
+    J = numeric_model(arm).jacobian([float(x) for x in q])
+    return EffectorTerms(q, tuple(G), tuple(P), f, J)

@@ -13,28 +13,58 @@ are largest at (DESIGN.md §6)
     g                                 (Eq. 30)
 
 The rating of drive j is the largest sum over its n facets; the facet that
-gives it *binds*.  Terms are exact (sympy) with a float beside them; an
-irrational square root or eigenvalue is kept as its exact expression (a
-radical or a ``CRootOf``).  The exception: a 3 × 3 eigenvalue problem whose
-entries are not rational numbers (a pose such as 0.5 rad) has no exact form
-here and carries only its float.
+gives it *binds*.  A negative largest sum means that the drive never loads at
+the least bias (its torque stays at ξ_min = 0), so its limit is 0.
+
+Two routes, chosen by the pose (:func:`synthesis.dynamics.terms_at_pose`):
+
+exact
+    at an algebraic pose (multiples of π) the terms are exact (sympy) with a
+    float beside them; an irrational square root or eigenvalue is kept as its
+    exact expression (a radical or a ``CRootOf``).  A 3 × 3 eigenvalue problem
+    whose entries are not rational numbers has no exact form here and carries
+    only its float.
+numeric
+    at any other pose (0.5 rad) Eq. 13 is evaluated in floats by the arm's
+    compiled model and Eq. 38 and 44 in floats too (the square root directly,
+    the largest eigenvalue by numpy); every exact value is ``None``.
+
+References
+----------
+Chang & Tsai 1993, Sec. 6: Eq. 13 (end-effector dynamics), Eq. 14 (the
+ellipsoids), Eq. 25–30 (the bounds of a drive), Eq. 38 and Eq. 44 (their
+largest terms).
+
+See Also
+--------
+synthesis.dynamics : Eq. 13 at a pose (the previous stage).
+synthesis.sizing : Eq. 25, the bounds of each drive (``drive_bounds``).
+synthesis.statics : the sign normalisation of Eq. 17.
 """
 
 from __future__ import annotations
 
-import io
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 import sympy
 
-from .dynamics import Arm, EffectorTerms, equations_of_motion, numeric_effector_terms
-from .io import InputError, atomic_write, parse_number
+from .dynamics import Arm, EffectorTerms, terms_at_pose
+from .ellipsoid import (
+    Term,
+    acceleration_term,
+    exact_term,
+    float_facet_terms,
+    magnitude,
+    tidy,
+    velocity_term,
+    weight_matrix,
+)
+from .io import InputError, exact_str
 from .sizing import drive_bounds
 from .statics import normalize_signs
 from .templating import render
+from .workspace import WorkspaceRatings, flipped_note, requirements_dict, workspace_ratings
 
 __all__ = [
     "Term",
@@ -45,48 +75,66 @@ __all__ = [
     "acceleration_term",
     "velocity_term",
     "end_effector_ratings",
-    "WorkspaceRatings",
     "workspace_ratings",
-    "plot_workspace",
+    "rate_drives",
     "derivation_latex",
 ]
 
 
-@dataclass(frozen=True)
-class Term:
-    """An exact value (``None`` when no exact form is available) and its float."""
+def _data(x):
+    """A facet's F, H or g for JSON: exact strings, or floats on the numeric route."""
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, (float, np.floating)):
+        return float(x)
+    if isinstance(x, sympy.MatrixBase):
+        return exact_rows(x) if x.cols > 1 else [exact_str(e) for e in x]
+    return exact_str(x)
 
-    exact: sympy.Expr | None
-    value: float
 
-
-def _term(exact) -> Term:
-    return Term(exact, float(sympy.re(sympy.N(exact, 30))))
-
-
-def _tidy(e):
-    """Tidy an algebraic number (expand, rationalise, denest); leave one with sin/cos of a pose as it is."""
-    return e if e.has(sympy.sin, sympy.cos) else sympy.sqrtdenest(sympy.radsimp(sympy.expand(e)))
+def _latex_value(x) -> str:
+    """LaTeX of an exact value or matrix, or of floats to 6 digits."""
+    if isinstance(x, np.ndarray):
+        x = sympy.Matrix(x if x.ndim > 1 else x.reshape(-1, 1))
+        return sympy.latex(x.applyfunc(lambda e: sympy.Float(e, 6)))
+    if isinstance(x, (float, np.floating)):
+        return f"{x:.6g}"
+    return sympy.latex(x)
 
 
 @dataclass(frozen=True)
 class FacetRating:
     """One bound of drive j (Eq. 27): the facet omitting drives ``other`` and ``drive``.
 
-    ``F``, ``H``, ``g`` are Eq. 28–30; ``acceleration``, ``velocity`` and
-    ``gravity`` the largest terms of Eq. 38, 44 and 30; ``total`` their sum.
+    ``F``, ``H``, ``g`` are Eq. 28–30 (exact, or floats on the numeric
+    route); ``acceleration``, ``velocity`` and ``gravity`` the largest terms
+    of Eq. 38, 44 and 30; ``total`` their sum.
     """
 
     drive: int
     other: int
     weights: sympy.ImmutableMatrix
-    F: sympy.ImmutableMatrix
-    H: sympy.ImmutableMatrix
-    g: sympy.Expr
+    F: sympy.ImmutableMatrix | np.ndarray
+    H: sympy.ImmutableMatrix | np.ndarray
+    g: sympy.Expr | float
     acceleration: Term
     velocity: Term
     gravity: Term
     total: Term
+
+    def to_dict(self) -> dict:
+        """The facet's JSON entry (layout in :meth:`Ratings.to_dict`)."""
+        return {
+            "omits": [self.other, self.drive],
+            "weights": [exact_str(x) for x in self.weights],
+            "F": _data(self.F),
+            "H": _data(self.H),
+            "g": _data(self.g),
+            "acceleration": self.acceleration.to_dict(),
+            "velocity": self.velocity.to_dict(),
+            "gravity": self.gravity.to_dict(),
+            "total": self.total.to_dict(),
+        }
 
 
 @dataclass(frozen=True)
@@ -103,8 +151,33 @@ class DriveRating:
 
     @property
     def rating(self) -> Term:
-        """ξ̂_j."""
+        """The largest Eq. 27 sum over the facets, as computed (it may be negative)."""
         return self.binding.total
+
+    @property
+    def loads(self) -> bool:
+        """Whether the drive is ever loaded: the largest sum is positive."""
+        return self.rating.value > 0
+
+    @property
+    def limit(self) -> Term:
+        """The actuator limit to install: the rating, or 0 (the least bias) when the drive never loads."""
+        return self.rating if self.loads else Term(sympy.Integer(0), 0.0)
+
+    def to_dict(self) -> dict:
+        """The drive's JSON entry (layout in :meth:`Ratings.to_dict`)."""
+        b = self.binding
+        return {
+            "drive": self.drive,
+            "acceleration": b.acceleration.to_dict(),
+            "velocity": b.velocity.to_dict(),
+            "gravity": b.gravity.to_dict(),
+            "total": b.total.to_dict(),
+            "binding_facet": {"omits": [b.other, b.drive], "weights": [exact_str(x) for x in b.weights]},
+            "facets": [f.to_dict() for f in self.facets],
+            "limit": self.limit.to_dict(),
+            "loads": self.loads,
+        }
 
 
 @dataclass(frozen=True)
@@ -113,7 +186,7 @@ class Ratings:
 
     ``structure_matrix`` is the sign-normalised A (Eq. 17) whose drive senses
     the ratings refer to; ``flipped_drives`` the drives whose sense was
-    redefined.
+    redefined from the A given.
     """
 
     structure_matrix: sympy.ImmutableMatrix
@@ -125,121 +198,117 @@ class Ratings:
     vel_weights: sympy.ImmutableMatrix
     drives: tuple
 
+    @property
+    def exact(self) -> bool:
+        """True on the exact route, False on the numeric one (every exact value ``None``)."""
+        return self.terms.exact
 
-def weight_matrix(value, n: int, what: str = "weights") -> sympy.ImmutableMatrix:
-    """An exact symmetric positive definite n × n weight matrix.
+    def to_dict(self) -> dict:
+        """The ratings as JSON data.
 
-    ``None`` is the identity; a flat list is a diagonal.
+        Every exact value is a sympy string beside its float, ``null`` when
+        there is no exact form (always on the numeric route, which is how the
+        route shows)::
 
-    Examples
-    --------
-    >>> weight_matrix([1, 4], 2)
-    Matrix([
-    [1, 0],
-    [0, 4]])
-    >>> weight_matrix([[1, 2], [2, 1]], 2)
-    Traceback (most recent call last):
-    ...
-    synthesis.io.InputError: weights must be positive definite
-    """
-    if value is None:
-        return sympy.ImmutableMatrix(sympy.eye(n))
-    if isinstance(value, (list, tuple)) and value and not isinstance(value[0], (list, tuple, sympy.MatrixBase)):
-        W = sympy.diag(*[parse_number(x, f"{what} entry {i}") for i, x in enumerate(value, 1)])
-    else:
-        W = sympy.Matrix(value).applyfunc(lambda x: parse_number(x, f"{what} entry"))
-    if W.shape != (n, n):
-        raise InputError(f"{what} must be {n} × {n}, got {W.shape[0]} × {W.shape[1]}")
-    if W != W.T:
-        raise InputError(f"{what} must be symmetric")
-    if W.free_symbols or not all(W[:k, :k].det() > 0 for k in range(1, n + 1)):
-        raise InputError(f"{what} must be positive definite")
-    return sympy.ImmutableMatrix(W)
+            {"pose": {"exact": ["0", "pi/2"], "float": [0.0, 1.5708]},
+             "accel": "1", "vel": "1", "weights": {"accel": [["1", "0"], ...], "vel": [...]},
+             "structure_matrix": [["1024/25", "-1024/25", "0"], ...], "flipped_drives": [2],
+             "drives": [{"drive": 1,
+                         "acceleration": {"exact": "...", "float": 0.05}, "velocity": {...},
+                         "gravity": {...}, "total": {...},
+                         "binding_facet": {"omits": [2, 1], "weights": ["25/1024", "0"]},
+                         "facets": [{"omits": [2, 1], "weights": [...], "F": [...], "H": [[...]], "g": "...",
+                                     "acceleration": {...}, "velocity": {...}, "gravity": {...},
+                                     "total": {...}}, ...],
+                         "limit": {...}, "loads": true},
+                        ...]}
 
+        The drive-level terms are those of the binding facet and ``total`` is
+        their sum, the rating as computed; ``limit`` is the actuator limit to
+        install, equal to ``total`` when ``loads``, else 0 (the drive never
+        loads at the least bias).  On the numeric route ``F``, ``H`` and ``g``
+        are JSON numbers.
+        """
+        pose = self.terms.pose
+        return {
+            "pose": {"exact": [exact_str(x) for x in pose], "float": [float(x) for x in pose]},
+            **requirements_dict(self.accel, self.vel, self.accel_weights, self.vel_weights, self.structure_matrix,
+                           self.flipped_drives),
+            "drives": [d.to_dict() for d in self.drives],
+        }
 
-def acceleration_term(F, a_s, W_a=None) -> Term:
-    """The largest Fᵀα over αᵀ W_a α = a_s²: a_s √(Fᵀ W_a⁻¹ F) (Eq. 38).
+    def to_text(self) -> str:
+        """A table per drive: the three terms of the binding facet, the limit, the facet; exact limits below."""
+        pose = ", ".join(exact_str(x) for x in self.terms.pose)
+        route = "" if self.exact else " (numeric)"
+        lines = [
+            f"pose ({pose}) rad{route}; a_s = {exact_str(self.accel)}, v_s = {exact_str(self.vel)}; "
+            f"{flipped_note(self.flipped_drives)}",
+            f"{'drive':<6} {'Eq. 38':>12} {'Eq. 44':>12} {'Eq. 30':>12} {'rating':>12}  binding facet",
+        ]
+        for d in self.drives:
+            b = d.binding
+            terms = " ".join(f"{t.value:>12.6g}" for t in (b.acceleration, b.velocity, b.gravity, d.limit))
+            note = "" if d.loads else f"; never loads (largest sum {d.rating.value:.6g})"
+            lines.append(f"{d.drive:<6} {terms}  omits drives {min(b.other, b.drive)}, {max(b.other, b.drive)}{note}")
+        lines.append("")
+        for d in self.drives:
+            exact = "no exact form" if d.rating.exact is None else exact_str(d.rating.exact)
+            if d.loads:
+                lines.append(f"xi_hat_{d.drive} = {exact}")
+            else:
+                lines.append(f"xi_hat_{d.drive} = 0: the drive never loads (the largest Eq. 27 sum is {exact})")
+        return "\n".join(lines) + "\n"
 
-    Examples
-    --------
-    >>> acceleration_term(sympy.Matrix([3, 4]), 2)
-    Term(exact=10, value=10.0)
-    >>> acceleration_term(sympy.Matrix([1, 1]), 1).exact
-    sqrt(2)
-    """
-    F = sympy.Matrix(F)
-    W = weight_matrix(W_a, F.rows, "W_a")
-    return _term(sympy.sqrt(_tidy((F.T * W.inv() * F)[0])) * a_s)
-
-
-def _largest_eigenvalue(S, W) -> Term:
-    """The largest λ with det(S − λW) = 0 (S symmetric, W positive definite).
-
-    Rational S: the largest real root of the characteristic polynomial
-    (rational, a radical or a ``CRootOf``).  2 × 2: the quadratic formula.
-    Otherwise only the float (no exact form).
-    """
-    value = float(scipy.linalg.eigh(np.array(S, dtype=float), np.array(W, dtype=float), eigvals_only=True)[-1])
-    if all(x.is_rational for x in S):
-        lam = sympy.Dummy("lambda")
-        return _term(sympy.Poly((S - lam * W).det(), lam).real_roots()[-1])
-    if S.rows == 2:
-        a = W.det()
-        b = -(S[0, 0] * W[1, 1] + S[1, 1] * W[0, 0] - 2 * S[0, 1] * W[0, 1])
-        c = S[0, 0] * S[1, 1] - S[0, 1] ** 2
-        return Term((-b + sympy.sqrt(b**2 - 4 * a * c)) / (2 * a), value)
-    return Term(None, value)
-
-
-def velocity_term(H, v_s, W_v=None) -> Term:
-    """The largest vᵀHv over vᵀ W_v v = v_s²: v_s² λ_max(W_v⁻¹ (H + Hᵀ)/2) (Eq. 44).
-
-    Examples
-    --------
-    >>> velocity_term(sympy.Matrix([[1, 1], [1, 1]]), 3)
-    Term(exact=18, value=18.0)
-    >>> velocity_term(sympy.Matrix([[1, 1], [0, 0]]), 1).exact
-    1/2 + sqrt(2)/2
-    """
-    H = sympy.Matrix(H)
-    W = weight_matrix(W_v, H.rows, "W_v")
-    eig = _largest_eigenvalue((H + H.T) / 2, W)
-    scale = sympy.sympify(v_s) ** 2
-    return Term(None if eig.exact is None else _tidy(scale * eig.exact), float(scale) * eig.value)
+    def to_latex(self, templates=None) -> str:
+        """The derivation as LaTeX: :func:`derivation_latex`."""
+        return derivation_latex(self, templates)
 
 
-def _magnitude(value, what: str) -> sympy.Expr:
-    x = parse_number(value, what)
-    if x.free_symbols or not x.is_real or x.is_negative:
-        raise InputError(f"{what} must be a number >= 0, got {value!r}")
-    return x
-
-
-def _facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating:
+def _exact_facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating:
     w = bound.weights
     n = len(w)
-    F = sympy.ImmutableMatrix(sum((w[i] * terms.G[i] for i in range(n)), sympy.zeros(n, 1)).applyfunc(_tidy))
-    H = sympy.ImmutableMatrix(sum((w[i] * terms.P[i] for i in range(n)), sympy.zeros(n, n)).applyfunc(_tidy))
-    g = _tidy((w.T * terms.f)[0])
-    acc, vel, grav = acceleration_term(F, a_s, W_a), velocity_term(H, v_s, W_v), _term(g)
+    F = sympy.ImmutableMatrix(sum((w[i] * terms.G[i] for i in range(n)), sympy.zeros(n, 1)).applyfunc(tidy))
+    H = sympy.ImmutableMatrix(sum((w[i] * terms.P[i] for i in range(n)), sympy.zeros(n, n)).applyfunc(tidy))
+    g = tidy((w.T * terms.f)[0])
+    acc, vel, grav = acceleration_term(F, a_s, W_a), velocity_term(H, v_s, W_v), exact_term(g)
     parts = (acc, vel, grav)
-    exact = None if any(t.exact is None for t in parts) else _tidy(sum(t.exact for t in parts))
+    exact = None if any(t.exact is None for t in parts) else tidy(sum(t.exact for t in parts))
     return FacetRating(bound.drive, bound.other, w, F, H, g, acc, vel, grav, Term(exact, sum(t.value for t in parts)))
 
 
-def end_effector_ratings(A, terms: EffectorTerms, accel, vel, W_a=None, W_v=None) -> Ratings:
+def _float_facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating:
+    w = np.array(bound.weights, dtype=float).reshape(-1)
+    G, P = np.array(terms.G), np.array(terms.P)
+    values = float_facet_terms(
+        w, G, P, terms.f, a_s=float(a_s), v_s=float(v_s), Wa_inv=np.linalg.inv(np.array(W_a, dtype=float)),
+        Wv=np.array(W_v, dtype=float),
+    )
+    acc, vel, grav = (Term(None, x) for x in values)
+    F, H = G.T @ w, np.einsum("i,iab->ab", w, P)
+    return FacetRating(bound.drive, bound.other, bound.weights, F, H, grav.value, acc, vel, grav, Term(None, sum(values)))
+
+
+def end_effector_ratings(A, terms: EffectorTerms, accel, vel, *, W_a=None, W_v=None) -> Ratings:
     """Per drive the three largest terms, their sum and the binding facet (Eq. 26–44).
+
+    Exact when ``terms`` are (:func:`synthesis.dynamics.effector_terms`), in
+    floats when they come from the numeric route.
 
     Parameters
     ----------
     A : matrix-like, n × (n+1)
         The structure matrix; its signs are normalised first (Eq. 16 → 17).
     terms : EffectorTerms
-        Eq. 13 at the pose, from :func:`synthesis.dynamics.effector_terms`.
+        Eq. 13 at the pose, from :func:`synthesis.dynamics.terms_at_pose`.
     accel, vel : number
         a_s and v_s of Eq. 14.
-    W_a, W_v : matrix-like or list, optional
-        Weights of Eq. 14 (a list is a diagonal); the identity by default.
+    W_a, W_v : matrix-like or list, optional (default None: the identity)
+        Weights of Eq. 14 (a list is a diagonal).
+
+    Returns
+    -------
+    Ratings
 
     Raises
     ------
@@ -260,177 +329,80 @@ def end_effector_ratings(A, terms: EffectorTerms, accel, vel, W_a=None, W_v=None
     >>> out = end_effector_ratings([[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]], terms, 1, 1)
     >>> [(d.drive, d.binding.other, d.rating.exact) for d in out.drives]
     [(1, 2, 25*sqrt(5)/1024 + 525/1024), (2, 3, -125/256 + 25*sqrt(53)/1024), (3, 2, sqrt(53)/192 + 7/64)]
+    >>> [d.limit.exact for d in out.drives][1], out.drives[1].loads
+    (0, False)
     """
     terms_n = len(terms.G)
     norm = normalize_signs(A)
     A = norm.structure_matrix
     if A.rows != terms_n:
         raise InputError(f"the structure matrix has {A.rows} joints but the arm has {terms_n}")
-    free = set().union(*(m.free_symbols for m in (*terms.G, *terms.P, terms.f)))
-    if free:
-        raise InputError(f"ratings need numeric arm parameters and pose; free symbols: {sorted(map(str, free))}")
-    a_s, v_s = _magnitude(accel, "the acceleration a_s"), _magnitude(vel, "the velocity v_s")
+    if terms.exact:
+        free = set().union(*(m.free_symbols for m in (*terms.G, *terms.P, terms.f)))
+        if free:
+            raise InputError(f"ratings need numeric arm parameters and pose; free symbols: {sorted(map(str, free))}")
+    a_s, v_s = magnitude(accel, "the acceleration a_s"), magnitude(vel, "the velocity v_s")
     W_a, W_v = weight_matrix(W_a, terms_n, "W_a"), weight_matrix(W_v, terms_n, "W_v")
+    facet = _exact_facet if terms.exact else _float_facet
     bounds = drive_bounds(A)
     drives = tuple(
-        DriveRating(j, tuple(_facet(b, terms, a_s, v_s, W_a, W_v) for b in bounds if b.drive == j))
+        DriveRating(j, tuple(facet(b, terms, a_s, v_s, W_a, W_v) for b in bounds if b.drive == j))
         for j in range(1, A.cols + 1)
     )
     return Ratings(A, norm.flipped_drives, terms, a_s, v_s, W_a, W_v, drives)
 
 
-@dataclass(frozen=True)
-class WorkspaceRatings:
-    """Ratings over a grid of poses, in floats.
+def rate_drives(A, arm: Arm, *, accel, vel, pose=None, points=None, W_a=None, W_v=None, on_pose=None):
+    """End-effector sizing of the drives of A on an arm: at one pose, or over the workspace.
 
-    Attributes
-    ----------
-    axes : tuple of numpy.ndarray
-        The grid values of each joint (midpoints of ``points`` equal cells
-        of the joint's range).
-    ratings : numpy.ndarray
-        Shape (k, points, ..., points): drive j's rating at each pose; NaN
-        where the Jacobian is singular.
-    skipped : int
-        The number of singular poses left out.
-    """
-
-    axes: tuple
-    ratings: np.ndarray
-    skipped: int
-
-    def largest(self):
-        """Per drive (1-based) its largest rating and the pose where it occurs.
-
-        Examples
-        --------
-        >>> ws = WorkspaceRatings((np.array([0.0, 1.0]),), np.array([[1.0, 3.0], [2.0, np.nan]]), 1)
-        >>> ws.largest()
-        [(1, 3.0, (1.0,)), (2, 2.0, (0.0,))]
-        """
-        out = []
-        for j, r in enumerate(self.ratings, 1):
-            at = np.unravel_index(np.nanargmax(r), r.shape)
-            out.append((j, float(r[at]), tuple(float(ax[i]) for ax, i in zip(self.axes, at))))
-        return out
-
-
-def _numeric_facets(A):
-    bounds = drive_bounds(A)
-    return [(b.drive, np.array(b.weights, dtype=float).reshape(-1)) for b in bounds]
-
-
-def workspace_ratings(A, arm: Arm, accel, vel, points: int, W_a=None, W_v=None, on_pose=None) -> WorkspaceRatings:
-    """The rating of every drive at each pose of a grid over the joint ranges.
-
-    Floats throughout (numpy; the generalised symmetric eigenproblem by
-    scipy).  Each joint's range (``Link.limits``) is cut into ``points``
-    equal cells and the midpoints are taken, so a range's ends (often a
-    singular or repeated pose) are never used.  Poses where J is singular
-    are skipped; ratings grow without bound near a singularity, so choose
-    the ranges to keep clear of one.
+    The one call behind ``synthesis size --spec … --pose`` / ``--over-workspace``.
+    At a pose, Eq. 13 takes the route the pose calls for
+    (:func:`synthesis.dynamics.terms_at_pose`: exact at multiples of π,
+    floats otherwise) and :func:`end_effector_ratings` follows it.
 
     Parameters
     ----------
     A : matrix-like, n × (n+1)
+        As written (its senses are normalised here, Eq. 17, and the flipped
+        drives reported).
     arm : Arm
     accel, vel : number
-        a_s and v_s.
-    points : int
-        Grid points per joint (>= 1).
-    W_a, W_v : optional
-        As in :func:`end_effector_ratings`.
+        a_s and v_s of Eq. 14.
+    pose : sequence, optional
+        The joint angles; exactly one of ``pose`` and ``points``.
+    points : int, optional
+        Grid points per joint range for :func:`workspace_ratings`.
+    W_a, W_v : optional (default None: the identity)
+        Weights of Eq. 14.
     on_pose : callable, optional
-        Called once per pose (for a progress counter).
+        Progress callback of the sweep.
+
+    Returns
+    -------
+    Ratings or WorkspaceRatings
+
+    Raises
+    ------
+    InputError
+        Neither or both of ``pose`` and ``points``, and the errors of the
+        functions called.
 
     Examples
     --------
     >>> from synthesis.dynamics import Link
-    >>> link = Link(1, 1, 1, (0,), (0.5, 2.5))
-    >>> ws = workspace_ratings([[40, 40, 0], [5, 0, -24]], Arm("planar", (link, link), (0, -10)), 1, 1, 4)
-    >>> ws.ratings.shape, ws.skipped
-    ((3, 4, 4), 0)
+    >>> arm = Arm("planar", (Link(1, 1, 1, (0,)), Link(1, 1, 1, (0,))), (0, -10))
+    >>> A = [[40, 40, 0], [5, 0, -24]]
+    >>> [round(d.limit.value, 6) for d in rate_drives(A, arm, accel=1, vel=1, pose=[0, "pi/2"]).drives]
+    [0.580902, 0.0, 0.147292]
+    >>> out = rate_drives(A, arm, accel=1, vel=1, pose=[0.5, 1.5])
+    >>> out.exact, [round(d.limit.value, 6) for d in out.drives]
+    (False, [0.416668, 0.0, 0.285948])
     """
-    if not isinstance(points, int) or points < 1:
-        raise InputError(f"the number of grid points must be a positive integer, got {points!r}")
-    A = normalize_signs(A).structure_matrix
-    n = arm.dof
-    if A.rows != n:
-        raise InputError(f"the structure matrix has {A.rows} joints but the arm has {n}")
-    a_s, v_s = float(_magnitude(accel, "the acceleration a_s")), float(_magnitude(vel, "the velocity v_s"))
-    Wa = np.array(weight_matrix(W_a, n, "W_a"), dtype=float)
-    Wv = np.array(weight_matrix(W_v, n, "W_v"), dtype=float)
-    Wa_inv = np.linalg.inv(Wa)
-    facets = _numeric_facets(A)
-    terms = numeric_effector_terms(equations_of_motion(arm))
-    axes = tuple(
-        float(lo) + (np.arange(points) + 0.5) * (float(hi) - float(lo)) / points for lo, hi in (l.limits for l in arm.links)
-    )
-    ratings = np.full((A.cols,) + (points,) * n, -np.inf)
-    skipped = 0
-    for index in itertools.product(range(points), repeat=n):
-        if on_pose:
-            on_pose()
-        try:
-            G, P, f = terms([ax[i] for ax, i in zip(axes, index)])
-        except InputError:
-            ratings[(slice(None),) + index] = np.nan
-            skipped += 1
-            continue
-        for drive, w in facets:
-            F, H = G.T @ w, np.einsum("i,iab->ab", w, P)
-            total = (
-                a_s * np.sqrt(F @ Wa_inv @ F)
-                + v_s**2 * scipy.linalg.eigh((H + H.T) / 2, Wv, eigvals_only=True)[-1]
-                + w @ f
-            )
-            key = (drive - 1,) + index
-            ratings[key] = max(ratings[key], total)
-    return WorkspaceRatings(axes, ratings, skipped)
-
-
-def plot_workspace(ws: WorkspaceRatings, path, fmt: str | None = None) -> None:
-    """Plot each drive's rating over the workspace, one panel per drive.
-
-    The axes are the last two joints (for n = 3 the rating shown is the
-    largest over joint 1).  Written atomically; the format follows the file
-    suffix (png, pdf, svg), with fixed metadata so that the file is the same
-    on every run.
-
-    Examples
-    --------
-    >>> import tempfile, pathlib
-    >>> ws = WorkspaceRatings((np.arange(3.0), np.arange(2.0)), np.arange(12.0).reshape(2, 3, 2), 0)
-    >>> path = pathlib.Path(tempfile.mkdtemp()) / "ratings.svg"
-    >>> plot_workspace(ws, path); path.read_text().startswith("<?xml")
-    True
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fmt = fmt or str(path).rsplit(".", 1)[-1].lower()
-    k, n = ws.ratings.shape[0], ws.ratings.ndim - 1
-    shown = ws.ratings if n == 2 else np.nanmax(ws.ratings, axis=1)
-    x, y = ws.axes[-2], ws.axes[-1]
-    with plt.rc_context({"svg.hashsalt": "synthesis", "svg.fonttype": "none"}):
-        fig, axs = plt.subplots(1, k, figsize=(3.2 * k, 3), squeeze=False, constrained_layout=True)
-        for j, ax in enumerate(axs[0]):
-            mesh = ax.pcolormesh(x, y, shown[j].T, shading="nearest", cmap="viridis")
-            fig.colorbar(mesh, ax=ax)
-            ax.set_title(f"drive {j + 1}")
-            ax.set_xlabel(f"$\\theta_{n - 1}$ (rad)")
-            ax.set_ylabel(f"$\\theta_{n}$ (rad)")
-        buffer = io.BytesIO()
-        metadata = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}.get(fmt, {})
-        fig.savefig(buffer, format=fmt, metadata=metadata)
-        plt.close(fig)
-    atomic_write(path, buffer.getvalue())
-
-
-def _latex(term: Term) -> str:
-    return sympy.latex(term.exact) if term.exact is not None else f"{term.value:.12g}"
+    if (pose is None) == (points is None):
+        raise InputError("give a --pose or --over-workspace N" if pose is None else "--pose and --over-workspace exclude each other")
+    if points is not None:
+        return workspace_ratings(A, arm, accel=accel, vel=vel, points=points, W_a=W_a, W_v=W_v, on_pose=on_pose)
+    return end_effector_ratings(A, terms_at_pose(arm, pose), accel, vel, W_a=W_a, W_v=W_v)
 
 
 def derivation_latex(ratings: Ratings, templates=None) -> str:
@@ -438,7 +410,8 @@ def derivation_latex(ratings: Ratings, templates=None) -> str:
 
     G_i, P_i, f_i (Eq. 13), then per drive and facet w, F_j, H_j, g_j
     (Eq. 28–30), the three terms (Eq. 38, 44, 30) and their sum, and the
-    binding facet.  Exact where an exact form exists.
+    binding facet.  Exact where an exact form exists; floats to 6 digits on
+    the numeric route.
 
     Examples
     --------
@@ -449,13 +422,14 @@ def derivation_latex(ratings: Ratings, templates=None) -> str:
     >>> tex.count(r"\paragraph{Drive"), r"\hat\xi_{1} = \frac{\sqrt{5}}{40} + \frac{21}{40}" in tex
     (3, True)
     """
-    L = sympy.latex
+    L = _latex_value
     drives = [
         {
             "drive": d.drive,
             "binding": d.binding.other,
-            "rating": _latex(d.rating),
+            "rating": d.rating.to_latex(),
             "value": f"{d.rating.value:.6g}",
+            "loads": d.loads,
             "facets": [
                 {
                     "other": f.other,
@@ -463,10 +437,10 @@ def derivation_latex(ratings: Ratings, templates=None) -> str:
                     "F": L(f.F),
                     "H": L(f.H),
                     "g": L(f.g),
-                    "acceleration": _latex(f.acceleration),
-                    "velocity": _latex(f.velocity),
-                    "gravity": _latex(f.gravity),
-                    "total": _latex(f.total),
+                    "acceleration": f.acceleration.to_latex(),
+                    "velocity": f.velocity.to_latex(),
+                    "gravity": f.gravity.to_latex(),
+                    "total": f.total.to_latex(),
                     "value": f"{f.total.value:.6g}",
                 }
                 for f in d.facets

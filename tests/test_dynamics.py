@@ -5,7 +5,16 @@ import pytest
 import sympy
 
 from synthesis import InputError
-from synthesis.dynamics import Arm, Link, arm_from_table, effector_terms, equations_of_motion, numeric_effector_terms
+from synthesis.dynamics import (
+    Arm,
+    Link,
+    arm_from_table,
+    effector_terms,
+    equations_of_motion,
+    is_algebraic_pose,
+    numeric_model,
+    terms_at_pose,
+)
 
 m1, m2, l1, l2, c1, c2, I1, I2, g = sympy.symbols("m1 m2 l1 l2 c1 c2 I1 I2 g", positive=True)
 SYMBOLIC_2R = Arm("planar", (Link(l1, m1, c1, (I1,)), Link(l2, m2, c2, (I2,))), (0, -g))
@@ -65,12 +74,70 @@ def test_spatial_arm_with_the_waist_locked_is_a_vertical_2r(eoms):
     assert spatial.mass_matrix[0, 1:] == sympy.zeros(1, 2)
 
 
+ARMS = {"2R": ARM_2R, "3R": ARM_3R, "spatial": ARM_SPATIAL}
+
+
 @pytest.fixture(scope="module")
 def eoms():
-    return {name: equations_of_motion(arm) for name, arm in (("2R", ARM_2R), ("3R", ARM_3R), ("spatial", ARM_SPATIAL))}
+    return {name: equations_of_motion(arm) for name, arm in ARMS.items()}
 
 
-def _trajectory_check(eom, seed):
+def _energy_model(arm):
+    """M(q) and V(q) the long way, as a check: centre-of-mass positions built link by link
+    with rotation matrices, M = Σ (m J_cᵀ J_c + J_ωᵀ I J_ω) by sympy's jacobian, no simplification."""
+    n = arm.dof
+    q = sympy.symbols(f"q1:{n + 1}", real=True)
+    bodies = []
+    if arm.kind == "planar":
+        joint, angle = sympy.zeros(3, 1), 0
+        for i, link in enumerate(arm.links):
+            angle += q[i]
+            along = sympy.Matrix([sympy.cos(angle), sympy.sin(angle), 0])
+            omega = sympy.Matrix([[0] * n, [0] * n, [1] * (i + 1) + [0] * (n - i - 1)])
+            bodies.append((link.mass, joint + link.com * along, omega, sympy.diag(0, 0, link.inertia[0])))
+            joint = joint + link.length * along
+    else:
+        turret, *chain = arm.links
+        Rz = sympy.Matrix([[sympy.cos(q[0]), -sympy.sin(q[0]), 0], [sympy.sin(q[0]), sympy.cos(q[0]), 0], [0, 0, 1]])
+        # the turret frame: x up the waist axis; its rate (q̇1, 0, 0)
+        bodies.append((turret.mass, sympy.Matrix([0, 0, turret.com]), sympy.Matrix([[1, 0, 0], [0, 0, 0], [0, 0, 0]]),
+                       sympy.diag(*turret.inertia)))
+        joint, angle = sympy.Matrix([0, 0, turret.length]), 0
+        for i, link in enumerate(chain, 1):
+            angle += q[i]
+            # link frame in the base: x along the link, z the (horizontal) joint axis, y = z × x
+            x_axis = Rz * sympy.Matrix([sympy.cos(angle), 0, sympy.sin(angle)])
+            z_axis = Rz * sympy.Matrix([0, -1, 0])
+            R = sympy.Matrix.hstack(x_axis, z_axis.cross(x_axis), z_axis)
+            # base-frame angular velocity per unit rate: q̇1 about the vertical, the others about z_axis
+            w_base = sympy.Matrix.hstack(sympy.Matrix([0, 0, 1]), *[z_axis if 1 <= k <= i else sympy.zeros(3, 1) for k in range(1, n)])
+            bodies.append((link.mass, joint + link.com * x_axis, R.T * w_base, sympy.diag(*link.inertia)))
+            joint = joint + link.length * x_axis
+    g = sympy.Matrix(list(arm.gravity) + [0] * (3 - len(arm.gravity)))
+    M, V = sympy.zeros(n, n), 0
+    for mass, p, omega, inertia in bodies:
+        Jc = p.jacobian(q)
+        M += mass * Jc.T * Jc + omega.T * inertia * omega
+        V -= mass * (g.T * p)[0]
+    return q, M, V
+
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_closed_form_equals_the_energy_derivation(eoms, name):
+    eom = eoms[name]
+    q, M, V = _energy_model(ARMS[name])
+    f = sympy.Matrix([V.diff(qi) for qi in q])
+    rng = np.random.default_rng(3)
+    for pose in rng.uniform(-2, 2, (4, len(q))):
+        at = dict(zip(q, pose))
+        mine = dict(zip(eom.q, pose))
+        np.testing.assert_allclose(np.array(eom.mass_matrix.subs(mine), dtype=float), np.array(M.subs(at), dtype=float),
+                                   rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(np.array(eom.gravity.subs(mine), dtype=float), np.array(f.subs(at), dtype=float),
+                                   rtol=1e-12, atol=1e-12)
+
+
+def _trajectory_check(eom, model, seed):
     """Eq. 13 against M q̈ + c + f along a random motion, v and α by finite differences of x(q(t))."""
     n = len(eom.q)
     rng = np.random.default_rng(seed)
@@ -84,48 +151,96 @@ def _trajectory_check(eom, seed):
     xs = [np.asarray(x(path(t)), dtype=float).reshape(-1) for t in (-h, 0, h)]
     v, alpha = (xs[2] - xs[0]) / (2 * h), (xs[2] - 2 * xs[1] + xs[0]) / h**2
     tau = M(q0) @ qdd0 + np.asarray(c(q0, qd0), dtype=float).reshape(-1) + np.asarray(f(q0), dtype=float).reshape(-1)
-    G, P, fe = numeric_effector_terms(eom)(q0)
+    G, P, fe = model.effector_terms(q0)
     eq13 = G @ alpha + np.einsum("a,iab,b->i", v, P, v) + fe
     np.testing.assert_allclose(eq13, tau, rtol=1e-5, atol=1e-5)
 
 
-@pytest.mark.parametrize("name", ["2R", "3R", "spatial"])
+@pytest.mark.parametrize("name", list(ARMS))
 def test_eq_13_reproduces_the_joint_torques_of_a_motion(eoms, name):
     for seed in range(3):
-        _trajectory_check(eoms[name], seed)
+        _trajectory_check(eoms[name], numeric_model(ARMS[name]), seed)
 
 
-def test_exact_and_numeric_eq_13_agree(eoms):
-    eom = eoms["2R"]
-    exact = effector_terms(eom, ["pi/6", "pi/3"])
-    G, P, f = numeric_effector_terms(eom)([np.pi / 6, np.pi / 3])
-    np.testing.assert_allclose(np.array([list(Gi) for Gi in exact.G], dtype=float), G, rtol=1e-12)
-    np.testing.assert_allclose(np.array([Pi.tolist() for Pi in exact.P], dtype=float), P, rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(np.array(exact.f, dtype=float).reshape(-1), f, rtol=1e-12, atol=1e-12)
-    assert exact.f == sympy.Matrix([2943 * sympy.sqrt(3) / 1000, 0])
+def _floats(terms):
+    G = np.array([np.array(g, dtype=float).reshape(-1) for g in terms.G])
+    P = np.array([np.array(p, dtype=float) for p in terms.P])
+    return G, P, np.array(terms.f, dtype=float).reshape(-1)
+
+
+@pytest.mark.parametrize(
+    "name, pose",
+    [("2R", ["pi/6", "pi/3"]), ("3R", ["pi/6", "pi/3", "pi/4"]), ("spatial", ["pi/4", "pi/6", "pi/3"]),
+     ("2R", ["1/2", "6/5"])],
+)
+def test_exact_and_numeric_routes_agree(name, pose):
+    exact = terms_at_pose(ARMS[name], pose, exact=True)
+    numeric = terms_at_pose(ARMS[name], pose, exact=False)
+    assert exact.exact and not numeric.exact and exact.pose == numeric.pose
     assert all(Pi == Pi.T for Pi in exact.P)
+    for e, x in zip(_floats(exact), _floats(numeric)):
+        np.testing.assert_allclose(x, e, rtol=1e-12, atol=1e-12 * np.abs(e).max())
 
 
-def test_transcendental_pose_stays_exact():
+def test_the_route_follows_the_pose():
+    assert terms_at_pose(ARM_2R, ["pi/6", "pi/3"]).exact
+    assert terms_at_pose(ARM_2R, [0, "-3*pi/4"]).exact
+    assert not terms_at_pose(ARM_2R, [0.5, 1]).exact
+    assert not terms_at_pose(ARM_2R, ["pi/6", "1/2"]).exact
+    assert is_algebraic_pose(["2*pi/7", 0]) and not is_algebraic_pose(["sqrt(2)", 0])
+    # at π/6, π/3 the gravity torques are radicals: f1 = (m1 c1 + m2 l1) g cos(π/6) + m2 c2 g cos(π/2)
+    assert terms_at_pose(ARM_2R, ["pi/6", "pi/3"]).f == sympy.Matrix([2943 * sympy.sqrt(3) / 1000, 0])
+
+
+def test_transcendental_pose_stays_exact_on_request():
     exact = effector_terms(equations_of_motion(ARM_2R), ["1/2", "6/5"])
     assert exact.f[1].has(sympy.cos) and not exact.f.free_symbols
-    G, _, f = numeric_effector_terms(equations_of_motion(ARM_2R))([0.5, 1.2])
-    np.testing.assert_allclose(np.array(exact.f, dtype=float).reshape(-1), f, rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(np.array(exact.G[0], dtype=float).reshape(-1), G[0], rtol=1e-12)
+    # f2 = m2 c2 g cos(q1 + q2), by hand
+    assert abs(sympy.N(exact.f[1] - sympy.Rational(981, 800) * sympy.cos(sympy.Rational(17, 10)), 50)) < 1e-45
+
+
+def test_numeric_model_for_the_simulator():
+    model = numeric_model(ARM_3R)
+    assert numeric_model(ARM_3R) is model
+    q, qd = np.array([0.3, 0.9, -0.4]), np.array([0.5, -1.0, 2.0])
+    M = model.mass_matrix(q)
+    assert M.shape == (3, 3) and np.allclose(M, M.T) and np.all(np.linalg.eigvalsh(M) > 0)
+    # h = c + f: with q̇ = 0 only gravity; c is quadratic in q̇ (h(2 q̇) − f = 4 (h(q̇) − f))
+    f = model.bias(q, np.zeros(3))
+    np.testing.assert_allclose(f, model.gravity(q))
+    np.testing.assert_allclose(model.bias(q, 2 * qd) - f, 4 * (model.bias(q, qd) - f), rtol=1e-12)
+    # the kinetic energy's rate is the power of the velocity terms' work-free part: q̇ᵀ(Ṁ/2 q̇ − c) = 0
+    h = 1e-6
+    Mdot = (model.mass_matrix(q + h * qd) - model.mass_matrix(q - h * qd)) / (2 * h)
+    assert qd @ (Mdot @ qd / 2 - (model.bias(q, qd) - f)) == pytest.approx(0, abs=1e-7)
+    # the tip: link lengths add up when stretched along x; J by central differences of the tip
+    np.testing.assert_allclose(model.tip([0, 0, 0]), [0.3 + 0.25 + 0.1, 0, 0], atol=1e-15)
+    J = np.column_stack([(model.tip(q + h * e) - model.tip(q - h * e)) / (2 * h) for e in np.eye(3)])
+    np.testing.assert_allclose(model.jacobian(q), J, atol=1e-8)
+
+
+def test_a_changed_arm_is_derived_anew():
+    heavier = Arm("planar", (ARM_2R.links[0], Link("1/4", 2, "1/8", ("1/200",))), ARM_2R.gravity)
+    light, heavy = numeric_model(ARM_2R), numeric_model(heavier)
+    assert heavy is not light and equations_of_motion(heavier) is not equations_of_motion(ARM_2R)
+    # M22 = m2 c2² + I2: 1/64 + 1/200 for m2 = 1, twice 1/64 plus 1/200 for m2 = 2
+    assert light.mass_matrix([0.1, 0.2])[1, 1] == pytest.approx(1 / 64 + 1 / 200, rel=1e-14)
+    assert heavy.mass_matrix([0.1, 0.2])[1, 1] == pytest.approx(2 / 64 + 1 / 200, rel=1e-14)
 
 
 @pytest.mark.parametrize("name, pose", [("2R", [0, 0]), ("2R", [1, "pi"]), ("spatial", [0, "pi/2", 0]), ("spatial", [0, 1, 0])])
 def test_singular_pose_is_an_input_error(eoms, name, pose):
-    eom = eoms[name]
     with pytest.raises(InputError, match="singular pose"):
-        effector_terms(eom, pose)
+        effector_terms(eoms[name], pose)
     with pytest.raises(InputError, match="singular pose"):
-        numeric_effector_terms(eom)([float(sympy.sympify(x)) for x in pose])
+        numeric_model(ARMS[name]).effector_terms([float(sympy.sympify(x)) for x in pose])
 
 
 def test_pose_of_the_wrong_length(eoms):
     with pytest.raises(InputError, match="2 joint angles"):
         effector_terms(eoms["2R"], [1, 2, 3])
+    with pytest.raises(InputError, match="2 joint angles"):
+        terms_at_pose(ARM_2R, [0.5])
 
 
 LINK = {"length": 0.3, "mass": 1, "com": 0.15, "inertia": 0.0075}

@@ -1,0 +1,202 @@
+"""The arm of the end-effector criteria (Sec. 4 and 6): its kind, links and gravity.
+
+Models (the end-effector vector ``x`` whose rates are v and α):
+
+``planar``
+    a serial nR arm moving in a plane, n = 2 or 3, all axes normal to the
+    plane.  For n = 2, x is the tip position (x, y); for n = 3, x is the tip
+    position and the orientation φ = θ₁ + θ₂ + θ₃ of the last link, so v
+    mixes a linear and an angular rate (weigh them with W_v, W_a).
+``spatial``
+    the waist–shoulder–elbow 3-DOF arm of Fig. 5: axis 1 vertical, axes 2
+    and 3 horizontal and parallel; x is the 3-D tip position.  Link 1 is the
+    turret, its ``length`` the height of the shoulder above the base.
+
+Link parameters: ``length`` (joint to next joint, or to the tip), ``mass``,
+``com`` (distance of the centre of mass from the link's joint, along the
+link) and ``inertia`` about the centre of mass.  Planar: one moment about the
+axis normal to the plane.  Spatial: the principal moments
+(I_x, I_y, I_z) in the link frame, x along the link, z along the joint axis
+(for the turret, x is the vertical waist axis, so only I_x acts).
+Angles are measured from the horizontal (planar: from the base x axis; the
+shoulder angle θ₂ from the horizontal, the elbow angle θ₃ relative to link 2).
+Gravity is a base-frame vector: planar (g_x, g_y), spatial (g_x, g_y, g_z);
+``[0, -9.81]`` for a vertical planar arm, ``[0, 0]`` for a horizontal one.
+
+References
+----------
+Chang & Tsai 1993, Sec. 4 (the equivalent open-loop chain, Eq. 6–10) and
+Fig. 5 (the spatial arm).
+
+See Also
+--------
+synthesis.dynamics : Lagrange's equations and Eq. 13 of an :class:`Arm`.
+synthesis.spec : the ``[arm]`` table of a mechanism spec.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+
+from .io import InputError, parse_number
+
+__all__ = ["Link", "Arm", "arm_from_table"]
+
+_KINDS = {"planar": (2, 3), "spatial": (3,)}
+
+
+@dataclass(frozen=True)
+class Link:
+    """One rigid link of a serial arm.
+
+    Attributes
+    ----------
+    length, mass, com : sympy.Expr
+        Joint-to-joint length, mass, distance of the centre of mass from the
+        link's joint along the link.
+    inertia : tuple of sympy.Expr
+        About the centre of mass: one moment (planar) or the principal
+        moments (I_x, I_y, I_z) in the link frame (spatial).
+    limits : tuple of sympy.Expr
+        The joint's range (lower, upper) in radians, for workspace sweeps.
+    """
+
+    length: sympy.Expr
+    mass: sympy.Expr
+    com: sympy.Expr
+    inertia: tuple
+    limits: tuple = (-sympy.pi, sympy.pi)
+
+
+@dataclass(frozen=True)
+class Arm:
+    """A serial arm: its kind (``planar`` or ``spatial``), links and gravity.
+
+    Examples
+    --------
+    >>> arm = Arm("planar", (Link(1, 2, "1/2", (0,)), Link(1, 1, "1/2", (0,))), (0, -10))
+    >>> arm.dof, arm.links[0].com
+    (2, 1/2)
+    """
+
+    kind: str
+    links: tuple
+    gravity: tuple
+
+    def __post_init__(self):
+        fix = lambda xs: tuple(sympy.sympify(x, rational=True) for x in xs)  # noqa: E731
+        links = tuple(
+            Link(*fix((l.length, l.mass, l.com)), fix(l.inertia), fix(l.limits)) for l in self.links
+        )
+        object.__setattr__(self, "links", links)
+        object.__setattr__(self, "gravity", fix(self.gravity))
+        if self.kind not in _KINDS:
+            raise InputError(f"arm type must be one of {', '.join(_KINDS)}, got {self.kind!r}")
+        if self.dof not in _KINDS[self.kind]:
+            sizes = " or ".join(map(str, _KINDS[self.kind]))
+            raise InputError(f"a {self.kind} arm has {sizes} links, got {self.dof}")
+
+    @property
+    def dof(self) -> int:
+        """The number of joints n."""
+        return len(self.links)
+
+
+_ARM_KEYS = {"type", "gravity", "links"}
+_LINK_KEYS = {"length", "mass", "com", "inertia", "limits"}
+
+
+def _real(value, what: str, *, positive=False, nonnegative=False) -> sympy.Expr:
+    x = parse_number(value, what)
+    if x.free_symbols or not x.is_real:
+        raise InputError(f"{what} must be a real number, got {value!r}")
+    if positive and not x.is_positive:
+        raise InputError(f"{what} must be positive, got {x}")
+    if nonnegative and x.is_negative:
+        raise InputError(f"{what} must not be negative, got {x}")
+    return x
+
+
+def _vector(value, size: int, what: str, **sign) -> tuple:
+    if not isinstance(value, list) or len(value) != size:
+        raise InputError(f"{what} must be a list of {size} numbers")
+    return tuple(_real(x, f"{what}[{i}]", **sign) for i, x in enumerate(value))
+
+
+def _link_from_table(table, kind: str, where: str) -> Link:
+    if not isinstance(table, dict):
+        raise InputError(f"{where} must be a table")
+    unknown = sorted(set(table) - _LINK_KEYS)
+    if unknown:
+        raise InputError(f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(_LINK_KEYS))})")
+    missing = sorted(_LINK_KEYS - {"limits"} - set(table))
+    if missing:
+        raise InputError(f"{where}: missing key {missing[0]!r}")
+    length = _real(table["length"], f"{where}.length", positive=True)
+    mass = _real(table["mass"], f"{where}.mass", nonnegative=True)
+    com = _real(table["com"], f"{where}.com")
+    if kind == "planar":
+        inertia = (_real(table["inertia"], f"{where}.inertia", nonnegative=True),)
+    else:
+        inertia = _vector(table["inertia"], 3, f"{where}.inertia", nonnegative=True)
+    limits = _vector(table.get("limits", ["-pi", "pi"]), 2, f"{where}.limits")
+    if not limits[0] < limits[1]:
+        raise InputError(f"{where}.limits must be [lower, upper] with lower < upper")
+    return Link(length, mass, com, inertia, limits)
+
+
+def arm_from_table(table: dict, source: str) -> Arm:
+    """An :class:`Arm` from the ``[arm]`` table of a mechanism spec, strictly.
+
+    Keys: ``type`` (``"planar"`` or ``"spatial"``), ``gravity`` (a base-frame
+    vector of 2 or 3 numbers), ``links`` (an array of tables with
+    ``length``, ``mass``, ``com``, ``inertia`` and optional ``limits``, the
+    joint range in radians, default [-pi, pi]).  Numbers may be decimals,
+    ``"p/q"`` strings or expressions such as ``"pi/2"``; all are kept exact.
+
+    Parameters
+    ----------
+    table : dict
+        The parsed ``[arm]`` table.
+    source : str
+        Where it came from, for messages (a file name).
+
+    Raises
+    ------
+    InputError
+        Naming the key: an unknown or missing key, a value of the wrong type
+        or sign.
+
+    Examples
+    --------
+    >>> link = {"length": 0.3, "mass": 1, "com": 0.15, "inertia": 0.0075}
+    >>> arm = arm_from_table({"type": "planar", "gravity": [0, -9.81], "links": [link, link]}, "spec.toml")
+    >>> arm.links[0].length, arm.gravity
+    (3/10, (0, -981/100))
+    >>> arm_from_table({"type": "planar", "mass": 1}, "spec.toml")
+    Traceback (most recent call last):
+    ...
+    synthesis.io.InputError: spec.toml: [arm]: unknown key 'mass' (allowed: gravity, links, type)
+    """
+    try:
+        if not isinstance(table, dict):
+            raise InputError("[arm] must be a table")
+        unknown = sorted(set(table) - _ARM_KEYS)
+        if unknown:
+            raise InputError(f"[arm]: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(_ARM_KEYS))})")
+        missing = sorted(_ARM_KEYS - set(table))
+        if missing:
+            raise InputError(f"[arm]: missing key {missing[0]!r}")
+        kind = table["type"]
+        if kind not in _KINDS:
+            raise InputError(f"[arm].type must be one of {', '.join(map(repr, _KINDS))}, got {kind!r}")
+        links = table["links"]
+        if not isinstance(links, list) or not links:
+            raise InputError("[arm].links must be a non-empty array of tables")
+        links = tuple(_link_from_table(t, kind, f"[arm].links[{i}]") for i, t in enumerate(links))
+        gravity = _vector(table["gravity"], 2 if kind == "planar" else 3, "[arm].gravity")
+        return Arm(kind, links, gravity)
+    except InputError as err:
+        raise InputError(f"{source}: {err}") from None
