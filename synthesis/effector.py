@@ -60,7 +60,7 @@ from .ellipsoid import (
     velocity_term,
     weight_matrix,
 )
-from .io import InputError, exact_str
+from .io import InputError, exact_rows, exact_str
 from .sizing import drive_bounds
 from .statics import normalize_signs
 from .templating import render
