@@ -162,7 +162,9 @@ class DriveRating:
     @property
     def limit(self) -> Term:
         """The actuator limit to install: the rating, or 0 (the least bias) when the drive never loads."""
-        return self.rating if self.loads else Term(sympy.Integer(0), 0.0)
+        if self.loads:
+            return self.rating
+        return Term(None if self.rating.exact is None else sympy.Integer(0), 0.0)
 
     def to_dict(self) -> dict:
         """The drive's JSON entry (layout in :meth:`Ratings.to_dict`)."""
@@ -253,11 +255,11 @@ class Ratings:
             lines.append(f"{d.drive:<6} {terms}  omits drives {min(b.other, b.drive)}, {max(b.other, b.drive)}{note}")
         lines.append("")
         for d in self.drives:
-            exact = "no exact form" if d.rating.exact is None else exact_str(d.rating.exact)
+            value = f"{d.rating.value:.12g}" if d.rating.exact is None else exact_str(d.rating.exact)
             if d.loads:
-                lines.append(f"xi_hat_{d.drive} = {exact}")
+                lines.append(f"xi_hat_{d.drive} = {value}")
             else:
-                lines.append(f"xi_hat_{d.drive} = 0: the drive never loads (the largest Eq. 27 sum is {exact})")
+                lines.append(f"xi_hat_{d.drive} = 0: the drive never loads (the largest Eq. 27 sum is {value})")
         return "\n".join(lines) + "\n"
 
     def to_latex(self, templates=None) -> str:
