@@ -433,8 +433,8 @@ class NumericModel:
 
 
 def _compiled(args: list, expr, shape: tuple) -> Callable:
-    """A float function of ``args`` evaluating ``expr`` (lambdify with common subexpressions)."""
-    fn = sympy.lambdify(args, expr, "numpy", cse=True)
+    """A float function of ``args`` evaluating ``expr`` (lambdify to numpy)."""
+    fn = sympy.lambdify(args, expr, "numpy")
     return lambda *values: np.asarray(fn(*values), dtype=float).reshape(shape)
 
 
