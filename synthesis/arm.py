@@ -85,7 +85,7 @@ class Arm:
     links: tuple
     gravity: tuple
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         fix = lambda xs: tuple(sympy.sympify(x, rational=True) for x in xs)  # noqa: E731
         links = tuple(
             Link(*fix((l.length, l.mass, l.com)), fix(l.inertia), fix(l.limits)) for l in self.links
@@ -108,7 +108,7 @@ _ARM_KEYS = {"type", "gravity", "links"}
 _LINK_KEYS = {"length", "mass", "com", "inertia", "limits"}
 
 
-def _real(value, what: str, *, positive=False, nonnegative=False) -> sympy.Expr:
+def _real(value: object, what: str, *, positive: bool = False, nonnegative: bool = False) -> sympy.Expr:
     x = parse_number(value, what)
     if x.free_symbols or not x.is_real:
         raise InputError(f"{what} must be a real number, got {value!r}")
@@ -119,13 +119,13 @@ def _real(value, what: str, *, positive=False, nonnegative=False) -> sympy.Expr:
     return x
 
 
-def _vector(value, size: int, what: str, **sign) -> tuple:
+def _vector(value: object, size: int, what: str, **sign: bool) -> tuple:
     if not isinstance(value, list) or len(value) != size:
         raise InputError(f"{what} must be a list of {size} numbers")
     return tuple(_real(x, f"{what}[{i}]", **sign) for i, x in enumerate(value))
 
 
-def _link_from_table(table, kind: str, where: str) -> Link:
+def _link_from_table(table: object, kind: str, where: str) -> Link:
     if not isinstance(table, dict):
         raise InputError(f"{where} must be a table")
     unknown = sorted(set(table) - _LINK_KEYS)

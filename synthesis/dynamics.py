@@ -39,7 +39,7 @@ from __future__ import annotations
 import functools
 import itertools
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 import sympy
@@ -111,7 +111,7 @@ def _levers(links: tuple, q: tuple) -> tuple[list, list]:
     return phi, levers
 
 
-def _chain_mass_matrix(links: tuple, q: tuple, normal_inertia) -> sympy.Matrix:
+def _chain_mass_matrix(links: tuple, q: tuple, normal_inertia: Callable[[Link], sympy.Expr]) -> sympy.Matrix:
     """M of a planar chain in closed form: ∂p_i/∂q_k = Σ_{a ≥ k} r_ia (−sin φ_a, cos φ_a), so
 
     M_kl = Σ_{i ≥ k, l} (m_i Σ_{a=k..i} Σ_{b=l..i} r_ia r_ib cos(φ_a − φ_b) + I_i).
@@ -128,7 +128,7 @@ def _chain_mass_matrix(links: tuple, q: tuple, normal_inertia) -> sympy.Matrix:
     return M
 
 
-def _planar_model(arm: Arm, q: tuple):
+def _planar_model(arm: Arm, q: tuple) -> tuple[sympy.Matrix, sympy.Expr, sympy.Matrix]:
     """M, the potential V and x for the planar nR arm (all axes normal to the plane)."""
     phi, levers = _levers(arm.links, q)
     gx, gy = arm.gravity
@@ -141,7 +141,7 @@ def _planar_model(arm: Arm, q: tuple):
     return M, V, sympy.Matrix(tip + ([phi[-1]] if arm.dof == 3 else []))
 
 
-def _spatial_model(arm: Arm, q: tuple):
+def _spatial_model(arm: Arm, q: tuple) -> tuple[sympy.Matrix, sympy.Expr, sympy.Matrix]:
     """M, V and x for the waist–shoulder–elbow arm of Fig. 5.
 
     Links 2 and 3 form a planar chain in the vertical plane that turns with
@@ -262,20 +262,20 @@ class EffectorTerms:
         return not isinstance(self.f, np.ndarray)
 
 
-def _pose(dyn: Dynamics, pose) -> tuple:
+def _pose(dyn: Dynamics, pose: Sequence) -> tuple:
     if isinstance(pose, str) or not hasattr(pose, "__len__") or len(pose) != len(dyn.q):
         raise InputError(f"the pose must be a list of {len(dyn.q)} joint angles")
     return tuple(parse_number(x, f"pose entry {i}") for i, x in enumerate(pose, 1))
 
 
-def _tidy(e):
+def _tidy(e: sympy.Expr) -> sympy.Expr:
     """Tidy an exact value: a rational function in stand-ins, or a number with rationalised radicals."""
     if e.free_symbols:
         return sympy.factor(sympy.cancel(e))
     return sympy.radsimp(sympy.expand(e))
 
 
-def _trig_values(q: tuple):
+def _trig_values(q: tuple) -> tuple[dict, dict]:
     """Values for sin q_i, cos q_i at the pose; opaque symbols where they are transcendental."""
     values, back = {}, {}
     for i, qi in enumerate(q, 1):
@@ -289,7 +289,7 @@ def _trig_values(q: tuple):
     return values, back
 
 
-def effector_terms(dyn: Dynamics, pose) -> EffectorTerms:
+def effector_terms(dyn: Dynamics, pose: Sequence) -> EffectorTerms:
     """G_i, P_i and f_i of Eq. 13 at a pose, exactly (symbolic parameters stay).
 
     From θ̇ = J⁻¹ v and θ̈ = J⁻¹ (α − J̇ θ̇) in τ = M θ̈ + c + f.
@@ -340,7 +340,7 @@ def effector_terms(dyn: Dynamics, pose) -> EffectorTerms:
     return EffectorTerms(q, tuple(G), tuple(P), f[0], J[0])
 
 
-def is_algebraic_pose(pose) -> bool:
+def is_algebraic_pose(pose: Sequence) -> bool:
     """Whether every joint angle is a rational multiple of π (0, ``"pi/3"``, ``"-3*pi/4"``).
 
     There sin and cos are algebraic numbers and Eq. 13 has a closed exact
@@ -404,7 +404,7 @@ class NumericModel:
     jacobian: Callable
     hessians: Callable
 
-    def effector_terms(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def effector_terms(self, q: Sequence[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Eq. 13 at a pose in floats: G (n × n, row i is G_iᵀ), P (n × n × n, P[i] = P_i), f (n,).
 
         The same algebra as :func:`effector_terms`: G_i is row i of M J⁻¹,
@@ -432,7 +432,7 @@ class NumericModel:
         return MJ, np.einsum("ka,ikl,lb->iab", Jinv, K, Jinv), self.gravity(q)
 
 
-def _compiled(args: list, expr, shape: tuple) -> Callable:
+def _compiled(args: list, expr: sympy.Basic | list, shape: tuple) -> Callable:
     """A float function of ``args`` evaluating ``expr`` (lambdify to numpy)."""
     fn = sympy.lambdify(args, expr, "numpy")
     return lambda *values: np.asarray(fn(*values), dtype=float).reshape(shape)
@@ -477,7 +477,7 @@ def numeric_model(arm: Arm) -> NumericModel:
     )
 
 
-def terms_at_pose(arm: Arm, pose, *, exact: bool | None = None) -> EffectorTerms:
+def terms_at_pose(arm: Arm, pose: Sequence, *, exact: bool | None = None) -> EffectorTerms:
     """Eq. 13 at a pose, by the route the pose calls for.
 
     An algebraic pose (:func:`is_algebraic_pose`: every angle a rational

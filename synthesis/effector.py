@@ -45,12 +45,15 @@ synthesis.statics : the sign normalisation of Eq. 17.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable, Sequence
 
 import numpy as np
 import sympy
 
 from .dynamics import Arm, EffectorTerms, terms_at_pose
 from .ellipsoid import (
+    MatrixLike,
+    Number,
     Term,
     acceleration_term,
     exact_term,
@@ -61,7 +64,7 @@ from .ellipsoid import (
     weight_matrix,
 )
 from .io import InputError, exact_rows, exact_str
-from .sizing import drive_bounds
+from .sizing import DriveBound, drive_bounds
 from .statics import normalize_signs
 from .templating import render
 from .workspace import WorkspaceRatings, flipped_note, requirements_dict, workspace_ratings
@@ -81,7 +84,7 @@ __all__ = [
 ]
 
 
-def _data(x):
+def _data(x: object) -> object:
     """A facet's F, H or g for JSON: exact strings, or floats on the numeric route."""
     if isinstance(x, np.ndarray):
         return x.tolist()
@@ -92,7 +95,7 @@ def _data(x):
     return exact_str(x)
 
 
-def _latex_value(x) -> str:
+def _latex_value(x: object) -> str:
     """LaTeX of an exact value or matrix, or of floats to 6 digits."""
     if isinstance(x, np.ndarray):
         x = sympy.Matrix(x if x.ndim > 1 else x.reshape(-1, 1))
@@ -234,8 +237,8 @@ class Ratings:
         pose = self.terms.pose
         return {
             "pose": {"exact": [exact_str(x) for x in pose], "float": [float(x) for x in pose]},
-            **requirements_dict(self.accel, self.vel, self.accel_weights, self.vel_weights, self.structure_matrix,
-                           self.flipped_drives),
+            **requirements_dict(accel=self.accel, vel=self.vel, W_a=self.accel_weights, W_v=self.vel_weights,
+                              A=self.structure_matrix, flipped=self.flipped_drives),
             "drives": [d.to_dict() for d in self.drives],
         }
 
@@ -262,12 +265,12 @@ class Ratings:
                 lines.append(f"xi_hat_{d.drive} = 0: the drive never loads (the largest Eq. 27 sum is {value})")
         return "\n".join(lines) + "\n"
 
-    def to_latex(self, templates=None) -> str:
+    def to_latex(self, templates: str | None = None) -> str:
         """The derivation as LaTeX: :func:`derivation_latex`."""
         return derivation_latex(self, templates)
 
 
-def _exact_facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating:
+def _exact_facet(bound: DriveBound, terms: EffectorTerms, a_s: Number, v_s: Number, W_a: sympy.Matrix, W_v: sympy.Matrix) -> FacetRating:
     w = bound.weights
     n = len(w)
     F = sympy.ImmutableMatrix(sum((w[i] * terms.G[i] for i in range(n)), sympy.zeros(n, 1)).applyfunc(tidy))
@@ -279,7 +282,7 @@ def _exact_facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating
     return FacetRating(bound.drive, bound.other, w, F, H, g, acc, vel, grav, Term(exact, sum(t.value for t in parts)))
 
 
-def _float_facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating:
+def _float_facet(bound: DriveBound, terms: EffectorTerms, a_s: Number, v_s: Number, W_a: sympy.Matrix, W_v: sympy.Matrix) -> FacetRating:
     w = np.array(bound.weights, dtype=float).reshape(-1)
     G, P = np.array(terms.G), np.array(terms.P)
     values = float_facet_terms(
@@ -291,7 +294,10 @@ def _float_facet(bound, terms: EffectorTerms, a_s, v_s, W_a, W_v) -> FacetRating
     return FacetRating(bound.drive, bound.other, bound.weights, F, H, grav.value, acc, vel, grav, Term(None, sum(values)))
 
 
-def end_effector_ratings(A, terms: EffectorTerms, accel, vel, *, W_a=None, W_v=None) -> Ratings:
+def end_effector_ratings(
+    A: MatrixLike, terms: EffectorTerms, accel: Number, vel: Number, *, W_a: MatrixLike | None = None,
+    W_v: MatrixLike | None = None,
+) -> Ratings:
     """Per drive the three largest terms, their sum and the binding facet (Eq. 26–44).
 
     Exact when ``terms`` are (:func:`synthesis.dynamics.effector_terms`), in
@@ -354,7 +360,10 @@ def end_effector_ratings(A, terms: EffectorTerms, accel, vel, *, W_a=None, W_v=N
     return Ratings(A, norm.flipped_drives, terms, a_s, v_s, W_a, W_v, drives)
 
 
-def rate_drives(A, arm: Arm, *, accel, vel, pose=None, points=None, W_a=None, W_v=None, on_pose=None):
+def rate_drives(
+    A: MatrixLike, arm: Arm, *, accel: Number, vel: Number, pose: Sequence | None = None, points: int | None = None,
+    W_a: MatrixLike | None = None, W_v: MatrixLike | None = None, on_pose: Callable[[], None] | None = None,
+) -> Ratings | WorkspaceRatings:
     """End-effector sizing of the drives of A on an arm: at one pose, or over the workspace.
 
     The one call behind ``synthesis size --spec … --pose`` / ``--over-workspace``.
@@ -407,7 +416,7 @@ def rate_drives(A, arm: Arm, *, accel, vel, pose=None, points=None, W_a=None, W_
     return end_effector_ratings(A, terms_at_pose(arm, pose), accel, vel, W_a=W_a, W_v=W_v)
 
 
-def derivation_latex(ratings: Ratings, templates=None) -> str:
+def derivation_latex(ratings: Ratings, templates: str | None = None) -> str:
     r"""The derivation at one pose as LaTeX (``derivation.tex``; needs amsmath).
 
     G_i, P_i, f_i (Eq. 13), then per drive and facet w, F_j, H_j, g_j

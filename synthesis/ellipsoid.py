@@ -24,13 +24,21 @@ synthesis.dynamics : G_i and P_i of Eq. 13, from which F and H are summed.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Sequence, Union
 
 import numpy as np
 import sympy
 
 from .io import InputError, exact_str, parse_number
 
+#: An exact number as the stages read it: a sympy number, an int, a float (made exact) or a string such as "3/2".
+Number = Union[sympy.Expr, int, float, str]
+#: A matrix: a sympy matrix, a numpy array or nested lists of numbers.
+MatrixLike = Union[sympy.MatrixBase, np.ndarray, Sequence]
+
 __all__ = [
+    "Number",
+    "MatrixLike",
     "Term",
     "exact_term",
     "tidy",
@@ -65,7 +73,7 @@ class Term:
         return sympy.latex(self.exact) if self.exact is not None else f"{self.value:.12g}"
 
 
-def exact_term(exact) -> Term:
+def exact_term(exact: sympy.Expr) -> Term:
     """A :class:`Term` of an exact value and its float (30 digits, real part).
 
     Examples
@@ -76,12 +84,12 @@ def exact_term(exact) -> Term:
     return Term(exact, float(sympy.re(sympy.N(exact, 30))))
 
 
-def tidy(e):
+def tidy(e: sympy.Expr) -> sympy.Expr:
     """Tidy an algebraic number (expand, rationalise, denest); leave one with sin/cos of a pose as it is."""
     return e if e.has(sympy.sin, sympy.cos) else sympy.sqrtdenest(sympy.radsimp(sympy.expand(e)))
 
 
-def weight_matrix(value, n: int, what: str = "weights") -> sympy.ImmutableMatrix:
+def weight_matrix(value: MatrixLike | None, n: int, what: str = "weights") -> sympy.ImmutableMatrix:
     """An exact symmetric positive definite n × n weight matrix.
 
     ``None`` is the identity; a flat list is a diagonal.
@@ -112,7 +120,7 @@ def weight_matrix(value, n: int, what: str = "weights") -> sympy.ImmutableMatrix
     return sympy.ImmutableMatrix(W)
 
 
-def acceleration_term(F, a_s, W_a=None) -> Term:
+def acceleration_term(F: MatrixLike, a_s: Number, W_a: MatrixLike | None = None) -> Term:
     """The largest Fᵀα over αᵀ W_a α = a_s²: a_s √(Fᵀ W_a⁻¹ F) (Eq. 38).
 
     Examples
@@ -127,7 +135,7 @@ def acceleration_term(F, a_s, W_a=None) -> Term:
     return exact_term(sympy.sqrt(tidy((F.T * W.inv() * F)[0])) * a_s)
 
 
-def float_largest_eigenvalue(S, W) -> float:
+def float_largest_eigenvalue(S: MatrixLike, W: MatrixLike) -> float:
     """The largest λ with det(S − λW) = 0 in floats (S symmetric, W positive definite).
 
     With W = L Lᵀ (Cholesky), the largest eigenvalue of the symmetric
@@ -142,7 +150,7 @@ def float_largest_eigenvalue(S, W) -> float:
     return float(np.linalg.eigvalsh(Linv @ np.asarray(S, dtype=float) @ Linv.T)[-1])
 
 
-def _largest_eigenvalue(S, W) -> Term:
+def _largest_eigenvalue(S: sympy.Matrix, W: sympy.Matrix) -> Term:
     """The largest λ with det(S − λW) = 0 (S symmetric, W positive definite), exactly.
 
     Rational S: the largest real root of the characteristic polynomial
@@ -161,7 +169,7 @@ def _largest_eigenvalue(S, W) -> Term:
     return Term(None, float_largest_eigenvalue(S, W))
 
 
-def velocity_term(H, v_s, W_v=None) -> Term:
+def velocity_term(H: MatrixLike, v_s: Number, W_v: MatrixLike | None = None) -> Term:
     """The largest vᵀHv over vᵀ W_v v = v_s²: v_s² λ_max(W_v⁻¹ (H + Hᵀ)/2) (Eq. 44).
 
     Examples
@@ -178,7 +186,7 @@ def velocity_term(H, v_s, W_v=None) -> Term:
     return Term(None if eig.exact is None else tidy(scale * eig.exact), float(scale) * eig.value)
 
 
-def magnitude(value, what: str) -> sympy.Expr:
+def magnitude(value: Number, what: str) -> sympy.Expr:
     """An exact number >= 0 (a_s or v_s), or :class:`InputError` naming ``what``.
 
     Examples
@@ -192,7 +200,10 @@ def magnitude(value, what: str) -> sympy.Expr:
     return x
 
 
-def float_facet_terms(w, G, P, f, *, a_s: float, v_s: float, Wa_inv, Wv) -> tuple[float, float, float]:
+def float_facet_terms(
+    w: np.ndarray, G: np.ndarray, P: np.ndarray, f: np.ndarray, *, a_s: float, v_s: float, Wa_inv: np.ndarray,
+    Wv: np.ndarray,
+) -> tuple[float, float, float]:
     """Eq. 38, 44 and 30 in floats for facet weights w: a_s √(Fᵀ W_a⁻¹ F), v_s² λ_max, g.
 
     F = Gᵀw and H = Σ w_i P_i (Eq. 28–29), g = wᵀf (Eq. 30); G has rows

@@ -19,15 +19,17 @@ synthesis.dynamics : the compiled model of the arm.
 from __future__ import annotations
 
 import io
+import os
 import itertools
 from dataclasses import dataclass
+from typing import Callable, Sequence
 
 import numpy as np
 import sympy
 
 from .arm import Arm
 from .dynamics import numeric_model
-from .ellipsoid import float_facet_terms, magnitude, weight_matrix
+from .ellipsoid import MatrixLike, Number, float_facet_terms, magnitude, weight_matrix
 from .io import InputError, atomic_write, exact_rows, exact_str
 from .sizing import drive_bounds
 from .statics import normalize_signs
@@ -35,7 +37,7 @@ from .statics import normalize_signs
 __all__ = ["flipped_note", "requirements_dict", "WorkspaceRatings", "workspace_ratings", "plot_workspace"]
 
 
-def flipped_note(flipped) -> str:
+def flipped_note(flipped: Sequence[int]) -> str:
     """The drive senses in words: as given, or which were redefined (Eq. 17).
 
     Examples
@@ -48,7 +50,9 @@ def flipped_note(flipped) -> str:
     return f"drive sense{'s' if len(flipped) > 1 else ''} {', '.join(map(str, flipped))} redefined (Eq. 17)"
 
 
-def requirements_dict(accel, vel, W_a, W_v, A, flipped) -> dict:
+def requirements_dict(
+    *, accel: Number, vel: Number, W_a: sympy.Matrix, W_v: sympy.Matrix, A: sympy.Matrix, flipped: Sequence[int]
+) -> dict:
     """The JSON keys shared by a pose and a sweep: a_s, v_s, the weights of Eq. 14, A and its flips."""
     return {
         "accel": exact_str(accel),
@@ -112,8 +116,8 @@ class WorkspaceRatings:
         return {
             "points": len(self.axes[0]),
             "axes": [[float(x) for x in ax] for ax in self.axes],
-            **requirements_dict(self.accel, self.vel, self.accel_weights, self.vel_weights, self.structure_matrix,
-                           self.flipped_drives),
+            **requirements_dict(accel=self.accel, vel=self.vel, W_a=self.accel_weights, W_v=self.vel_weights,
+                              A=self.structure_matrix, flipped=self.flipped_drives),
             "skipped": self.skipped,
             "drives": [{"drive": j, "rating": value, "pose": list(pose)} for j, value, pose in self.largest()],
         }
@@ -129,12 +133,15 @@ class WorkspaceRatings:
             lines.append(f"{j:<6} {value:>15.6g}  ({', '.join(f'{x:.6g}' for x in pose)})")
         return "\n".join(lines) + "\n"
 
-    def to_latex(self, templates=None) -> str:
+    def to_latex(self, templates: str | None = None) -> str:
         """No LaTeX form: raises :class:`InputError` (the derivation is per pose)."""
         raise InputError("a workspace sweep has no LaTeX form; use --format text or json (the derivation is per pose)")
 
 
-def workspace_ratings(A, arm: Arm, *, accel, vel, points: int, W_a=None, W_v=None, on_pose=None) -> WorkspaceRatings:
+def workspace_ratings(
+    A: MatrixLike, arm: Arm, *, accel: Number, vel: Number, points: int, W_a: MatrixLike | None = None,
+    W_v: MatrixLike | None = None, on_pose: Callable[[], None] | None = None,
+) -> WorkspaceRatings:
     """The rating of every drive at each pose of a grid over the joint ranges.
 
     Floats throughout (the arm's compiled :func:`~synthesis.dynamics.numeric_model`,
@@ -202,7 +209,7 @@ def workspace_ratings(A, arm: Arm, *, accel, vel, points: int, W_a=None, W_v=Non
     return WorkspaceRatings(axes, ratings, skipped, a_s, v_s, W_a, W_v, A, norm.flipped_drives)
 
 
-def plot_workspace(ws: WorkspaceRatings, path, fmt: str | None = None) -> None:
+def plot_workspace(ws: WorkspaceRatings, path: str | os.PathLike, fmt: str | None = None) -> None:
     """Plot each drive's rating over the workspace, one panel per drive.
 
     The axes are the last two joints (for n = 3 the rating shown is the

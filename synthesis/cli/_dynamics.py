@@ -11,6 +11,15 @@ those of :meth:`synthesis.effector.Ratings.to_dict` (one pose) and
 :meth:`synthesis.workspace.WorkspaceRatings.to_dict` (``--over-workspace``).
 A pose of multiples of π is rated exactly, any other in floats (every
 ``"exact"`` is then ``null``).
+
+References
+----------
+Chang & Tsai 1993, Sec. 6, Eq. 13-44 (through :mod:`synthesis.effector`).
+
+See Also
+--------
+synthesis.cli.statics : the ``size`` command that carries these arguments.
+synthesis.effector : ``rate_drives`` and the result objects written here.
 """
 
 from __future__ import annotations
