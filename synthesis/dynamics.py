@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -171,7 +172,7 @@ def _spatial_model(arm: Arm, q: tuple) -> tuple[sympy.Matrix, sympy.Expr, sympy.
     return M, V, sympy.Matrix([reach * sympy.cos(q[0]), reach * sympy.sin(q[0]), height])
 
 
-@functools.cache
+@functools.lru_cache(maxsize=32)
 def equations_of_motion(arm: Arm) -> Dynamics:
     """Lagrange's equations (Eq. 6–7) and the end-effector kinematics of an arm.
 
@@ -180,7 +181,8 @@ def equations_of_motion(arm: Arm) -> Dynamics:
     trigonometric simplification is needed); the velocity terms
     c_i = Σ_jk Γ_ijk q̇_j q̇_k with Γ_ijk = ½(∂M_ij/∂q_k + ∂M_ik/∂q_j −
     ∂M_jk/∂q_i); gravity f = ∂V/∂q with V = −Σ m gᵀ p_c.  Derived once per
-    arm in a process (the result is cached; :class:`Arm` is a frozen value).
+    arm in a process (the last 32 arms are cached; :class:`Arm` is a frozen
+    value, so a changed parameter is a new arm and is derived anew).
 
     Parameters
     ----------
@@ -263,9 +265,18 @@ class EffectorTerms:
 
 
 def _pose(dyn: Dynamics, pose: Sequence) -> tuple:
+    """The joint angles, exactly; finite and real (or symbols)."""
     if isinstance(pose, str) or not hasattr(pose, "__len__") or len(pose) != len(dyn.q):
         raise InputError(f"the pose must be a list of {len(dyn.q)} joint angles")
-    return tuple(parse_number(x, f"pose entry {i}") for i, x in enumerate(pose, 1))
+    q = []
+    for i, x in enumerate(pose, 1):
+        if isinstance(x, float) and not math.isfinite(x):
+            raise InputError(f"pose entry {i} must be a finite angle, got {x!r}")
+        angle = parse_number(x, f"pose entry {i}")
+        if not angle.free_symbols and not (angle.is_real and angle.is_finite):
+            raise InputError(f"pose entry {i} must be a real angle, got {x!r}")
+        q.append(angle)
+    return tuple(q)
 
 
 def _tidy(e: sympy.Expr) -> sympy.Expr:
@@ -438,14 +449,15 @@ def _compiled(args: list, expr: sympy.Basic | list, shape: tuple) -> Callable:
     return lambda *values: np.asarray(fn(*values), dtype=float).reshape(shape)
 
 
-@functools.cache
+@functools.lru_cache(maxsize=32)
 def numeric_model(arm: Arm) -> NumericModel:
     """The compiled float model of an arm: M, h, f, C, x, J and ∂²x (cached per arm).
 
     Parameters
     ----------
     arm : Arm
-        With numeric parameters.
+        With numeric parameters.  The last 32 arms' models are kept (an
+        :class:`Arm` is a frozen value: a changed parameter is a new arm).
 
     Returns
     -------
@@ -511,7 +523,8 @@ def terms_at_pose(arm: Arm, pose: Sequence, *, exact: bool | None = None) -> Eff
     """
     dyn = equations_of_motion(arm)
     q = _pose(dyn, pose)
-    if exact if exact is not None else is_algebraic_pose(q):
+    symbolic = any(x.free_symbols for x in q)
+    if symbolic or (exact if exact is not None else is_algebraic_pose(q)):
         return effector_terms(dyn, q)
     G, P, f = numeric_model(arm).effector_terms([float(x) for x in q])
     J = numeric_model(arm).jacobian([float(x) for x in q])
