@@ -27,7 +27,7 @@ exact
 numeric
     at any other pose (0.5 rad) Eq. 13 is evaluated in floats by the arm's
     compiled model and Eq. 38 and 44 in floats too (the square root directly,
-    the largest eigenvalue by numpy); every exact value is ``None``.
+    the largest eigenvalue by ``scipy.linalg.eigh``); every exact value is ``None``.
 
 References
 ----------

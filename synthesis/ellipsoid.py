@@ -7,8 +7,8 @@ Over αᵀW_aα = a_s² and vᵀW_v v = v_s² (Eq. 14), for a facet's F and H
     v_s² λ_max(W_v⁻¹ (H + Hᵀ)/2)     (Eq. 44)
 
 exactly (sympy: a radical, or a ``CRootOf`` of the characteristic polynomial),
-or in floats (the square root directly, the eigenvalue by numpy through the
-Cholesky factor of W_v).
+or in floats (the square root directly, the generalised eigenvalue by
+``scipy.linalg.eigh``).
 
 References
 ----------
@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from typing import Sequence, Union
 
 import numpy as np
+import scipy.linalg
 import sympy
 
 from .io import InputError, exact_str, parse_number
@@ -138,16 +139,15 @@ def acceleration_term(F: MatrixLike, a_s: Number, W_a: MatrixLike | None = None)
 def float_largest_eigenvalue(S: MatrixLike, W: MatrixLike) -> float:
     """The largest λ with det(S − λW) = 0 in floats (S symmetric, W positive definite).
 
-    With W = L Lᵀ (Cholesky), the largest eigenvalue of the symmetric
-    L⁻¹ S L⁻ᵀ (numpy).
+    The generalised symmetric eigenproblem by LAPACK (``scipy.linalg.eigh``).
 
     Examples
     --------
     >>> float_largest_eigenvalue([[2.0, 0.0], [0.0, 1.0]], [[4.0, 0.0], [0.0, 1.0]])
     1.0
     """
-    Linv = np.linalg.inv(np.linalg.cholesky(np.asarray(W, dtype=float)))
-    return float(np.linalg.eigvalsh(Linv @ np.asarray(S, dtype=float) @ Linv.T)[-1])
+    S, W = np.asarray(S, dtype=float), np.asarray(W, dtype=float)
+    return float(scipy.linalg.eigh(S, W, eigvals_only=True)[-1])
 
 
 def _largest_eigenvalue(S: sympy.Matrix, W: sympy.Matrix) -> Term:
@@ -165,7 +165,7 @@ def _largest_eigenvalue(S: sympy.Matrix, W: sympy.Matrix) -> Term:
         a = W.det()
         b = -(S[0, 0] * W[1, 1] + S[1, 1] * W[0, 0] - 2 * S[0, 1] * W[0, 1])
         c = S[0, 0] * S[1, 1] - S[0, 1] ** 2
-        return exact_term((-b + sympy.sqrt(b**2 - 4 * a * c)) / (2 * a))
+        return Term((-b + sympy.sqrt(b**2 - 4 * a * c)) / (2 * a), float_largest_eigenvalue(S, W))
     return Term(None, float_largest_eigenvalue(S, W))
 
 
