@@ -27,7 +27,6 @@ from dataclasses import dataclass
 from typing import Sequence, Union
 
 import numpy as np
-import scipy.linalg
 import sympy
 
 from .io import InputError, exact_str, parse_number
@@ -146,6 +145,8 @@ def float_largest_eigenvalue(S: MatrixLike, W: MatrixLike) -> float:
     >>> float_largest_eigenvalue([[2.0, 0.0], [0.0, 1.0]], [[4.0, 0.0], [0.0, 1.0]])
     1.0
     """
+    import scipy.linalg  # here, not at the top: it costs a third of a second on every command's start
+
     S, W = np.asarray(S, dtype=float), np.asarray(W, dtype=float)
     return float(scipy.linalg.eigh(S, W, eigvals_only=True)[-1])
 
