@@ -1,17 +1,61 @@
-"""``synthesis simulate SPEC``: the backlash simulation of a spec's arm (issue 8).
+"""``synthesis simulate SPEC``: the backlash simulation of a spec's arm under both controllers.
 
-A thin layer: the spec gives the exact structure matrix, and
-:mod:`synthesis.cli._simulate` holds the options, the run and the JSON
-contract.
+A thin layer: parse the options, call :func:`synthesis.simulate.simulate_spec`,
+write its :class:`~synthesis.simulate.Comparison` (or its figure).
+
+Options
+-------
+``--controller conventional|redundant|both`` (default both),
+``--trajectory JSON`` (keys ``start``, ``goal``, ``cycles``, ``move_time``,
+``dwell``; default start 0, goal +0.5, −0.5, … rad, 2 cycles, 0.4 s moves,
+0.3 s dwells), ``--parameters JSON`` (any field of
+:class:`synthesis.simulate.Parameters`), ``--lose-drive J@T`` (the redundant
+drive J delivers nothing from T seconds on), ``--format text|json|png``,
+``--out FILE``.  The arm is the spec's ``[arm]`` table, or the default arm
+of its n (1: the Fig. 1 follower, 2: a horizontal 2R arm).
+
+The JSON output (a contract; it grows by keys only)
+---------------------------------------------------
+Floats are rounded to 6 significant digits, exact numbers are strings::
+
+    {
+      "structure_matrix": [["1024/25", "1024/25", "0"], ...],   # as given
+      "parameters": {"backlash": 0.001, ...},                   # arm side, SI
+      "trajectory": {"waypoints": [[0.0, 0.0], ...], "move_time": 0.4,
+                     "dwell": 0.3, "duration": 5.6},
+      "simulations": [                                          # conventional first
+        {"controller": "conventional" | "redundant",
+         "structure_matrix": [[...]],       # I, or A with motor senses normalised (Eq. 17)
+         "max_tracking_error": [rad per joint],
+         "rms_tracking_error": [rad per joint],
+         "lines": [{"line": 1,              # 1-based drive
+                    "contact_losses": int,
+                    "max_impact_velocity": rad/s at the arm (0 without impacts),
+                    "torque_range": [min, max]}],   # N·m at the arm
+         "end_positions": [[rad per joint], ...],   # end of each dwell at the goal
+         "repeatability": [rad per joint],          # max − min of end_positions
+         "tip_end_positions": [[m ...], ...] | null,  # the arm's tip there
+         "tip_repeatability": [m per coordinate] | null,
+         "lost_drive": null | {"drive": J, "time": T,
+                               "contact_losses_after": [per line],
+                               "backlash_control_kept": bool,         # simulated
+                               "failsafe_backlash_control": bool}}    # the fail-safe table
+      ],
+      "repeatability_ratio": [per joint] | null     # conventional / redundant, with both
+    }
 """
 
 from __future__ import annotations
 
 import argparse
 
-from ..io import InputError
+from ..io import InputError, parse_json
+from ..plots import figure_bytes
+from ..simulate import Parameters, bidirectional_moves, plot_simulations, simulate_spec
 from ..spec import load_spec
-from ._simulate import add_simulate_arguments, run_simulate
+from ._common import add_output, emit, to_json
+
+_TRAJECTORY_KEYS = ("start", "goal", "cycles", "move_time", "dwell")
 
 
 def register(commands) -> None:
@@ -20,17 +64,86 @@ def register(commands) -> None:
         help="simulate a spec's arm with backlash under conventional and redundant control",
         description="Time-domain simulation of the spec's arm with a backlash dead zone in every line: the "
         "conventional controller (one bidirectional drive per joint) against the redundant one (xi = A+ tau + "
-        "lambda mu with every drive at the preload or above). Reports tracking error, contact losses per line, "
-        "impact velocities and the repeatability of point-to-point moves.",
+        "N y with every drive at the preload or above). Reports tracking error, contact losses per line, "
+        "impact velocities and the repeatability of point-to-point moves, in joint space and at the tip.",
     )
     p.add_argument("spec", metavar="SPEC", help="a mechanism spec (TOML) with its tooth numbers")
-    add_simulate_arguments(p)
+    p.add_argument("--controller", choices=["both", "conventional", "redundant"], default="both",
+                   help="which controller to simulate (default both)")
+    p.add_argument("--trajectory", metavar="JSON",
+                   help='point-to-point moves, e.g. \'{"start": [0, 0], "goal": [0.5, -0.5], "cycles": 2, '
+                   '"move_time": 0.4, "dwell": 0.3}\'')
+    p.add_argument("--parameters", metavar="JSON",
+                   help='model numbers at the arm side, e.g. \'{"backlash": 0.002, "preload": 1}\'')
+    p.add_argument("--lose-drive", metavar="J@T",
+                   help="the redundant drive J (1-based) delivers nothing from time T (s) on, e.g. 2@1.5")
+    add_output(p, ["text", "json", "png"])
     p.set_defaults(func=run)
 
 
-def run(args: argparse.Namespace) -> int:
-    A = load_spec(args.spec).numeric_structure_matrix()
+def _object(text, what, keys):
+    value = parse_json(text, what) if text else {}
+    if not isinstance(value, dict):
+        raise InputError(f"{what} must be a JSON object")
+    unknown = sorted(set(value) - set(keys))
+    if unknown:
+        raise InputError(f"unknown key {unknown[0]!r} in {what}; known: {', '.join(keys)}")
+    return value
+
+
+def _floats(value, what):
+    values = value if isinstance(value, list) else [value]
     try:
-        return run_simulate(args, A)
+        return [float(x) for x in values]
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be numbers, got {value!r}") from None
+
+
+def trajectory_option(text, n):
+    """The --trajectory JSON as bidirectional moves for n joints."""
+    spec = _object(text, "--trajectory", _TRAJECTORY_KEYS)
+    start = _floats(spec.get("start", [0] * n), "trajectory start")
+    goal = _floats(spec.get("goal", [0.5 * (-1) ** i for i in range(n)]), "trajectory goal")
+    if len(start) != n or len(goal) != n:
+        raise InputError(f"trajectory start and goal need {n} joint angles")
+    cycles = spec.get("cycles", 2)
+    if not isinstance(cycles, int) or isinstance(cycles, bool):
+        raise InputError(f"trajectory cycles must be an integer, got {cycles!r}")
+    times = {k: _floats(spec[k], f"trajectory {k}")[0] for k in ("move_time", "dwell") if k in spec}
+    return bidirectional_moves(start, goal, cycles, **times)
+
+
+def parameters_option(text):
+    """The --parameters JSON as Parameters."""
+    fields = tuple(Parameters.__dataclass_fields__)
+    return Parameters(**{k: _floats(v, f"parameter {k}")[0] for k, v in _object(text, "--parameters", fields).items()})
+
+
+def lose_drive_option(text):
+    """``J@T`` as (J, T), or None."""
+    if text is None:
+        return None
+    drive, at, time = text.partition("@")
+    try:
+        lost = int(drive), float(time)
+    except ValueError:
+        raise InputError(f"--lose-drive must be J@T (a drive number and a time in s), got {text!r}") from None
+    if not at or not lost[1] >= 0 or lost[1] == float("inf"):
+        raise InputError(f"--lose-drive must be J@T with a finite time T >= 0, got {text!r}")
+    return lost
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = load_spec(args.spec)
+    trajectory = trajectory_option(args.trajectory, spec.pattern.dof)
+    controllers = ("conventional", "redundant") if args.controller == "both" else (args.controller,)
+    try:
+        result = simulate_spec(spec, trajectory, controllers=controllers, parameters=parameters_option(args.parameters),
+                               lose_drive=lose_drive_option(args.lose_drive))
     except RuntimeError as err:  # the integrator gave up: say so in one line
         raise InputError(f"{err}; try other --parameters") from None
+    if args.format == "png":
+        emit(figure_bytes(plot_simulations(result.simulations), "png"), args.out)
+    else:
+        emit(to_json(result.to_dict()) if args.format == "json" else result.to_text(), args.out)
+    return 0

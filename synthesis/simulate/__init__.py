@@ -1,0 +1,59 @@
+"""Time-domain simulation of backlash, and redundant-drive control that keeps the meshes loaded.
+
+The seed paper ends with the controller it plans (computed torque, Sec. 7);
+the follow-up experiment reports that redundant drives improved the 2-DOF
+arm's repeatability by an order of magnitude.  This package shows the
+principle in simulation, in floats: the exact A, A⁺ and μ come from
+:mod:`synthesis.statics` once, the arm's equations of motion from
+:mod:`synthesis.dynamics`, lambdified once.
+
+Modules, in the order a run goes through them:
+
+:mod:`~synthesis.simulate.plant`
+    the arm (M q̈ + h = τ) and its lines with a lumped dead zone each;
+:mod:`~synthesis.simulate.meshes`
+    the per-mesh alternative, each mesh of the mechanism graph with its own dead zone;
+:mod:`~synthesis.simulate.control`
+    computed torque and its allocation to k ≥ n + 1 drives (Eq. 11), active line damping;
+:mod:`~synthesis.simulate.trajectory`
+    quintic point-to-point moves reached from either side;
+:mod:`~synthesis.simulate.integrate`
+    ``solve_ivp`` with contact events;
+:mod:`~synthesis.simulate.simulation`
+    one run and its measures, and the comparison of both controllers;
+:mod:`~synthesis.simulate.plot`
+    the figure.
+
+References
+----------
+Chang & Tsai 1993, Eq. 1–5, 11–12, 16–17 and Sec. 7.
+
+See Also
+--------
+synthesis.dynamics : the arm models.
+synthesis.failsafe : the lost-drive table a lost-drive run is checked against.
+"""
+
+from .control import Controller, conventional_controller, least_norm_allocation, motor_senses, redundant_controller
+from .integrate import Response, equilibrium, integrate
+from .plant import (
+    Model,
+    NumericArm,
+    Parameters,
+    constant_inertia,
+    default_arm,
+    energy,
+    line_model,
+    line_ratios,
+    numeric_model,
+)
+from .plot import plot_simulations
+from .simulation import Comparison, Simulation, compare, simulate, simulate_spec, spec_arm
+from .trajectory import Trajectory, bidirectional_moves
+
+__all__ = [
+    "Parameters", "NumericArm", "numeric_model", "constant_inertia", "default_arm", "Model", "line_model",
+    "line_ratios", "energy", "Controller", "motor_senses", "least_norm_allocation", "redundant_controller",
+    "conventional_controller", "Trajectory", "bidirectional_moves", "Response", "equilibrium", "integrate",
+    "Simulation", "simulate", "simulate_spec", "spec_arm", "Comparison", "compare", "plot_simulations",
+]

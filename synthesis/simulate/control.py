@@ -1,0 +1,285 @@
+"""The controllers: computed torque, its allocation to the drives, and feedforward through the lines.
+
+Both controllers use the computed-torque law on the measured arm state (joint
+encoders): the arm needs τ = M(θ) u + h(θ, θ̇) with u = θ̈_d + K_d ė + K_p e,
+and τ is allocated to line (mesh) torques f_d with Aξ = τ.  Each motor then
+gets its line torque plus what its own inertia and the line's deflection need
+(feedforward through the motor and line dynamics):
+
+    ξ_j = f_d,j + J_j (Aᵀu + f̈_p/K)_j − c_j (δ̇_j − ḟ_p,j/K_j),
+
+where f_p(t) is the allocation along the reference alone (the plan), so that
+f̈_p/K is the acceleration of the planned deflection, and the last term is the
+active line damping below.  (:func:`drive_law`.)
+
+* conventional: one bidirectional drive per joint, A = I, ξ = τ;
+* redundant: k ≥ n + 1 unidirectional drives.  ξ is the least-bias solution
+  of Aξ = τ with every ξ_j ≥ ξ_min,j: ξ = A⁺τ + Ny (Eq. 11) with the
+  homogeneous part Ny as short as it can be.  As A⁺τ ⟂ Ny (Eq. 12) that is
+  the least-norm ξ, the quadratic programme min ½‖ξ‖², Aξ = τ, ξ ≥ ξ_min.
+  For k = n + 1 it is the least λ of DESIGN.md §4 (λ > 0 whenever
+  ξ_min > 0, as μ·ξ = λ‖μ‖²); for k > n + 1 it is solved on its active set S
+  (the drives held at the preload) in closed form, ν = (A_F A_Fᵀ)⁻¹(τ −
+  A_S ξ_min,S), ξ_F = A_Fᵀν, and the active set of the previous step is tried
+  first (warm start).
+
+The motor senses are redefined first so that a positive null vector exists
+(Eq. 16 → 17; for k > n + 1 from a null vector free of zeros).
+
+Why the feedforward: the motor inertia on the line stiffness is a lightly
+damped mode (√(K/J) ≈ 447 rad/s, damping ratio ≈ 0.22 with the defaults),
+excited where the allocation kinks (the drive at the preload changes) and at
+the jerk steps that end each quintic move.  Allocating τ with the reflected
+motor inertia inside it (the first round) let the mesh torque f = ξ − Jφ̈
+undershoot ξ_min: the README's fast move (0.5 rad in 0.15 s) lost contact
+4 times at ξ_min = 0.5 N·m.  Measured on that move
+(benchmarks/bench_simulate.py): active damping alone (−c_j δ̇_j) keeps
+contact but resists every load change and the tracking error grows 3 to 14
+times; feedforward through the motor and line dynamics alone loses no
+contact (least line torque 0.29 N·m); with the redundant controller's
+active damping on top (c_j = 2ζ√(K_j J_j) − C_j, ζ = ``line_damping``,
+acting only on the deflection rate the plan does not ask for) the least
+line torque is 0.46 N·m.  Both are used.  The conventional controller has
+the same feedforward and no line damping.
+
+A lost drive (``lost``) delivers no torque; the others take its share.  With
+k − 1 ≥ n + 1 drives left and a positive null vector among them the preload
+is kept (the fail-safe designs, :func:`synthesis.failsafe.failsafe`); with
+k − 1 = n the remaining square A' gives ξ = A'⁻¹τ, in both senses, and the
+meshes unload when a torque reverses.
+
+References
+----------
+Chang & Tsai 1993, Eq. 11–12 (ξ = A⁺τ + λμ), Eq. 16–17 (motor senses),
+Sec. 7 (computed-torque control, fail-safe operation).
+
+See Also
+--------
+synthesis.statics : the exact A⁺, μ and least bias.
+synthesis.failsafe : which lost drive keeps backlash control.
+synthesis.simulate.plant : the lines the drives act through.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy
+
+from ..io import InputError
+from ..statics import normalize_signs, null_space, pseudo_inverse
+from .plant import Model, Parameters, line_ratios
+from .trajectory import Trajectory
+
+__all__ = ["motor_senses", "least_norm_allocation", "Controller", "redundant_controller",
+           "conventional_controller", "drive_law"]
+
+
+def motor_senses(A) -> tuple[sympy.ImmutableMatrix, tuple[int, ...]]:
+    """A with motor senses redefined so that some null vector is positive, and the flipped drives.
+
+    For k = n + 1 this is Eq. 17 (:func:`synthesis.statics.normalize_signs`);
+    for k > n + 1 a combination of the exact null-space basis with no zero
+    entry sets the senses.
+
+    Examples
+    --------
+    >>> motor_senses([[1, 1, 0, 0], [0, 1, 1, 1]])
+    (Matrix([
+    [1, -1, 0, 0],
+    [0, -1, 1, 1]]), (2,))
+    """
+    A = sympy.ImmutableMatrix(A)
+    n, k = A.shape
+    if k == n + 1:
+        norm = normalize_signs(A)
+        return norm.structure_matrix, norm.flipped_drives
+    basis = null_space(A)
+    for weights in itertools.product(range(1, 4), repeat=basis.cols):
+        v = basis * sympy.Matrix(weights)
+        if all(x != 0 for x in v):
+            flipped = tuple(j + 1 for j in range(k) if v[j] < 0)
+            signs = sympy.diag(*[-1 if j + 1 in flipped else 1 for j in range(k)])
+            return sympy.ImmutableMatrix(A * signs), flipped
+    raise InputError("no null vector of the structure matrix is free of zeros: the drives cannot all be preloaded")
+
+
+def least_norm_allocation(A: np.ndarray, tau: np.ndarray, low: np.ndarray, start=None) -> tuple[np.ndarray, tuple]:
+    """min ½‖ξ‖² subject to Aξ = τ, ξ ≥ low, on its active set; returns (ξ, active set).
+
+    The KKT conditions ξ = Aᵀν + η, η ≥ 0, η_j(ξ_j − low_j) = 0 are checked
+    on the active set ``start`` first, then on every set by size: the
+    programme is strictly convex, so the first set that passes is the answer.
+
+    Examples
+    --------
+    >>> xi, active = least_norm_allocation(np.array([[1.0, -1, 0, 0], [0, -1, 1, 1]]), np.array([0.0, 0.0]),
+    ...                                    np.ones(4))
+    >>> xi.round(12).tolist(), active
+    ([2.0, 2.0, 1.0, 1.0], (2, 3))
+    """
+    n, k = A.shape
+    candidates = itertools.chain([start] if start is not None else [],
+                                 (s for size in range(k - n + 1) for s in itertools.combinations(range(k), size)))
+    for active in candidates:
+        free = [j for j in range(k) if j not in active]
+        AF, AS = A[:, free], A[:, list(active)]
+        gram = AF @ AF.T
+        if np.linalg.cond(gram) > 1e12:
+            continue
+        nu = np.linalg.solve(gram, tau - AS @ low[list(active)])
+        xi = low.copy()
+        xi[free] = AF.T @ nu
+        tol = 1e-9 * (1 + np.abs(xi).max())
+        if (xi[free] >= low[free] - tol).all() and (low[list(active)] - AS.T @ nu >= -tol).all():
+            return xi, tuple(active)
+    raise InputError("no drive torques at or above the preload produce this joint torque")
+
+
+@dataclass(frozen=True, eq=False)
+class Controller:
+    """Computed torque and its allocation to the drives.
+
+    Attributes
+    ----------
+    name : str, ``"conventional"`` or ``"redundant"``
+    A : numpy array (n × k), the drives' structure matrix in floats (senses normalised)
+    preload : numpy array (k), ξ_min,j at each motor (0 for bidirectional drives)
+    bidirectional : bool, ξ = A⁺τ (True) or the least-norm allocation with the preload
+    kp, kd : float, the gains
+    line_gain : numpy array (k), c_j of the active line damping (motor side)
+    pseudo_inverse : numpy array (k × n), A⁺ from the exact A
+    null_vector : numpy array (k) or None, μ > 0 from the exact A when k = n + 1
+    """
+
+    name: str
+    A: np.ndarray
+    preload: np.ndarray
+    bidirectional: bool
+    kp: float
+    kd: float
+    line_gain: np.ndarray
+    pseudo_inverse: np.ndarray
+    null_vector: np.ndarray | None = None
+    _warm: dict = field(default_factory=dict, repr=False)
+
+    def allocate(self, torque, lost: tuple[int, ...] = ()) -> np.ndarray:
+        """ξ producing τ = Aξ: least-norm with ξ ≥ ξ_min (module docstring), or A⁺τ.
+
+        ``lost`` are 0-based drives that deliver nothing.
+
+        >>> c = redundant_controller([[1, -1, 0], [0, 1, -1]], Parameters(preload=1))
+        >>> c.allocate([0.0, 0.0]).tolist()
+        [1.0, 1.0, 1.0]
+        >>> c.allocate([0.0, 0.0], lost=(2,)).tolist()
+        [0.0, 0.0, 0.0]
+        """
+        tau = np.asarray(torque, dtype=float)
+        keep = [j for j in range(self.A.shape[1]) if j not in lost]
+        A = self.A[:, keep]
+        xi = np.zeros(self.A.shape[1])
+        if self.bidirectional or len(keep) == A.shape[0]:
+            xi[keep] = np.linalg.lstsq(A, tau, rcond=None)[0]
+            return xi
+        if len(keep) == A.shape[0] + 1:
+            mu = self.null_vector if not lost else _null_vector(A)
+            p = (self.pseudo_inverse if not lost else np.linalg.pinv(A)) @ tau
+            xi[keep] = p + np.max((self.preload[keep] - p) / mu) * mu
+            return xi
+        xi[keep], self._warm[lost] = least_norm_allocation(A, tau, self.preload[keep], self._warm.get(lost))
+        return xi
+
+
+def _null_vector(A: np.ndarray) -> np.ndarray:
+    """The null vector of an n × (n+1) float matrix, by signed minors (μ > 0 after Eq. 17)."""
+    k = A.shape[1]
+    mu = np.array([(-1) ** j * np.linalg.det(np.delete(A, j, axis=1)) for j in range(k)])
+    return mu if mu.sum() > 0 else -mu
+
+
+def redundant_controller(A, parameters: Parameters | None = None) -> Controller:
+    """The redundant unidirectional controller of an n × k A, k ≥ n + 1.
+
+    The motor senses are redefined first (:func:`motor_senses`), so its
+    drives push the positive way: model the lines with that A.
+
+    Examples
+    --------
+    >>> redundant_controller([[1, 1, 0], [1, 0, -2]]).allocate([0.0, 0.0]).round(6).tolist()
+    [0.5, 0.5, 0.25]
+    """
+    p = parameters or Parameters()
+    A = sympy.ImmutableMatrix(A)
+    n, k = A.shape
+    if k >= n + 1:
+        A, _ = motor_senses(A)
+    if k < n + 1:
+        raise InputError(f"redundant drives need k >= n + 1; this structure matrix has n = {n}, k = {k}")
+    r = np.array([float(x) for x in line_ratios(A)])
+    mu = None
+    if k == n + 1:
+        mu = np.array(normalize_signs(A).null_vector.tolist(), dtype=float).ravel()
+    return Controller("redundant", np.array(A.tolist(), dtype=float), p.preload / r, False, p.kp, p.kd,
+                      _line_gain(p, r), np.array(pseudo_inverse(A).tolist(), dtype=float), mu)
+
+
+def _line_gain(p, r: np.ndarray) -> np.ndarray:
+    """c_j = 2ζ√(K_j J_j) − C_j at the motor side, not below 0."""
+    return np.maximum(2 * p.line_damping * np.sqrt(p.stiffness * p.motor_inertia) - p.damping, 0.0) / r**2
+
+
+def conventional_controller(dof: int, parameters: Parameters | None = None) -> Controller:
+    """One bidirectional drive per joint: A = I, ξ = τ, no line damping.
+
+    >>> conventional_controller(2).allocate([3.0, -1.0]).tolist()
+    [3.0, -1.0]
+    """
+    p = parameters or Parameters()
+    return Controller("conventional", np.eye(dof), np.zeros(dof), True, p.kp, p.kd, np.zeros(dof), np.eye(dof))
+
+
+def drive_law(model: Model, control: Controller, trajectory: Trajectory, *,
+              lose_drive: tuple[int, float] | None = None, step: float = 1e-4):
+    """The motor torques ξ(t, y) of a controller on a model along a trajectory (module docstring).
+
+    The plan f_p(t) is differentiated centrally over ``step`` seconds.  With
+    ``lose_drive = (J, T)`` drive J delivers nothing from time T on.
+
+    Examples
+    --------
+    At rest on the goal, in a dwell, every line carries the preload (N·m at the arm):
+
+    >>> from synthesis.simulate.integrate import equilibrium
+    >>> from synthesis.simulate.plant import constant_inertia, line_model
+    >>> from synthesis.simulate.trajectory import bidirectional_moves
+    >>> model = line_model([[-2, 3]], constant_inertia())
+    >>> control = redundant_controller([[-2, 3]])
+    >>> drive = drive_law(model, control, bidirectional_moves([0.0], [0.2]))
+    >>> (drive(0.5, equilibrium(model, [0.2], control.allocate([0.0]))) * [2, 3]).round(9).tolist()
+    [0.5, 0.5]
+    """
+    n, k = model.A.shape
+    arm = model.arm
+    lost_from = np.inf if lose_drive is None else lose_drive[1]
+    lost = () if lose_drive is None else (lose_drive[0] - 1,)
+
+    def planned(t, gone):
+        ref, rate, acc = trajectory.reference(max(t, 0.0))
+        return control.allocate(arm.mass_matrix(ref) @ acc + arm.bias(ref, rate), gone)
+
+    def drive(t, y):
+        theta, omega = y[:n], y[n:2 * n]
+        ref, rate, acc = trajectory.reference(t)
+        u = acc + control.kd * (rate - omega) + control.kp * (ref - theta)
+        gone = lost if t >= lost_from else ()
+        before, now, after = planned(t - step, gone), planned(t, gone), planned(t + step, gone)
+        plan_acc = (after - 2 * now + before) / step**2 if t > step else np.zeros(k)
+        xi = control.allocate(arm.mass_matrix(theta) @ u + arm.bias(theta, omega), gone)
+        xi += model.inertia * (model.A.T @ u + plan_acc / model.stiffness)
+        xi -= control.line_gain * (y[2 * n + k:] - model.A.T @ omega - (after - before) / (2 * step) / model.stiffness)
+        xi[list(gone)] = 0.0
+        return xi
+
+    return drive

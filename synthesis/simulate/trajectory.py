@@ -1,0 +1,94 @@
+"""Reference motions: point-to-point quintic moves with dwells, reached from either side.
+
+Bidirectional repeatability (the spread of the positions reached at one goal
+from both sides) is what backlash spoils and what the redundant drives of
+Chang & Tsai restore; :func:`bidirectional_moves` builds the moves that
+measure it.
+
+References
+----------
+Chang & Tsai 1993, Sec. 7 (the planned computed-torque control); the 1994
+experiment's repeatability measurements.
+
+See Also
+--------
+synthesis.simulate.control : tracks these references.
+synthesis.simulate.simulation : takes the end positions at each arrival.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..io import InputError
+
+__all__ = ["Trajectory", "bidirectional_moves"]
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Point-to-point moves through waypoints, each a quintic then a dwell.
+
+    Each move takes ``move_time`` seconds with zero velocity and acceleration
+    at both ends (s = 10u³ − 15u⁴ + 6u⁵), then holds for ``dwell`` seconds.
+
+    Examples
+    --------
+    >>> t = Trajectory(((0.0,), (1.0,)), move_time=1.0, dwell=0.5)
+    >>> t.duration, [x.tolist() for x in t.reference(0.5)]
+    (1.5, [[0.5], [1.875], [0.0]])
+    """
+
+    waypoints: tuple[tuple[float, ...], ...]
+    move_time: float = 0.4
+    dwell: float = 0.3
+
+    def __post_init__(self) -> None:
+        if len(self.waypoints) < 2 or len({len(w) for w in self.waypoints}) != 1:
+            raise InputError("a trajectory needs two or more waypoints of one length")
+        if not self.move_time > 0 or not self.dwell >= 0:
+            raise InputError("move_time must be positive and dwell not negative")
+
+    @property
+    def duration(self) -> float:
+        return (len(self.waypoints) - 1) * (self.move_time + self.dwell)
+
+    def reference(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """θ_d, θ̇_d, θ̈_d at time t."""
+        period = self.move_time + self.dwell
+        s = min(int(t // period), len(self.waypoints) - 2)
+        a, b = np.array(self.waypoints[s], dtype=float), np.array(self.waypoints[s + 1], dtype=float)
+        u = min(max((t - s * period) / self.move_time, 0.0), 1.0)
+        T = self.move_time
+        return (a + (b - a) * (10 * u**3 - 15 * u**4 + 6 * u**5),
+                (b - a) * (30 * u**2 - 60 * u**3 + 30 * u**4) / T,
+                (b - a) * (60 * u - 180 * u**2 + 120 * u**3) / T**2)
+
+    def arrivals(self, goal) -> list[float]:
+        """The times at the end of each dwell at ``goal``.
+
+        >>> bidirectional_moves([0.0], [1.0], cycles=1, move_time=1.0, dwell=1.0).arrivals((1.0,))
+        [2.0, 6.0]
+        """
+        period = self.move_time + self.dwell
+        return [i * period for i, w in enumerate(self.waypoints) if i and tuple(w) == tuple(goal)]
+
+
+def bidirectional_moves(start, goal, cycles: int = 2, *, move_time: float = 0.4, dwell: float = 0.3) -> Trajectory:
+    """Moves that reach ``goal`` alternately from ``start`` and from its mirror 2·goal − start.
+
+    Each cycle is goal, mirror, goal, start: two arrivals from each side, and
+    torque reversals at every move.
+
+    Examples
+    --------
+    >>> bidirectional_moves([0.0], [1.0], cycles=1).waypoints
+    ((0.0,), (1.0,), (2.0,), (1.0,), (0.0,))
+    """
+    start, goal = tuple(float(x) for x in start), tuple(float(x) for x in goal)
+    if len(start) != len(goal) or cycles < 1:
+        raise InputError("start and goal need the same length, and cycles must be at least 1")
+    mirror = tuple(2 * g - s for s, g in zip(start, goal))
+    return Trajectory((start,) + (goal, mirror, goal, start) * cycles, move_time, dwell)
