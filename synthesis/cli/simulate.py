@@ -38,6 +38,7 @@ Floats are rounded to 6 significant digits, exact numbers are strings::
          "tip_repeatability": [m per coordinate] | null,
          "lost_drive": null | {"drive": J, "time": T,
                                "contact_losses_after": [per line],
+                               "redefined_senses": [drives],          # pushing the other way after T
                                "backlash_control_kept": bool,         # simulated
                                "failsafe_backlash_control": bool}}    # the fail-safe table
       ],

@@ -164,11 +164,39 @@ class Controller:
     pseudo_inverse: np.ndarray
     null_vector: np.ndarray | None = None
     _warm: dict = field(default_factory=dict, repr=False)
+    _senses: dict = field(default_factory=dict, repr=False)
+
+    def senses(self, lost: tuple[int, ...] = ()) -> np.ndarray:
+        """σ_j = ±1: the sense each remaining drive pushes in with ``lost`` drives gone.
+
+        Intact, every drive pushes the positive way (A is sign-normalised).
+        With drives lost, the remaining ones need a positive null vector of
+        their own; of the sense choices that give one, the one that redefines
+        the fewest drives is taken.  Lost drives get σ = 0.
+
+        >>> c = redundant_controller([[3, -2, -4, 0], [-3, 8, 0, -10]])
+        >>> c.senses().tolist(), c.senses((1,)).tolist()
+        ([1.0, 1.0, 1.0, 1.0], [1.0, 0.0, 1.0, -1.0])
+        """
+        if lost not in self._senses:
+            keep = [j for j in range(self.A.shape[1]) if j not in lost]
+            sigma = np.zeros(self.A.shape[1])
+            sigma[keep] = 1.0
+            if lost and not self.bidirectional and len(keep) > self.A.shape[0]:
+                _, _, vt = np.linalg.svd(self.A[:, keep])
+                v = vt[self.A.shape[0]:].T @ (1.0 / np.arange(1, len(keep) - self.A.shape[0] + 1))
+                if np.abs(v).min() < 1e-9 * np.abs(v).max():
+                    raise InputError(f"with drive(s) {[j + 1 for j in lost]} lost no bias loads every remaining drive")
+                v = v if (v > 0).sum() >= (v < 0).sum() else -v
+                sigma[keep] = np.sign(v)
+            self._senses[lost] = sigma
+        return self._senses[lost]
 
     def allocate(self, torque, lost: tuple[int, ...] = ()) -> np.ndarray:
-        """ξ producing τ = Aξ: least-norm with ξ ≥ ξ_min (module docstring), or A⁺τ.
+        """ξ producing τ = Aξ: least-norm with σ_j ξ_j ≥ ξ_min (module docstring), or A⁺τ.
 
-        ``lost`` are 0-based drives that deliver nothing.
+        ``lost`` are 0-based drives that deliver nothing; the senses σ of the
+        others are :meth:`senses`.
 
         >>> c = redundant_controller([[1, -1, 0], [0, 1, -1]], Parameters(preload=1))
         >>> c.allocate([0.0, 0.0]).tolist()
@@ -178,25 +206,26 @@ class Controller:
         """
         tau = np.asarray(torque, dtype=float)
         keep = [j for j in range(self.A.shape[1]) if j not in lost]
-        A = self.A[:, keep]
+        sigma = self.senses(lost)[keep]
+        A = self.A[:, keep] * sigma
         xi = np.zeros(self.A.shape[1])
         if self.bidirectional or len(keep) == A.shape[0]:
-            xi[keep] = np.linalg.lstsq(A, tau, rcond=None)[0]
+            xi[keep] = np.linalg.lstsq(A, tau, rcond=None)[0] * sigma
             return xi
         if len(keep) == A.shape[0] + 1:
-            mu = self.null_vector if not lost else _null_vector(A)
+            mu = self.null_vector if not lost else np.abs(_null_vector(A))
             p = (self.pseudo_inverse if not lost else np.linalg.pinv(A)) @ tau
-            xi[keep] = p + np.max((self.preload[keep] - p) / mu) * mu
+            xi[keep] = (p + np.max((self.preload[keep] - p) / mu) * mu) * sigma
             return xi
-        xi[keep], self._warm[lost] = least_norm_allocation(A, tau, self.preload[keep], self._warm.get(lost))
+        xi_s, self._warm[lost] = least_norm_allocation(A, tau, self.preload[keep], self._warm.get(lost))
+        xi[keep] = xi_s * sigma
         return xi
 
 
 def _null_vector(A: np.ndarray) -> np.ndarray:
-    """The null vector of an n × (n+1) float matrix, by signed minors (μ > 0 after Eq. 17)."""
+    """The null vector of an n × (n+1) float matrix, by signed minors."""
     k = A.shape[1]
-    mu = np.array([(-1) ** j * np.linalg.det(np.delete(A, j, axis=1)) for j in range(k)])
-    return mu if mu.sum() > 0 else -mu
+    return np.array([(-1) ** j * np.linalg.det(np.delete(A, j, axis=1)) for j in range(k)])
 
 
 def redundant_controller(A, parameters: Parameters | None = None) -> Controller:
@@ -241,11 +270,14 @@ def conventional_controller(dof: int, parameters: Parameters | None = None) -> C
 
 
 def drive_law(model: Model, control: Controller, trajectory: Trajectory, *,
-              lose_drive: tuple[int, float] | None = None, step: float = 1e-4):
-    """The motor torques ξ(t, y) of a controller on a model along a trajectory (module docstring).
+              lose_drive: tuple[int, float] | None = None, step: float = 2e-4):
+    """The motor torques ξ(t, y, M, h) of a controller on a model along a trajectory (module docstring).
 
-    The plan f_p(t) is differentiated centrally over ``step`` seconds.  With
-    ``lose_drive = (J, T)`` drive J delivers nothing from time T on.
+    M and h are the arm's terms at the state y (the integrator has them).
+    The plan f_p(t) is tabulated once every ``step`` seconds over the
+    trajectory and differentiated there (central differences), then
+    interpolated linearly.  With ``lose_drive = (J, T)`` drive J delivers
+    nothing from time T on.
 
     Examples
     --------
@@ -256,30 +288,46 @@ def drive_law(model: Model, control: Controller, trajectory: Trajectory, *,
     >>> from synthesis.simulate.trajectory import bidirectional_moves
     >>> model = line_model([[-2, 3]], constant_inertia())
     >>> control = redundant_controller([[-2, 3]])
-    >>> drive = drive_law(model, control, bidirectional_moves([0.0], [0.2]))
-    >>> (drive(0.5, equilibrium(model, [0.2], control.allocate([0.0]))) * [2, 3]).round(9).tolist()
+    >>> drive = drive_law(model, control, bidirectional_moves([0.0], [0.2], cycles=1))
+    >>> y = equilibrium(model, [0.2], control.allocate([0.0]))
+    >>> (drive(0.5, y, model.arm.mass_matrix([0.2]), np.zeros(1)) * [2, 3]).round(9).tolist()
     [0.5, 0.5]
     """
     n, k = model.A.shape
     arm = model.arm
     lost_from = np.inf if lose_drive is None else lose_drive[1]
     lost = () if lose_drive is None else (lose_drive[0] - 1,)
+    start = -2 * step
+    carried = {(): np.zeros((n, n))}
+    carried[lost] = sum((model.inertia[j] * np.outer(model.A[:, j], model.A[:, j]) for j in lost), np.zeros((n, n)))
+    plans = {(): _plan(arm, control, trajectory, step, (), carried[()])}
+    if lose_drive is not None:  # the plan after the loss, differentiated on its own (no step at T)
+        plans[lost] = _plan(arm, control, trajectory, step, lost, carried[lost])
 
-    def planned(t, gone):
-        ref, rate, acc = trajectory.reference(max(t, 0.0))
-        return control.allocate(arm.mass_matrix(ref) @ acc + arm.bias(ref, rate), gone)
-
-    def drive(t, y):
-        theta, omega = y[:n], y[n:2 * n]
+    def drive(t, y, M, h):
         ref, rate, acc = trajectory.reference(t)
-        u = acc + control.kd * (rate - omega) + control.kp * (ref - theta)
+        omega = y[n:2 * n]
+        u = acc + control.kd * (rate - omega) + control.kp * (ref - y[:n])
         gone = lost if t >= lost_from else ()
-        before, now, after = planned(t - step, gone), planned(t, gone), planned(t + step, gone)
-        plan_acc = (after - 2 * now + before) / step**2 if t > step else np.zeros(k)
-        xi = control.allocate(arm.mass_matrix(theta) @ u + arm.bias(theta, omega), gone)
-        xi += model.inertia * (model.A.T @ u + plan_acc / model.stiffness)
-        xi -= control.line_gain * (y[2 * n + k:] - model.A.T @ omega - (after - before) / (2 * step) / model.stiffness)
+        plan_rate, plan_acc = plans[gone]
+        x = min(max((t - start) / step, 0.0), len(plan_rate) - 1.000001)
+        i, w = int(x), x - int(x)
+        rate_p, acc_p = ((1 - w) * v[i] + w * v[i + 1] for v in (plan_rate, plan_acc))
+        # a lost drive's motor still rides on the arm: its reflected inertia joins M
+        xi = control.allocate((M + carried[gone]) @ u + h, gone)
+        xi += model.inertia * (model.A.T @ u + acc_p / model.stiffness)
+        xi -= control.line_gain * (y[2 * n + k:] - model.A.T @ omega - rate_p / model.stiffness)
         xi[list(gone)] = 0.0
         return xi
 
     return drive
+
+
+def _plan(arm, control: Controller, trajectory: Trajectory, step: float, lost: tuple, carried: np.ndarray):
+    """The rates ḟ_p, f̈_p of the planned line torques along the reference, every ``step`` s from −2·step."""
+    plan = []
+    for t in np.arange(-2 * step, trajectory.duration + 3 * step, step):
+        ref, rate, acc = trajectory.reference(max(t, 0.0))
+        plan.append(control.allocate((arm.mass_matrix(ref) + carried) @ acc + arm.bias(ref, rate), lost))
+    rate = np.gradient(np.array(plan), step, axis=0)
+    return rate, np.gradient(rate, step, axis=0)

@@ -85,8 +85,8 @@ def integrate(model: Model, y0, t_end: float, drive: Callable | None = None, *, 
               at=()) -> Response:
     """Integrate the model from y0 over [0, t_end] (module docstring).
 
-    ``drive(t, y) -> ξ`` gives the motor torques from the time and the
-    state (None: undriven).  The samples are ``samples`` equally spaced
+    ``drive(t, y, M, h) -> ξ`` gives the motor torques from the time, the
+    state and the arm's M(θ), h(θ, θ̇) there (None: undriven).  The samples are ``samples`` equally spaced
     times and the times ``at``.
 
     Examples
@@ -101,14 +101,15 @@ def integrate(model: Model, y0, t_end: float, drive: Callable | None = None, *, 
     ([True, True], [True, True])
     """
     n, k = model.A.shape
-    drive = drive or (lambda t, y: np.zeros(k))
+    drive = drive or (lambda t, y, M, h: np.zeros(k))
     arm = model.arm
 
     def rhs(t, y):
         theta, omega, motor_rate = y[:n], y[n:2 * n], y[2 * n + k:]
         f, _ = model.line_torques(y)
-        qdd = np.linalg.solve(arm.mass_matrix(theta), model.A @ f - arm.bias(theta, omega))
-        return np.concatenate([omega, qdd, motor_rate, (drive(t, y) - f) / model.inertia])
+        M, h = arm.mass_matrix(theta), arm.bias(theta, omega)
+        qdd = np.linalg.solve(M, model.A @ f - h)
+        return np.concatenate([omega, qdd, motor_rate, (drive(t, y, M, h) - f) / model.inertia])
 
     events = _events(model) if np.any(model.backlash > 0) else None
     times = np.union1d(np.linspace(0.0, t_end, samples), np.asarray(at, dtype=float))

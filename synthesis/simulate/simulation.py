@@ -63,6 +63,7 @@ class Simulation:
     tip_end_positions : numpy array (arrivals × dim) or None, the tip there
     lost_drive : (int, float) or None, the 1-based drive lost and when
     failsafe_backlash_control : bool or None, the fail-safe table's verdict for that drive
+    senses_after : tuple of float, σ_j of each drive after the loss (0: lost; empty without a loss)
     """
 
     controller: str
@@ -74,6 +75,7 @@ class Simulation:
     tip_end_positions: np.ndarray | None = None
     lost_drive: tuple[int, float] | None = None
     failsafe_backlash_control: bool | None = None
+    senses_after: tuple = ()
 
     @property
     def structure_matrix(self) -> sympy.ImmutableMatrix:
@@ -102,12 +104,22 @@ class Simulation:
         return tuple(sum(t >= time for t in x) for x in self.response.losses)
 
     @property
+    def redefined_senses(self) -> tuple[int, ...]:
+        """The 1-based remaining drives whose sense the controller redefined after the loss."""
+        return tuple(self.senses_after) and tuple(j for j, s in enumerate(self.senses_after, start=1) if s < 0)
+
+    @property
     def backlash_control_kept(self) -> bool | None:
-        """After the lost drive: no remaining line lost contact (None without a lost drive)."""
+        """After the lost drive, every remaining line kept contact (None without a lost drive).
+
+        A line whose sense is redefined crosses its dead zone once to its new
+        flank; that one loss is allowed, no other.
+        """
         if self.lost_drive is None:
             return None
         drive, time = self.lost_drive
-        return all(c == 0 for j, c in enumerate(self.losses_after(time), start=1) if j != drive)
+        return all(c <= (j in self.redefined_senses) for j, c in enumerate(self.losses_after(time), start=1)
+                   if j != drive)
 
     def to_dict(self) -> dict:
         """The JSON summary (the contract of ``synthesis simulate``; floats to 6 digits)."""
@@ -123,6 +135,7 @@ class Simulation:
         if self.lost_drive is not None:
             drive, time = self.lost_drive
             lost = {"drive": drive, "time": _g(time), "contact_losses_after": list(self.losses_after(time)),
+                    "redefined_senses": list(self.redefined_senses),
                     "backlash_control_kept": self.backlash_control_kept,
                     "failsafe_backlash_control": self.failsafe_backlash_control}
         return {
@@ -222,7 +235,8 @@ def simulate(A, controller: str, trajectory: Trajectory, *, arm: NumericArm | Ar
     response = integrate(model, _start(model, control, trajectory), trajectory.duration,
                          drive_law(model, control, trajectory, lose_drive=lose_drive), samples=samples,
                          at=trajectory.arrivals(trajectory.waypoints[1]))
-    return _measure(controller, model, trajectory, response, lose_drive, table)
+    senses = () if lose_drive is None else tuple(control.senses((lose_drive[0] - 1,)).tolist())
+    return _measure(controller, model, trajectory, response, lose_drive, table, senses)
 
 
 def _start(model: Model, control, trajectory: Trajectory) -> np.ndarray:
@@ -232,7 +246,7 @@ def _start(model: Model, control, trajectory: Trajectory) -> np.ndarray:
     return equilibrium(model, start, control.allocate(hold))
 
 
-def _measure(controller, model, trajectory, response, lose_drive, table) -> Simulation:
+def _measure(controller, model, trajectory, response, lose_drive, table, senses) -> Simulation:
     n = model.A.shape[0]
     reference = np.array([trajectory.reference(t)[0] for t in response.times]).T
     f, _ = model.line_torques(response.states)
@@ -240,7 +254,7 @@ def _measure(controller, model, trajectory, response, lose_drive, table) -> Simu
     ends = response.states[:n, np.searchsorted(response.times, arrivals)].T
     tips = None if model.arm.tip is None else np.array([model.arm.tip(q) for q in ends])
     return Simulation(controller, model, response, reference - response.states[:n], f * model.ratio_floats()[:, None],
-                      ends, tips, lose_drive, table)
+                      ends, tips, lose_drive, table, senses)
 
 
 def spec_arm(spec) -> NumericArm:

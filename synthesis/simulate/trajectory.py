@@ -18,6 +18,7 @@ synthesis.simulate.simulation : takes the end positions at each arrival.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,6 +52,11 @@ class Trajectory:
         if not self.move_time > 0 or not self.dwell >= 0:
             raise InputError("move_time must be positive and dwell not negative")
 
+    @functools.cached_property
+    def points(self) -> np.ndarray:
+        """The waypoints as a float array (one row each)."""
+        return np.array(self.waypoints, dtype=float)
+
     @property
     def duration(self) -> float:
         return (len(self.waypoints) - 1) * (self.move_time + self.dwell)
@@ -58,8 +64,8 @@ class Trajectory:
     def reference(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """θ_d, θ̇_d, θ̈_d at time t."""
         period = self.move_time + self.dwell
-        s = min(int(t // period), len(self.waypoints) - 2)
-        a, b = np.array(self.waypoints[s], dtype=float), np.array(self.waypoints[s + 1], dtype=float)
+        s = min(max(int(t // period), 0), len(self.waypoints) - 2)
+        a, b = self.points[s], self.points[s + 1]
         u = min(max((t - s * period) / self.move_time, 0.0), 1.0)
         T = self.move_time
         return (a + (b - a) * (10 * u**3 - 15 * u**4 + 6 * u**5),
