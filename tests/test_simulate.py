@@ -1,33 +1,88 @@
 """Backlash simulation: the redundant drives keep every mesh loaded, the conventional ones do not."""
 
-import argparse
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.optimize import minimize
 from sympy import Rational as R
 
-from synthesis.cli._simulate import add_simulate_arguments, run_simulate
+from synthesis.cli import main
+from synthesis.dynamics import Arm, Link
 from synthesis.io import InputError
 from synthesis.simulate import (
-    ConstantInertia,
     Parameters,
     Trajectory,
-    TwoLinkArm,
     bidirectional_moves,
+    constant_inertia,
+    default_arm,
     energy,
     integrate,
+    least_norm_allocation,
     line_model,
+    motor_senses,
+    numeric_model,
+    plot_simulations,
     redundant_controller,
     simulate,
 )
+from synthesis.spec import load_spec
 from synthesis.statics import normalize_signs, solve_torques
 
+EXAMPLES = Path(__file__).parents[1] / "examples"
 EQ16 = sympy.ImmutableMatrix([[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]])
 TRAIN = sympy.ImmutableMatrix([[-2, -3]])  # Fig. 1 with N_F/N_1 = 2, N_F/N_2 = 3 (Eq. 2)
+TRAIN_SPEC = """pattern = "g2-1"
+[[line]]
+drive = 1
+reductions = 1
+[[line]]
+drive = 2
+reductions = 1
+[teeth]
+N1 = 10
+N2 = 20
+N3 = 10
+N4 = 30
+"""
+# a k = n + 2 arm given by its columns (pattern g3s-2): A = [[-3, -2, -4, 0], [3/2, 4, 0, -5]]
+K4_SPEC = """columns = [[1, 2], [1, 2], [1, 1], [2, 2]]
+[[line]]
+drive = 1
+reductions = 1
+[[line]]
+drive = 2
+reductions = 1
+[[line]]
+drive = 3
+reductions = 1
+[[line]]
+drive = 4
+reductions = 1
+[teeth]
+N1 = 20
+N2 = 60
+N3 = 30
+N4 = 15
+N5 = 20
+N6 = 40
+N7 = 20
+N8 = 40
+N9 = 15
+N10 = 60
+N11 = 10
+N12 = 50
+"""
+
+
+def run_cli(capsys, *argv):
+    status = main(list(argv))
+    out, err = capsys.readouterr()
+    return status, out, err
 
 
 @pytest.fixture(scope="module")
@@ -43,12 +98,14 @@ def train_runs():
     return {c: simulate(TRAIN, c, t, samples=400) for c in ("conventional", "redundant")}
 
 
+@pytest.mark.slow
 def test_the_trajectory_reverses_the_joint_torques(arm_runs):
     # the conventional drives deliver τ itself: both signs on each joint
     f = arm_runs["conventional"].line_torques
     assert (f.min(1) < -0.1).all() and (f.max(1) > 0.1).all()
 
 
+@pytest.mark.slow
 def test_redundant_drives_never_lose_contact(arm_runs):
     s = arm_runs["redundant"]
     assert s.contact_losses == (0, 0, 0)
@@ -57,12 +114,14 @@ def test_redundant_drives_never_lose_contact(arm_runs):
     assert (delta > s.model.backlash[:, None] / 2).all()  # every mesh stays on its loaded flank
 
 
+@pytest.mark.slow
 def test_conventional_drives_lose_contact_and_impact(arm_runs):
     s = arm_runs["conventional"]
     assert all(n > 0 for n in s.contact_losses)
     assert all(len(v) > 0 and max(v) > 0 for v in s.response.impact_velocities)
 
 
+@pytest.mark.slow
 def test_redundant_tracks_and_repeats_better(arm_runs, train_runs):
     for runs in (arm_runs, train_runs):
         c, r = runs["conventional"], runs["redundant"]
@@ -74,19 +133,34 @@ def test_redundant_tracks_and_repeats_better(arm_runs, train_runs):
     assert len(c.end_positions) == 2 and c.repeatability[0] < Parameters().backlash
 
 
-def test_a_preload_below_the_line_torque_undershoot_lets_the_meshes_unload():
-    # ξ ≥ ξ_min holds, but the mesh torque ξ − Jφ̈ rings on the line's compliance: a 0.5 rad
-    # move in 0.15 s undershoots by more than ξ_min = 0.5 N·m (module docstring), and contact is lost
+@pytest.mark.slow
+def test_the_2r_arm_repeats_better_at_the_tip_too(arm_runs):
+    c, r = arm_runs["conventional"], arm_runs["redundant"]
+    assert c.tip_end_positions.shape == (2, 2)
+    # the tip of the default 2R arm (0.3 m, 0.25 m) at the end positions, by hand
+    q = r.end_positions[0]
+    tip = [0.3 * np.cos(q[0]) + 0.25 * np.cos(q[0] + q[1]), 0.3 * np.sin(q[0]) + 0.25 * np.sin(q[0] + q[1])]
+    assert np.allclose(r.tip_end_positions[0], tip, atol=1e-12)
+    assert (r.tip_repeatability < c.tip_repeatability).all()
+
+
+def test_the_fast_move_keeps_every_mesh_loaded_at_preload_half_a_newton_metre():
+    # the README's fast move, 0.5 rad in 0.15 s, at ξ_min = 0.5 N·m: the first round lost contact
+    # 4 times here (benchmarks/bench_simulate.py); feedforward through the motor and line dynamics
+    # with active line damping keeps every line torque above 0.4 N·m
     fast = bidirectional_moves([0.0], [0.5], cycles=1, move_time=0.15, dwell=0.05)
-    assert sum(simulate(TRAIN, "redundant", fast, samples=200).contact_losses) > 0
-    strong = simulate(TRAIN, "redundant", fast, parameters=Parameters(preload=2.0), samples=200)
-    assert strong.contact_losses == (0, 0) and strong.line_torques.min() > 0
+    s = simulate(TRAIN, "redundant", fast, samples=2000)
+    assert Parameters().preload == 0.5
+    assert s.contact_losses == (0, 0) and s.line_torques.min() > 0.4
+    # without the line damping the feedforward alone still keeps contact, with less margin
+    plain = simulate(TRAIN, "redundant", fast, parameters=Parameters(line_damping=0), samples=2000)
+    assert plain.contact_losses == (0, 0) and 0 < plain.line_torques.min() < s.line_torques.min()
 
 
 def test_zero_backlash_both_controllers_track_alike():
     t = bidirectional_moves([0.0], [0.4], cycles=1, move_time=0.25, dwell=0.05)
-    p = Parameters(backlash=0)
-    c, r = (simulate(TRAIN, name, t, parameters=p, samples=300) for name in ("conventional", "redundant"))
+    c, r = (simulate(TRAIN, name, t, parameters=Parameters(backlash=0, line_damping=0), samples=300)
+            for name in ("conventional", "redundant"))
     assert c.contact_losses == (0,) and r.contact_losses == (0, 0)
     peak = np.abs(c.tracking_error).max()
     # only the line compliance differs (the train's two lines give the follower twice the
@@ -95,52 +169,87 @@ def test_zero_backlash_both_controllers_track_alike():
     assert peak < 2e-4 and np.abs(r.tracking_error).max() < 2e-4
 
 
+def _impact_model(damping):
+    """One line (A = [1]) between a follower of 0.05 kg·m² and a motor of 0.01 kg·m², 2 mrad of play."""
+    return line_model([[1]], constant_inertia(0.05),
+                      Parameters(backlash=2e-3, stiffness=2000, damping=damping, motor_inertia=0.01))
+
+
+@pytest.mark.parametrize("damping", [0.0, 2.0])
+def test_an_impact_in_the_play_has_the_closed_form_duration_and_restitution(damping):
+    # the follower at v = 1 rad/s, the motor at rest, the mesh in mid-play: free flight over b/2,
+    # a Kelvin–Voigt contact of the reduced inertia m = I J/(I + J) on K, C (duration π/ω_d,
+    # restitution e = exp(−ζπ/√(1 − ζ²))), free flight over b at e·v, the next impact at e·v
+    model, v, b = _impact_model(damping), 1.0, 2e-3
+    m = 0.05 * 0.01 / 0.06
+    wn, zeta = np.sqrt(2000 / m), damping / (2 * np.sqrt(2000 * m))
+    wd, e = wn * np.sqrt(1 - zeta**2), np.exp(-zeta * np.pi / np.sqrt(1 - zeta**2))
+    r = integrate(model, [0.0, v, 0.0, 0.0], 0.02, samples=5)
+    (gained,), (lost,), (impacts,) = r.regains, r.losses, r.impact_velocities
+    assert gained[0] == pytest.approx(b / 2 / v, rel=1e-6)
+    assert impacts[0] == pytest.approx(v, rel=1e-6)
+    assert lost[0] - gained[0] == pytest.approx(np.pi / wd, rel=1e-4)
+    assert gained[1] - lost[0] == pytest.approx(b / (e * v), rel=1e-4)
+    assert impacts[1] == pytest.approx(e * v, rel=1e-4)
+
+
 def test_energy_is_conserved_on_an_undamped_undriven_train():
-    model = line_model(TRAIN, ConstantInertia(0.05), Parameters(damping=0))
+    model = line_model(TRAIN, constant_inertia(0.05), Parameters(damping=0))
     # the follower spins at 1 rad/s with both drive gears at rest inside their dead zones
-    y0 = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0])
-    r = integrate(model, y0, 0.3, samples=301)
+    r = integrate(model, np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0]), 0.3, samples=301)
     assert all(len(g) >= 2 for g in r.regains) and all(len(x) >= 2 for x in r.losses)  # many impacts
     e = energy(model, r.states)
     assert np.abs(e - e[0]).max() < 1e-4 * e[0]  # stated tolerance: relative drift below 1e-4
 
 
-def test_energy_is_conserved_on_the_undamped_undriven_arm():
-    # the 2R arm's Coriolis terms must be consistent with M(θ) for this to hold
-    model = line_model(EQ16, TwoLinkArm(), Parameters(damping=0))
-    r = integrate(model, [0.0, 0.0, 2.0, -3.0] + [0.0] * 6, 0.2, samples=201)
+SPATIAL_NO_GRAVITY = Arm("spatial", (Link("0.3", 3, "0.15", ("0.02", "0.03", "0.03")),
+                                     Link("0.35", "1.5", "0.15", ("0.002", "0.016", "0.016")),
+                                     Link("0.3", "0.8", "0.15", ("0.001", "0.006", "0.006"))), (0, 0, 0))
+PLANAR_3R = Arm("planar", tuple(Link(length, 1, length / 2, (length**2 / 12,)) for length in (R(3, 10), R(1, 4), R(1, 5))),
+                (0, 0))
+
+
+@pytest.mark.parametrize("arm", [
+    default_arm(2),
+    pytest.param(PLANAR_3R, marks=pytest.mark.slow),
+    pytest.param(SPATIAL_NO_GRAVITY, marks=pytest.mark.slow),
+], ids=["2R", "3R", "spatial"])
+def test_energy_is_conserved_on_the_undamped_undriven_arms(arm):
+    # the lambdified Lagrange equations: the velocity terms must be consistent with M(θ)
+    A = EQ16 if arm.dof == 2 else load_spec(EXAMPLES / "spatial-arm.toml").numeric_structure_matrix()
+    model = line_model(A, numeric_model(arm), Parameters(damping=0))
+    y0 = [0.0] * arm.dof + [2.0, -3.0, 1.5][:arm.dof] + [0.0] * (2 * A.cols)
+    r = integrate(model, y0, 0.2, samples=201)
     assert all(len(g) >= 2 for g in r.regains)
     e = energy(model, r.states)
     assert np.abs(e - e[0]).max() < 1e-4 * e[0]  # stated tolerance: relative drift below 1e-4
 
 
-def test_two_link_arm_matches_lagrange():
-    # M and h of the closed form against Lagrange's equations derived by sympy
-    q1, q2, w1, w2 = sympy.symbols("q1 q2 w1 w2")
-    arm = TwoLinkArm()
-    (l1, l2), (m1, m2) = [[R(str(x)) for x in v] for v in (arm.lengths, arm.masses)]
-    p1 = sympy.Matrix([l1 / 2 * sympy.cos(q1), l1 / 2 * sympy.sin(q1)])
-    p2 = sympy.Matrix([l1 * sympy.cos(q1) + l2 / 2 * sympy.cos(q1 + q2), l1 * sympy.sin(q1) + l2 / 2 * sympy.sin(q1 + q2)])
-    q, w = sympy.Matrix([q1, q2]), sympy.Matrix([w1, w2])
-    v1, v2 = p1.jacobian(q) * w, p2.jacobian(q) * w
-    T = (m1 * v1.dot(v1) + m2 * v2.dot(v2) + m1 * l1**2 / 12 * w1**2 + m2 * l2**2 / 12 * (w1 + w2) ** 2) / 2
-    M = sympy.hessian(T, (w1, w2))
-    dM = [M.diff(x) for x in (q1, q2)]
-    h = (dM[0] * w1 + dM[1] * w2) * w - sympy.Matrix([sympy.diff(T, x) for x in (q1, q2)])  # Ṁθ̇ − ∂T/∂θ
+def test_the_default_arm_matches_the_textbook_2r_closed_form():
+    # the lambdified Lagrange equations of the dynamics stage against the textbook 2R form:
+    # a = I₁ + I₂ + m₁c₁² + m₂(l₁² + c₂²), β = m₂l₁c₂, d = I₂ + m₂c₂²,
+    # M = [[a + 2β cos θ₂, d + β cos θ₂], [d + β cos θ₂, d]], h = β sin θ₂ [−(2θ̇₁θ̇₂ + θ̇₂²), θ̇₁²]
+    (l1, l2), (m1, m2) = (0.3, 0.25), (1.5, 1.0)
+    c1, c2 = l1 / 2, l2 / 2
+    d = m2 * l2**2 / 12 + m2 * c2**2
+    a = m1 * l1**2 / 12 + m1 * c1**2 + d + m2 * l1**2
+    beta = m2 * l1 * c2
+    arm = numeric_model(default_arm(2))
     rng = np.random.default_rng(8)
     for _ in range(5):
-        x = rng.uniform(-3, 3, 4)
-        values = dict(zip((q1, q2, w1, w2), x))
-        M_got, h_got = arm.dynamics(x[:2], x[2:])
-        assert np.allclose(M_got, np.array(M.subs(values), dtype=float), atol=1e-12)
-        assert np.allclose(h_got, np.array(h.subs(values), dtype=float).ravel(), atol=1e-12)
+        q, w = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 2)
+        cos, sin = np.cos(q[1]), np.sin(q[1])
+        M = np.array([[a + 2 * beta * cos, d + beta * cos], [d + beta * cos, d]])
+        h = beta * sin * np.array([-(2 * w[0] * w[1] + w[1] ** 2), w[0] ** 2])
+        assert np.allclose(arm.mass_matrix(q), M, atol=1e-12)
+        assert np.allclose(arm.bias(q, w), h, atol=1e-12)
 
 
 def test_the_line_compliance_is_the_only_tracking_error():
     # zero backlash: the computed-torque law is exact for the rigid arm, so the error
     # falls in proportion to the line compliance, 1/K (a tenfold stiffness: a tenth, within 20 %)
     t = bidirectional_moves([0.0], [0.4], cycles=1, move_time=0.25, dwell=0.05)
-    soft, stiff = (np.abs(simulate(TRAIN, "redundant", t, parameters=Parameters(backlash=0, stiffness=K),
+    soft, stiff = (np.abs(simulate(TRAIN, "redundant", t, parameters=Parameters(backlash=0, stiffness=K, line_damping=0),
                                    samples=200).tracking_error).max() for K in (2e3, 2e4))
     assert 8 < soft / stiff < 12
 
@@ -150,13 +259,47 @@ def test_the_line_compliance_is_the_only_tracking_error():
 def test_float_allocation_matches_exact_least_bias(tau):
     # Eq. 11 with the least λ (statics, exact) against the controller's float allocation
     A = normalize_signs(EQ16).structure_matrix
-    p = Parameters(preload=0.5)
     preload = [R(1, 2) / max(abs(x) for x in A.col(j)) for j in range(3)]
     exact = solve_torques(A, tau, preload=preload).drive_torques
-    xi = redundant_controller(EQ16, p).allocate([float(x) for x in tau])
+    xi = redundant_controller(EQ16, Parameters(preload=0.5)).allocate([float(x) for x in tau])
     assert np.allclose(xi, [float(x) for x in exact], rtol=1e-12, atol=1e-12)
     assert (xi >= np.array([float(x) for x in preload]) - 1e-12).all()
     assert np.allclose(np.array(A.tolist(), dtype=float) @ xi, tau)
+
+
+K4 = np.array([[3.0, -2, -4, 0], [-1.5, 4, 0, -5]])  # K4_SPEC's A with its senses redefined
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(-50, 50), min_size=2, max_size=2), st.floats(0.1, 2))
+def test_least_norm_allocation_matches_a_general_solver(tau, preload):
+    # k = n + 2: the active-set closed form against scipy's SLSQP on min ½‖ξ‖², Aξ = τ, ξ ≥ ξ_min
+    tau, low = np.array(tau), np.full(4, preload)
+    xi, active = least_norm_allocation(K4, tau, low)
+    ref = minimize(lambda x: 0.5 * x @ x, np.full(4, 10.0), jac=lambda x: x, method="SLSQP",
+                   constraints=[{"type": "eq", "fun": lambda x: K4 @ x - tau, "jac": lambda x: K4}],
+                   bounds=[(preload, None)] * 4, options={"ftol": 1e-14, "maxiter": 500})
+    assert np.allclose(K4 @ xi, tau) and (xi >= low - 1e-9).all()
+    feasible = np.allclose(K4 @ ref.x, tau, atol=1e-7) and (ref.x >= low - 1e-7).all()
+    assert feasible or not ref.success
+    if feasible:  # ours is at least as short as any feasible point the general solver found ...
+        assert xi @ xi <= ref.x @ ref.x + 1e-7
+    if ref.success:  # ... and the same point when it converged (the programme is strictly convex)
+        assert np.allclose(xi, ref.x, atol=1e-5 * (1 + np.abs(ref.x).max()))
+    assert all(abs(xi[j] - preload) < 1e-9 for j in active)
+
+
+def test_the_motor_senses_of_a_wide_matrix_give_a_positive_null_vector():
+    A, flipped = motor_senses(load_spec_text(K4_SPEC).numeric_structure_matrix())
+    assert np.array(A.tolist(), dtype=float).tolist() == K4.tolist() and flipped == (1,)
+    # a positive null vector of the flipped A, by hand: 3·2 − 2·1 − 4·1 = 0, −1.5·2 + 4·1 − 5/5 = 0
+    assert list(A * sympy.Matrix([2, 1, 1, R(1, 5)])) == [0, 0]
+
+
+def load_spec_text(text):
+    from synthesis.spec import spec_from_text
+
+    return spec_from_text(text)
 
 
 def test_trajectory_reference_is_a_rest_to_rest_quintic():
@@ -173,10 +316,12 @@ def test_trajectory_reference_is_a_rest_to_rest_quintic():
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: simulate([[1, 1, 1, 1], [0, 1, 1, 2]], "redundant", bidirectional_moves([0, 0], [1, 1])), r"k = n \+ 1"),
+        (lambda: simulate([[1, 1, 1], [0, 1, 1], [1, 0, 1]], "redundant", bidirectional_moves([0] * 3, [1] * 3)), r"k >= n \+ 1"),
         (lambda: simulate([["a", 1]], "redundant", bidirectional_moves([0], [1])), "tooth numbers"),
         (lambda: simulate(TRAIN, "hybrid", bidirectional_moves([0], [1])), "conventional or redundant"),
         (lambda: simulate(TRAIN, "redundant", bidirectional_moves([0, 0], [1, 1])), "coordinates"),
+        (lambda: simulate(TRAIN, "redundant", bidirectional_moves([0], [1]), lose_drive=(3, 0.1)), "not one of 1..2"),
+        (lambda: simulate(TRAIN, "conventional", bidirectional_moves([0], [1]), lose_drive=(1, 0.1)), "redundant"),
         (lambda: Parameters(backlash=-1), "backlash"),
         (lambda: Parameters(stiffness=0), "positive"),
         (lambda: Trajectory(((0.0,),)), "two or more"),
@@ -187,37 +332,61 @@ def test_bad_input(call, message):
         call()
 
 
-def _cli(*argv, A=TRAIN):
-    parser = argparse.ArgumentParser()
-    add_simulate_arguments(parser)
-    return run_simulate(parser.parse_args(list(argv)), A)
-
-
 SHORT = '{"goal": [0.2], "cycles": 1, "move_time": 0.2, "dwell": 0.05}'
 
 
-def test_cli_json_is_the_documented_contract_and_deterministic(tmp_path):
+@pytest.fixture
+def train_spec(tmp_path):
+    path = tmp_path / "train.toml"
+    path.write_text(TRAIN_SPEC)
+    return str(path)
+
+
+@pytest.mark.slow
+def test_cli_json_is_the_documented_contract_and_deterministic(tmp_path, capsys, train_spec):
     a, b = tmp_path / "a.json", tmp_path / "b.json"
-    assert _cli("--trajectory", SHORT, "--format", "json", "--out", str(a)) == 0
-    _cli("--trajectory", SHORT, "--format", "json", "--out", str(b))
+    for out in (a, b):
+        assert run_cli(capsys, "simulate", train_spec, "--trajectory", SHORT, "--format", "json", "--out", str(out)) \
+            == (0, "", "")
     assert a.read_bytes() == b.read_bytes()
     data = json.loads(a.read_text())
     assert list(data) == ["structure_matrix", "parameters", "trajectory", "simulations", "repeatability_ratio"]
+    assert data["structure_matrix"] == [["-2", "-3"]]
     assert [s["controller"] for s in data["simulations"]] == ["conventional", "redundant"]
     conventional, redundant = data["simulations"]
     assert redundant["structure_matrix"] == [["-2", "3"]]  # motor senses normalised (Eq. 17)
     assert [line["contact_losses"] for line in redundant["lines"]] == [0, 0]
     assert conventional["lines"][0]["contact_losses"] > 0
     assert len(conventional["end_positions"]) == 2 and data["repeatability_ratio"][0] > 1
+    # the new keys: no tip on the Fig. 1 follower, no lost drive
+    assert redundant["tip_repeatability"] is None and redundant["lost_drive"] is None
+    assert data["parameters"]["line_damping"] == 0.7
 
 
-def test_cli_text_and_png(tmp_path, capsys):
-    _cli("--trajectory", SHORT, "--controller", "redundant")
-    text = capsys.readouterr().out
+@pytest.mark.slow
+def test_cli_text_and_png(tmp_path, capsys, train_spec):
+    status, text, err = run_cli(capsys, "simulate", train_spec, "--trajectory", SHORT, "--controller", "redundant")
+    assert status == 0 and err == ""
     assert "redundant: max tracking error" in text and "line 2: 0 contact losses" in text
+    assert "conventional" not in text
     png = tmp_path / "s.png"
-    _cli("--trajectory", SHORT, "--format", "png", "--out", str(png))
+    assert run_cli(capsys, "simulate", train_spec, "--trajectory", SHORT, "--format", "png", "--out", str(png))[0] == 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # 900 × 600 pixels (9 × 6 in at 100 dpi): the IHDR chunk's width and height
+    assert int.from_bytes(png.read_bytes()[16:20], "big") == 900 and int.from_bytes(png.read_bytes()[20:24], "big") == 600
+
+
+def test_the_plot_legends_sit_beside_the_curves_and_theta_d_is_a_subscript():
+    t = bidirectional_moves([0.0], [0.2], cycles=1, move_time=0.2, dwell=0.1)
+    fig = plot_simulations([simulate(TRAIN, name, t, samples=100) for name in ("conventional", "redundant")])
+    fig.canvas.draw()
+    for ax in fig.axes:
+        legend, box = ax.get_legend().get_window_extent(), ax.get_window_extent()
+        assert legend.x0 >= box.x1  # right of the axes: it covers no curve
+    top = fig.axes[0]
+    assert top.get_ylabel() == r"max $|\theta_d - \theta|$ (rad)"  # mathtext: d is a subscript
+    assert [line.get_label() for line in fig.axes[1].get_lines()][:3] == \
+        ["conventional, line 1", "redundant, line 1", "redundant, line 2"]
 
 
 @pytest.mark.parametrize(
@@ -228,8 +397,62 @@ def test_cli_text_and_png(tmp_path, capsys):
         (["--trajectory", "[1"], "malformed JSON"),
         (["--parameters", '{"backlash": "wide"}'], "must be numbers"),
         (["--trajectory", '{"cycles": 0.5}'], "integer"),
+        (["--lose-drive", "2"], "J@T"),
+        (["--lose-drive", "x@1"], "J@T"),
+        (["--lose-drive", "5@1"], "not one of 1..2"),
     ],
 )
-def test_cli_bad_input(argv, message):
-    with pytest.raises(InputError, match=message):
-        _cli(*argv)
+def test_cli_bad_input(capsys, train_spec, argv, message):
+    status, out, err = run_cli(capsys, "simulate", train_spec, *argv)
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1 and message in err, err
+
+
+def test_losing_a_drive_of_the_train_loses_backlash_control(capsys, train_spec):
+    # k = n + 1: the one drive left must push both ways, so its mesh unloads at each reversal,
+    # as the fail-safe table says
+    status, out, _ = run_cli(capsys, "simulate", train_spec, "--controller", "redundant", "--format", "json",
+                             "--trajectory", SHORT, "--lose-drive", "2@0.1")
+    (sim,) = json.loads(out)["simulations"]
+    lost = sim["lost_drive"]
+    assert status == 0 and lost["drive"] == 2 and lost["time"] == 0.1
+    assert lost["failsafe_backlash_control"] is False and lost["backlash_control_kept"] is False
+    assert lost["contact_losses_after"][0] > 1
+
+
+@pytest.fixture(scope="module")
+def k4_runs(tmp_path_factory):
+    path = tmp_path_factory.mktemp("k4") / "k4.toml"
+    path.write_text(K4_SPEC)
+    A = load_spec(path).numeric_structure_matrix()
+    t = bidirectional_moves([0.0, 0.0], [0.5, -0.5], cycles=1)
+    return path, A, t
+
+
+@pytest.mark.slow
+def test_a_k_n_plus_2_arm_by_columns_keeps_every_mesh_loaded_also_after_losing_a_drive(k4_runs):
+    _, A, t = k4_runs
+    intact = simulate(A, "redundant", t)
+    assert intact.contact_losses == (0, 0, 0, 0) and intact.line_torques.min() > 0
+    for drive in (1, 2, 3, 4):
+        s = simulate(A, "redundant", t, lose_drive=(drive, 1.0))
+        assert s.failsafe_backlash_control is True and s.backlash_control_kept is True, (drive, s.losses_after(1.0))
+        # no remaining line lost contact before the loss either, and the lost one did not matter before it
+        assert all(c == 0 for c in np.subtract(s.contact_losses, s.losses_after(1.0)))
+
+
+@pytest.mark.slow
+def test_the_spatial_arm_redundant_against_conventional(capsys):
+    # about the upright pose, where gravity does not preload joints 2 and 3: the conventional
+    # drives rattle on every joint, the redundant ones never lose contact
+    traj = json.dumps({"start": [0, 1.5708, 0], "goal": [0.3, 1.2708, 0.3], "cycles": 1, "move_time": 0.3,
+                       "dwell": 0.3})
+    status, out, _ = run_cli(capsys, "simulate", str(EXAMPLES / "spatial-arm.toml"), "--format", "json",
+                             "--trajectory", traj)
+    data = json.loads(out)
+    conventional, redundant = data["simulations"]
+    assert status == 0
+    assert [line["contact_losses"] for line in redundant["lines"]] == [0, 0, 0, 0]
+    assert all(line["contact_losses"] >= 4 for line in conventional["lines"])
+    assert all(c > r for c, r in zip(conventional["repeatability"], redundant["repeatability"]))
+    assert all(ratio > 1 for ratio in data["repeatability_ratio"])
+    assert len(redundant["tip_repeatability"]) == 3

@@ -331,6 +331,8 @@ def compare(A, trajectory: Trajectory, *, arm=None, controllers=("conventional",
     (['conventional', 'redundant'], True)
     """
     A = sympy.ImmutableMatrix(A)
+    if lose_drive is not None and not 1 <= lose_drive[0] <= A.cols:
+        raise InputError(f"--lose-drive: drive {lose_drive[0]} is not one of 1..{A.cols}")
     plant = _plant(arm, A.rows)
     sims = tuple(simulate(A, name, trajectory, arm=plant, parameters=parameters, samples=samples,
                           lose_drive=lose_drive if name == "redundant" else None) for name in controllers)
