@@ -30,7 +30,7 @@ from synthesis.simulate import (
     redundant_controller,
     simulate,
 )
-from synthesis.spec import load_spec
+from synthesis.spec import load_spec, spec_from_text
 from synthesis.statics import normalize_signs, solve_torques
 
 EXAMPLES = Path(__file__).parents[1] / "examples"
@@ -290,16 +290,10 @@ def test_least_norm_allocation_matches_a_general_solver(tau, preload):
 
 
 def test_the_motor_senses_of_a_wide_matrix_give_a_positive_null_vector():
-    A, flipped = motor_senses(load_spec_text(K4_SPEC).numeric_structure_matrix())
+    A, flipped = motor_senses(spec_from_text(K4_SPEC).numeric_structure_matrix())
     assert np.array(A.tolist(), dtype=float).tolist() == K4.tolist() and flipped == (1,)
     # a positive null vector of the flipped A, by hand: 3·2 − 2·1 − 4·1 = 0, −1.5·2 + 4·1 − 5/5 = 0
     assert list(A * sympy.Matrix([2, 1, 1, R(1, 5)])) == [0, 0]
-
-
-def load_spec_text(text):
-    from synthesis.spec import spec_from_text
-
-    return spec_from_text(text)
 
 
 def test_trajectory_reference_is_a_rest_to_rest_quintic():

@@ -11,8 +11,6 @@ Modules, in the order a run goes through them:
 
 :mod:`~synthesis.simulate.plant`
     the arm (M q̈ + h = τ) and its lines with a lumped dead zone each;
-:mod:`~synthesis.simulate.meshes`
-    the per-mesh alternative, each mesh of the mechanism graph with its own dead zone;
 :mod:`~synthesis.simulate.control`
     computed torque and its allocation to k ≥ n + 1 drives (Eq. 11), active line damping;
 :mod:`~synthesis.simulate.trajectory`
@@ -34,7 +32,14 @@ synthesis.dynamics : the arm models.
 synthesis.failsafe : the lost-drive table a lost-drive run is checked against.
 """
 
-from .control import Controller, conventional_controller, least_norm_allocation, motor_senses, redundant_controller
+from .control import (
+    Controller,
+    conventional_controller,
+    drive_law,
+    least_norm_allocation,
+    motor_senses,
+    redundant_controller,
+)
 from .integrate import Response, equilibrium, integrate
 from .plant import (
     Model,
@@ -54,6 +59,6 @@ from .trajectory import Trajectory, bidirectional_moves
 __all__ = [
     "Parameters", "NumericArm", "numeric_model", "constant_inertia", "default_arm", "Model", "line_model",
     "line_ratios", "energy", "Controller", "motor_senses", "least_norm_allocation", "redundant_controller",
-    "conventional_controller", "Trajectory", "bidirectional_moves", "Response", "equilibrium", "integrate",
+    "conventional_controller", "drive_law", "Trajectory", "bidirectional_moves", "Response", "equilibrium", "integrate",
     "Simulation", "simulate", "simulate_spec", "spec_arm", "Comparison", "compare", "plot_simulations",
 ]

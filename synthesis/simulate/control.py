@@ -32,15 +32,15 @@ excited where the allocation kinks (the drive at the preload changes) and at
 the jerk steps that end each quintic move.  Allocating τ with the reflected
 motor inertia inside it (the first round) let the mesh torque f = ξ − Jφ̈
 undershoot ξ_min: the README's fast move (0.5 rad in 0.15 s) lost contact
-4 times at ξ_min = 0.5 N·m.  Measured on that move
-(benchmarks/bench_simulate.py): active damping alone (−c_j δ̇_j) keeps
-contact but resists every load change and the tracking error grows 3 to 14
-times; feedforward through the motor and line dynamics alone loses no
-contact (least line torque 0.29 N·m); with the redundant controller's
-active damping on top (c_j = 2ζ√(K_j J_j) − C_j, ζ = ``line_damping``,
-acting only on the deflection rate the plan does not ask for) the least
-line torque is 0.46 N·m.  Both are used.  The conventional controller has
-the same feedforward and no line damping.
+4 times at ξ_min = 0.5 N·m (least line torque −0.24 N·m, tracking error
+0.36 mrad).  Measured on that move (benchmarks/bench_simulate.py): active
+damping alone (−c_j δ̇_j) keeps contact (0.41 N·m) but resists every load
+change, and the tracking error grows to 4.9 mrad; feedforward through the
+motor and line dynamics alone keeps contact (0.29 N·m, 0.30 mrad); with the
+redundant controller's active damping on top (c_j = 2ζ√(K_j J_j) − C_j,
+ζ = ``line_damping``, acting only on the deflection rate the plan does not
+ask for) the least line torque is 0.48 N·m at 0.41 mrad.  Both are used.
+The conventional controller has the same feedforward and no line damping.
 
 A lost drive (``lost``) delivers no torque; the others take its share.  With
 k − 1 ≥ n + 1 drives left and a positive null vector among them the preload

@@ -24,8 +24,11 @@ reflected through its ratio r_j = max_i |A_ij|: b_j = r_j b, K_j = K/r_j²,
 C_j = C/r_j², J_j = J/r_j², ξ_min,j = ξ_min/r_j, so a conventional joint
 (A = I) and a redundant line compare on equal hardware.  For the Fig. 1 train
 the model is exact (two meshes on the follower, Eq. 2); for a longer line it
-lumps the line's meshes into one dead zone reflected to the motor
-(:mod:`synthesis.simulate.meshes` keeps them apart).
+lumps the line's meshes into one dead zone reflected to the motor.  With
+massless intermediate gear bodies, meshes m in series with play b_m and
+stiffness K_m (at wheel q_m, turned ρ_m times slower than the motor) lump
+into b_j = Σ ρ_m b_m and 1/K_j = Σ ρ_m²/K_m at the motor; a per-mesh model
+(each mesh of the mechanism graph its own dead zone) is not built yet.
 
 References
 ----------
