@@ -152,6 +152,9 @@ class Controller:
     line_gain : numpy array (k), c_j of the active line damping (motor side)
     pseudo_inverse : numpy array (k × n), A⁺ from the exact A
     null_vector : numpy array (k) or None, μ > 0 from the exact A when k = n + 1
+
+    Two small caches live on each controller (never shared): the last active
+    set of each set of lost drives (the warm start) and their senses.
     """
 
     name: str

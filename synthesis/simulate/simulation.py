@@ -171,7 +171,7 @@ class Simulation:
         return "\n".join(out) + "\n"
 
 
-def _plant(arm, n: int) -> NumericArm:
+def _plant(arm: NumericArm | Arm | None, n: int) -> NumericArm:
     if arm is None:
         return constant_inertia() if n == 1 else numeric_model(default_arm(n))
     if isinstance(arm, Arm):
@@ -319,7 +319,8 @@ class Comparison:
         return "".join(out)
 
 
-def compare(A, trajectory: Trajectory, *, arm=None, controllers=("conventional", "redundant"),
+def compare(A, trajectory: Trajectory, *, arm: NumericArm | Arm | None = None,
+            controllers: tuple[str, ...] = ("conventional", "redundant"),
             parameters: Parameters = Parameters(), samples: int = 1000,
             lose_drive: tuple[int, float] | None = None) -> Comparison:
     """Simulate each controller on the same arm and moves; a lost drive applies to the redundant one.
@@ -339,7 +340,7 @@ def compare(A, trajectory: Trajectory, *, arm=None, controllers=("conventional",
     return Comparison(A, parameters, trajectory, sims)
 
 
-def simulate_spec(spec, trajectory: Trajectory, *, controllers=("conventional", "redundant"),
+def simulate_spec(spec, trajectory: Trajectory, *, controllers: tuple[str, ...] = ("conventional", "redundant"),
                   parameters: Parameters = Parameters(), samples: int = 1000,
                   lose_drive: tuple[int, float] | None = None) -> Comparison:
     """:func:`compare` on a mechanism spec: its exact A (Eq. 16) and its arm (:func:`spec_arm`).
