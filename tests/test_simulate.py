@@ -394,6 +394,10 @@ def test_the_plot_legends_sit_beside_the_curves_and_theta_d_is_a_subscript():
         (["--lose-drive", "2"], "J@T"),
         (["--lose-drive", "x@1"], "J@T"),
         (["--lose-drive", "5@1"], "not one of 1..2"),
+        (["--lose-drive", "1@nan"], "finite time"),
+        (["--trajectory", '{"goal": [NaN]}'], "finite numbers"),
+        (["--trajectory", '{"move_time": Infinity}'], "both finite"),
+        (["--parameters", '{"preload": Infinity}'], "finite number"),
     ],
 )
 def test_cli_bad_input(capsys, train_spec, argv, message):

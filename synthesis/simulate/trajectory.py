@@ -49,8 +49,10 @@ class Trajectory:
     def __post_init__(self) -> None:
         if len(self.waypoints) < 2 or len({len(w) for w in self.waypoints}) != 1:
             raise InputError("a trajectory needs two or more waypoints of one length")
-        if not self.move_time > 0 or not self.dwell >= 0:
-            raise InputError("move_time must be positive and dwell not negative")
+        if not np.isfinite(np.array(self.waypoints, dtype=float)).all():
+            raise InputError("the trajectory's waypoints must be finite numbers")
+        if not 0 < self.move_time < np.inf or not 0 <= self.dwell < np.inf:
+            raise InputError("move_time must be positive and dwell not negative, both finite")
 
     @functools.cached_property
     def points(self) -> np.ndarray:
