@@ -4,8 +4,9 @@ Run ``python benchmarks/bench_gears.py``.  For each case it prints the
 solutions found (or the reason), the best train's gears and largest tooth,
 the wall time and the peak Python heap (tracemalloc, a second run).
 Targets: every case under 5 s and 200 MiB on the 2-core reference machine;
-a target that cannot be realised answers at once when a prime or the stage
-range rules it out, and within the budget otherwise.
+a target that cannot be realised answers at once (under 2 s) when a prime or
+the stage range rules it out, and within the budget otherwise (budget 2000:
+under 2 s; these two limits were wall-clock asserts in tests/test_gears.py).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ CASES = [
     ("3 stages, largest tooth 113 (-25538/1001)", "g2s-2", [[1, 1, 0], [1, 0, "-25538/1001"]], {}),
     ("impossible: prime 127", "g2s-2", [[1, 1, 0], ["127/64", 0, 1]], {}),
     ("impossible: -5000 beyond 12^3", "g2s-2", [[1, 1, 0], [1, 0, -5000]], {}),
+    ("budget 2000 runs out (-25538/1001)", "g2s-2", [[1, 1, 0], [1, 0, "-25538/1001"]], {"budget": 2000}),
     ("tolerance 1e-4, sqrt(2) and sqrt(3)", "g2s-2", [[1, 1, 0], ["sqrt(2)", 0, "sqrt(3)"]], {"tolerance": "0.0001"}),
     ("3-DOF g2se-6, Eq. 16-like reductions", "g2se-6", None, {}),
     ("g3-2, two lines ending on link 2", "g3-2", [[2, 3, 5], ["3/2", "7/3", 0]], {}),

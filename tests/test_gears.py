@@ -3,7 +3,6 @@
 import itertools
 import json
 import math
-import time
 import tomllib
 from fractions import Fraction
 from pathlib import Path
@@ -15,7 +14,8 @@ from hypothesis import strategies as st
 from sympy import Rational as R
 
 from synthesis import InputError
-from synthesis.gears import _best_combinations, _key, _Piece, parse_teeth, plot_sweep, realise, stage_ratios, sweep
+from synthesis.gears import parse_teeth, plot_sweep, realise, spec_toml, stage_ratios, sweep, train_spec
+from synthesis.gears.search import ComponentTrain, best_combinations
 from synthesis.kinematics import substitute_teeth
 from synthesis.mechanism import wheels
 from synthesis.patterns import admissible_patterns, pattern_from_name
@@ -110,16 +110,29 @@ def test_a_train_is_beaten_or_matched_by_the_best_for_its_own_matrix(name, data)
     assert (best.gears, best.largest) <= (len(teeth), max(teeth.values(), default=0))
 
 
-pieces = st.builds(lambda w, t: _Piece(((t, t),) * w, Fraction(1), 2 * w), st.integers(0, 3), st.integers(10, 14))
+pieces = st.builds(lambda w, t: ComponentTrain(((t, t),) * w, Fraction(1), 2 * w), st.integers(0, 3), st.integers(10, 14))
+
+
+def documented_key(unit):
+    """The module's ranking, written out from its docstring: gears, largest tooth, then the parts in order.
+
+    A component ranks by (wheels, largest tooth, sum of teeth, meshes); a line
+    or a choice of lines by (total wheels, largest tooth, its parts' keys).
+    """
+    if isinstance(unit, ComponentTrain):
+        teeth = [t for mesh in unit.meshes for t in mesh]
+        return (unit.wheels, max(teeth, default=0), sum(teeth), unit.meshes)
+    keys = [documented_key(u) for u in unit]
+    return (sum(k[0] for k in keys), max(k[1] for k in keys), tuple(keys))
 
 
 @settings(max_examples=40, deadline=None)
 @given(st.lists(st.lists(st.tuples(pieces, pieces), min_size=1, max_size=4), min_size=1, max_size=3), st.integers(1, 6))
 def test_the_best_combinations_are_those_of_a_full_sort(lines, limit):
-    lines = [sorted(options, key=_key) for options in lines]
-    full = sorted(itertools.product(*lines), key=_key)[:limit]
-    found = _best_combinations(lines, limit)
-    assert [_key(c) for c in found] == [_key(c) for c in full]
+    lines = [sorted(options, key=documented_key) for options in lines]
+    full = sorted(itertools.product(*lines), key=documented_key)[:limit]
+    found = best_combinations(lines, limit)
+    assert [documented_key(c) for c in found] == [documented_key(c) for c in full]
 
 
 def topology(text):
@@ -178,10 +191,69 @@ def test_a_product_of_stage_ratios_is_found_again(stages):
     assert max(max(p) for p in found[0]) <= max(max(p) for p in stages)
 
 
+def brute_force_ranking(ratio, teeth):
+    """Every two-stage train of ``ratio`` ranked by (largest tooth, sum of teeth, train), by plain enumeration.
+
+    A train pairs the larger driven wheel with the larger driving one, each stage (driven, driving).
+    """
+    by_product = {}
+    for b in itertools.combinations_with_replacement(teeth, 2):
+        by_product.setdefault(math.prod(b), []).append(b)
+    trains = set()
+    for driving_product, drivings in by_product.items():
+        driven_product = Fraction(driving_product) * ratio
+        if driven_product.denominator != 1:
+            continue
+        for a in by_product.get(driven_product.numerator, []):
+            for b in drivings:
+                trains.add(tuple(sorted(zip(sorted(a, reverse=True), sorted(b, reverse=True)), reverse=True)))
+    return sorted(trains, key=lambda t: (max(max(p) for p in t), sum(map(sum, t)), t))
+
+
+def test_the_ranking_of_21_over_4_in_two_stages_is_by_largest_then_sum():
+    expected = brute_force_ranking(Fraction(21, 4), range(10, 121))[:4]
+    assert len(expected) == 4 and max(expected[0][0]) < max(expected[-1][0]) + 1
+    assert stage_ratios(R(21, 4), 2, range(10, 121), limit=4) == (expected, None)
+
+
+def test_a_tolerance_search_lists_each_ratio_once_with_its_smallest_gears():
+    """Issue 17: 29:41 and 58:82 are one ratio; only the smaller pair is listed."""
+    teeth, target = range(10, 121), sympy.Matrix([[1, 1, 0], [R(-29, 41), 0, 1]])
+    result = realise(G2S2, target, teeth, tolerance=R(1, 100), limit=10, max_stages=1, internal=False)
+    check_solutions(result, target, teeth, 1, R(1, 100))
+    matrices = [s.structure_matrix for s in result.solutions]
+    assert len(set(matrices)) == len(matrices) == 10
+    for s in result.solutions:
+        spec = spec_from_text(s.spec)
+        driving, driven = spec.teeth["N1"], spec.teeth["N2"]
+        ratio = Fraction(driven, driving)  # A21 = N2/N1 for the one external mesh of line 1
+        g = next(g for g in itertools.count(1) if min(ratio.numerator, ratio.denominator) * g >= 10)
+        assert (driven, driving) == (ratio.numerator * g, ratio.denominator * g)
+
+
+@pytest.mark.parametrize("name", ["experimental-arm.toml", "spatial-arm.toml", "one-dof.toml"])
+def test_the_spec_writer_round_trips_through_the_reader(name):
+    spec = load_spec(ARM.parent / name)
+    again = spec_from_text(spec_toml(spec))
+    assert again.numeric_structure_matrix() == spec.numeric_structure_matrix()
+    assert (again.teeth, again.module, again.offsets, again.pattern) == (spec.teeth, spec.module, spec.offsets, spec.pattern)
+    assert again.requirements == spec.requirements
+
+
+def test_a_train_built_as_a_value_is_the_spec_it_writes():
+    result = realise(G2S2, EQ16, range(10, 121), limit=3, module=1, offsets=[50])
+    for s in result.solutions:
+        assert s.value.numeric_structure_matrix() == s.structure_matrix == EQ16
+        assert spec_toml(s.value) == s.spec
+        assert spec_from_text(s.spec).numeric_structure_matrix() == EQ16
+    built = train_spec(G2S2, (), ((10, 80),))
+    assert built.numeric_structure_matrix() == sympy.Matrix([[1, 1, 0], [-8, 0, 1]])
+
+
 @pytest.mark.parametrize("budget", [500, 2000, 3000, 4000])
 def test_stage_ratios_say_when_the_budget_cut_them_short(budget):
-    full, why = stage_ratios(R(1024, 25), 2, range(10, 121), limit=3)
-    assert why is None and len(full) == 3
+    full = brute_force_ranking(Fraction(1024, 25), range(10, 121))[:3]
+    assert stage_ratios(R(1024, 25), 2, range(10, 121), limit=3) == (full, None)
     part, why = stage_ratios(R(1024, 25), 2, range(10, 121), limit=3, budget=budget)
     assert part == full[: len(part)]  # the best below the largest tooth reached
     assert (why is None) == (part == full)
@@ -190,20 +262,16 @@ def test_stage_ratios_say_when_the_budget_cut_them_short(budget):
 
 
 def test_a_prime_too_large_for_any_tooth_is_the_reason():
-    start = time.monotonic()
     result = realise(G2S2, [[1, 1, 0], ["127/64", 0, 1]], range(10, 121))
     assert result.solutions == ()
     assert "step on link 1" in result.reason and "prime factor 127" in result.reason
-    assert time.monotonic() - start < 2
 
 
 def test_too_large_a_reduction_and_the_budget_are_reasons():
     result = realise(G2S2, [[1, 1, 0], [1, 0, -5000]], range(10, 121))
     assert "motor reduction A[2] = -5000" in result.reason and "1728" in result.reason
-    start = time.monotonic()
     result = realise(G2S2, [[1, 1, 0], [1, 0, "-25538/1001"]], range(10, 121), budget=2000)
     assert result.solutions == () and "budget of 2000 ran out" in result.reason
-    assert time.monotonic() - start < 2
 
 
 def within_sqrt_2(x, tol):
@@ -303,3 +371,23 @@ def test_cli_sweep_outputs_are_deterministic(capsys, tmp_path):
         assert run(capsys, *args, "--format", "svg", "--out", str(tmp_path / name))[0] == 0
         svgs.append((tmp_path / name).read_bytes())
     assert svgs[0] == svgs[1] and svgs[0].startswith(b"<?xml")
+
+
+#: ``synthesis gears`` output for Eq. 16 with module 1 and offset 50, as the single-module explorer wrote it.
+EQ16_OFFSET_50_JSON = r'''{
+  "solutions": [
+    {
+      "spec": "name = \"gear train for g2s-2\"\nmodule = 1\noffsets = [50]\npattern = \"g2s-2\"\n\n[[line]]\ndrive = 1\nidlers = [{ link = 1, kind = \"simple\" }]\nreductions = 2\n\n[[line]]\ndrive = 2\nreductions = 2\n\n[[line]]\ndrive = 3\nreductions = 3\n\n[teeth]\nN1 = 10\nN2 = 64\nN3 = 10\nN4 = 64\nN5 = 80\nN6 = 10\nN7 = 10\nN8 = 10\nN9 = 64\nN10 = 10\nN11 = 64\nN12 = 10\nN13 = 32\nN14 = 10\nN15 = 30\nN16 = 10\nN17 = 25\n",
+      "gears": 17,
+      "largest": 80,
+      "error": "0"
+    }
+  ]
+}
+'''
+
+
+def test_cli_json_is_byte_identical_to_the_single_module_explorer(capsys):
+    status, out, _ = run(capsys, "gears", "--pattern", "g2s-2", "--target", "[[40.96,40.96,0],[5.12,0,-24]]",
+                         "--module", "1", "--offsets", "[50]", "--limit", "1", "--format", "json")
+    assert status == 0 and out == EQ16_OFFSET_50_JSON

@@ -69,9 +69,9 @@ def _run_search(args) -> int:
     if offsets is not None and not isinstance(offsets, (list, tuple)):
         raise InputError("--offsets must be a JSON list, e.g. '[50]'")
     result = realise(
-        pattern, parse_matrix(args.target, "--target"), parse_teeth(args.teeth), args.max_stages,
-        args.tolerance, args.limit, module, offsets, not args.no_internal, args.budget,
-        spec if args.fixed_train else None,
+        pattern, parse_matrix(args.target, "--target"), parse_teeth(args.teeth), max_stages=args.max_stages,
+        tolerance=args.tolerance, limit=args.limit, module=module, offsets=offsets, internal=not args.no_internal,
+        budget=args.budget, train=spec if args.fixed_train else None,
     )
     emit(to_json(result.to_dict()) if args.format == "json" else result.text(), args.out)
     return 0 if result.solutions else 1
