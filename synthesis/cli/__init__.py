@@ -38,6 +38,7 @@ COMMANDS = {
     "report": "report",
     "gears": "gears",
     "simulate": "simulate",
+    "design": "design",
 }
 
 

@@ -1,0 +1,44 @@
+"""``synthesis design REQ.toml``: the best buildable gear train of every admissible pattern for a requirement."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..design import design, read_requirement, write_design_folder
+from ..io import InputError
+from ._common import Progress, emit, to_json
+
+
+def register(commands) -> None:
+    d = commands.add_parser(
+        "design",
+        help="search every admissible pattern for the best buildable gear train that meets a requirement",
+        description="For every admissible pattern of the requirement's n and k: the continuous optimum of A "
+        "(Eq. 25 ratings under the motor speed limit, which it saturates), realised in tooth numbers by the "
+        "gear explorer's tolerance search, then recomputed exactly from the spec (A, Eq. 17 senses, Eq. 25 "
+        "ratings, motor speeds, fail-safe class). Designs are ranked by the objective, then gears, then moving "
+        "actuators; Pareto-optimal ones over (total, gears, moving actuators) are marked. Exit status 1 when no "
+        "pattern gives a design (the reasons are listed).",
+    )
+    d.add_argument("requirement", metavar="REQ.toml", help="the requirement file (see docs or examples/requirement-2dof.toml)")
+    d.add_argument("--objective", choices=["total", "max"], default="total", help="minimise the total rating or the largest (default total)")
+    d.add_argument("--top", type=int, default=3, metavar="K", help="designs shown in text and given a spec and report in --out (default 3)")
+    d.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes (default 1)")
+    d.add_argument("--format", choices=["text", "json", "md", "latex"], default="text", help="output format (default text)")
+    d.add_argument("--out", metavar="DIR", help="write a folder: tables (Markdown, LaTeX, PDF), pareto.svg, top K specs and reports")
+    d.set_defaults(func=run_design)
+
+
+def run_design(args: argparse.Namespace) -> int:
+    if args.top < 1:
+        raise InputError(f"--top must be at least 1, got {args.top}")
+    requirement = read_requirement(args.requirement)
+    with Progress("patterns") as bar:
+        result = design(requirement, objective=args.objective, jobs=args.jobs, progress=bar.step)
+    if args.out:
+        write_design_folder(result, args.out, top=args.top)
+    else:
+        text = {"json": lambda: to_json(result.to_dict()), "md": result.to_markdown, "latex": result.to_latex,
+                "text": lambda: result.to_text(args.top)}[args.format]()
+        emit(text, None)
+    return 0 if result.feasible else 1

@@ -1,0 +1,240 @@
+"""Realise each pattern's continuous optimum in tooth numbers, recompute it exactly, and rank.
+
+For each admissible pattern the continuous optimum
+(:func:`~synthesis.design.optimum.continuous_optimum`) is scaled by 1 − δ
+(δ = 1/50) and realised through the gear explorer's tolerance search
+(:func:`synthesis.gears.realise`) with the absolute tolerance
+δ·V / max_j Σ_{i∈j} W_i, so that every realised train still meets the motor
+speed limit: Σ_i |a_ij| W_i ≤ (1 − δ)V + tol·Σ_i W_i ≤ V.  Each train is then
+**recomputed exactly from its spec**: A from its circuits (Eq. 15 → 16), the
+motor senses of Eq. 17, the Eq. 25 ratings (the LP for k > n + 1), the
+worst motor speeds Σ_i |a_ij| W_i and the fail-safe class (Sec. 7).  The
+pattern's design is the train with the least objective, then fewest gears.
+Those exact numbers are what is reported, never the continuous optimum.
+
+Criteria per design (DESIGN.md §10): total and largest rating, motor
+speeds, gears and the largest gear, actuators carried by moving links (a
+motor on axis s > 1 rides on link s − 1), coupling (non-zeros) and whether
+backlash control survives the loss of a drive.  The designs are ranked by
+the objective, then gears, then moving actuators, and the Pareto-optimal
+ones over (total, gears, moving actuators) are marked.
+
+References
+----------
+.. [1] Chang & Tsai 1993: Eq. 15–17, Eq. 25, Sec. 3 (the compromise between
+   mechanical complexity, inertia load and coupling), Sec. 7 (fail-safe).
+
+See Also
+--------
+synthesis.design.optimum : the continuous optimum.
+synthesis.gears.search : the tolerance search.
+synthesis.design.output : tables, plot and folder of the ranked designs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing
+from dataclasses import dataclass
+from fractions import Fraction
+
+import sympy
+
+from ..failsafe import failsafe
+from ..gears import realise, spec_toml
+from ..gears.specs import line_trains
+from ..io import InputError, exact_rows, exact_str
+from ..patterns import Pattern, admissible_patterns
+from ..sizing import box_vertices, size_actuators
+from ..spec import MechanismSpec
+from ..statics import normalize_signs
+from .optimum import continuous_optimum
+from .requirement import Requirement
+
+__all__ = ["Design", "Rejection", "design_pattern", "exact_design", "pareto_front", "search_designs", "DELTA"]
+
+#: The speed margin the target keeps, so that the tolerance search cannot exceed the limit.
+DELTA = sympy.Rational(1, 50)
+#: Trains realised per pattern, then compared exactly.
+TRAINS = 4
+
+
+@dataclass(frozen=True)
+class Design:
+    """One buildable design, every number recomputed exactly from ``spec``.
+
+    ``actuator_limits`` are the Eq. 25 ratings for the sign-normalised A
+    (``flipped`` lists the motors whose sense Eq. 17 redefines);
+    ``motor_speeds`` the worst |φ̇_j| = Σ_i |a_ij| W_i; ``failsafe`` whether
+    backlash control survives the loss of any one drive.
+    """
+
+    pattern: str
+    spec: str
+    structure_matrix: sympy.ImmutableMatrix
+    flipped: tuple
+    actuator_limits: tuple
+    motor_speeds: tuple
+    gears: int
+    largest_gear: int
+    moving_actuators: int
+    nonzeros: int
+    failsafe: bool
+    rank: int = 0
+    pareto: bool = False
+
+    @property
+    def total(self) -> sympy.Rational:
+        """Σ ξ̂_j."""
+        return sum(self.actuator_limits, sympy.Integer(0))
+
+    @property
+    def largest(self) -> sympy.Rational:
+        """max ξ̂_j."""
+        return max(self.actuator_limits)
+
+    def to_dict(self) -> dict:
+        """The JSON contract of issue 12, and the structure matrix, largest rating, senses and fail-safe class."""
+        return {"pattern": self.pattern, "rank": self.rank, "spec": self.spec,
+                "actuator_limits": [exact_str(x) for x in self.actuator_limits], "total": exact_str(self.total),
+                "motor_speeds": [exact_str(x) for x in self.motor_speeds], "gears": self.gears,
+                "largest_gear": self.largest_gear, "moving_actuators": self.moving_actuators,
+                "nonzeros": self.nonzeros, "pareto": self.pareto,
+                "largest": exact_str(self.largest), "structure_matrix": exact_rows(self.structure_matrix),
+                "flipped_drives": list(self.flipped), "backlash_control_after_loss": self.failsafe}
+
+
+@dataclass(frozen=True)
+class Rejection:
+    """A pattern without a design, and why."""
+
+    pattern: str
+    reason: str
+
+    def to_dict(self) -> dict:
+        return {"pattern": self.pattern, "reason": self.reason}
+
+
+def exact_design(spec: MechanismSpec, requirement: Requirement, *, objective: str = "total") -> Design:
+    """Recompute a design exactly from its spec: A from the circuits, Eq. 17, Eq. 25, speeds, fail-safe.
+
+    Raises InputError when the drives cannot all be loaded (a zero in μ, or no bias for k > n + 1).
+
+    >>> from pathlib import Path
+    >>> import synthesis
+    >>> from synthesis.spec import load_spec
+    >>> from synthesis.design.requirement import requirement_from_text
+    >>> r = requirement_from_text('dof = 2\\n[requirements]\\nbox = [100, 50]\\njoint_speed = [1, 1]\\n'
+    ...                           '[motor]\\nmax_speed = 50\\n[gears]\\nteeth = "10..100"\\nmax_stages = 2')
+    >>> paper = exact_design(load_spec(Path(synthesis.__file__).parents[1] / "examples" / "experimental-arm.toml"), r)
+    >>> [str(x) for x in paper.actuator_limits], paper.total, paper.motor_speeds
+    (['625/64', '3125/256', '125/48'], 18875/768, (1152/25, 1024/25, 24))
+    """
+    A = spec.numeric_structure_matrix()
+    n, k = A.shape
+    corners = box_vertices(list(requirement.box))
+    if k == n + 1:
+        normalized = normalize_signs(A)
+        An, flipped = normalized.structure_matrix, normalized.flipped_drives
+    else:
+        An, flipped = A, ()
+    sizing = size_actuators(An, corners, objective)
+    speeds = tuple(sum((abs(A[i, j]) * requirement.joint_speed[i] for i in range(n)), sympy.Integer(0)) for j in range(k))
+    lost = failsafe(An, domains=False)
+    columns = spec.pattern.columns
+    return Design(spec.pattern.name, spec_toml(spec), A, tuple(flipped), tuple(sizing.actuator_limits), speeds,
+                  len(spec.teeth), max(spec.teeth.values()), sum(1 for s, _ in columns if s > 1),
+                  spec.pattern.nonzeros, all(x.backlash_control for x in lost))
+
+
+def _target(optimum, requirement: Requirement) -> tuple[list, sympy.Rational]:
+    """The realisation target (1 − δ)·A*, rational, and the absolute tolerance δ·V / max_j Σ_{i∈j} W_i."""
+    scale = 1 - DELTA
+    target = [[scale * sympy.Rational(Fraction(v).limit_denominator(10**4)) for v in row] for row in optimum.structure_matrix]
+    widest = max(sum(requirement.joint_speed[i - 1] for i in range(s, e + 1)) for s, e in optimum.pattern.columns)
+    return target, DELTA * requirement.max_speed / widest
+
+
+def _objective(design: Design, objective: str):
+    return design.total if objective == "total" else design.largest
+
+
+def design_pattern(pattern: Pattern, requirement: Requirement, *, objective: str = "total") -> Design | Rejection:
+    """The best buildable design of one pattern, or the reason there is none."""
+    optimum = continuous_optimum(pattern, requirement, objective=objective)
+    if optimum.value >= 1e299:
+        return Rejection(pattern.name, "no choice of ratios loads every drive (a zero in the null vector)")
+    target, tol = _target(optimum, requirement)
+    found = realise(pattern, target, requirement.teeth, max_stages=requirement.max_stages, tolerance=tol, limit=TRAINS,
+                    module=requirement.module, offsets=requirement.offsets)
+    if not found.solutions:
+        return Rejection(pattern.name, f"no train within {requirement.max_stages} stages reaches the optimum ratios: {found.reason}")
+    trains, why = list(found.solutions), []
+    if not requirement.idlers:
+        trains = [t for t in trains if not any(line.idlers for line in line_trains(t.value))]
+        why += [] if trains else ["every train near the optimum needs idlers (gears.idlers = false)"]
+    if requirement.max_gears is not None:
+        trains = [t for t in trains if t.gears <= requirement.max_gears]
+        why += [] if trains else [f"every train near the optimum has more than {requirement.max_gears} gears"]
+    designs = []
+    for train in trains:
+        try:
+            d = exact_design(train.value, requirement, objective=objective)
+        except InputError as err:
+            why.append(f"the realised train cannot load every drive: {err}")
+            continue
+        if any(v > requirement.max_speed for v in d.motor_speeds):
+            why.append("the realised train exceeds the motor speed limit")
+            continue
+        if requirement.max_torque is not None and d.largest > requirement.max_torque:
+            why.append(f"the motor speed limit leaves no torque margin: the least largest rating {exact_str(d.largest)} "
+                       f"exceeds max_torque {exact_str(requirement.max_torque)}")
+            continue
+        designs.append(d)
+    if not designs:
+        return Rejection(pattern.name, why[-1] if why else "no train")
+    return min(designs, key=lambda d: (_objective(d, objective), d.gears, d.largest_gear))
+
+
+def pareto_front(designs: list[Design]) -> list[bool]:
+    """Which designs no other beats in (total, gears, moving actuators): no worse in all, better in one.
+
+    >>> pareto_front([])
+    []
+    """
+    keys = [(d.total, d.gears, d.moving_actuators) for d in designs]
+    return [not any(all(o <= s for o, s in zip(other, mine)) and other != mine for other in keys) for mine in keys]
+
+
+def _work(args: tuple) -> Design | Rejection:
+    pattern, requirement, objective = args
+    return design_pattern(pattern, requirement, objective=objective)
+
+
+def search_designs(requirement: Requirement, *, objective: str = "total", jobs: int = 1, progress=None) -> tuple[list, list]:
+    """Every admissible pattern's design or rejection: (ranked designs, rejections in catalog order).
+
+    ``progress`` is called once per pattern done (a :class:`synthesis.cli._common.Progress` step).
+    """
+    if objective not in ("total", "max"):
+        raise InputError(f"the objective is 'total' or 'max', got {objective!r}")
+    if not isinstance(jobs, int) or jobs < 1:
+        raise InputError(f"--jobs must be a positive integer, got {jobs!r}")
+    work = [(p, requirement, objective) for p in admissible_patterns(requirement.dof, requirement.drives)]
+    results = []
+    if jobs == 1:
+        for item in work:
+            results.append(_work(item))
+            if progress:
+                progress()
+    else:
+        with multiprocessing.get_context("fork").Pool(jobs) as pool:
+            for result in pool.imap(_work, work, chunksize=1):
+                results.append(result)
+                if progress:
+                    progress()
+    designs = sorted((r for r in results if isinstance(r, Design)),
+                     key=lambda d: (_objective(d, objective), d.gears, d.moving_actuators, d.pattern))
+    front = pareto_front(designs)
+    ranked = [dataclasses.replace(d, rank=i, pareto=p) for i, (d, p) in enumerate(zip(designs, front), start=1)]
+    return ranked, [r for r in results if isinstance(r, Rejection)]

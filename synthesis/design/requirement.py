@@ -1,0 +1,195 @@
+"""The requirement of ``synthesis design``: a TOML file read strictly into a frozen value.
+
+::
+
+    dof = 2
+    drives = 3                 # optional, default dof + 1; k > n + 1 allowed
+    [requirements]
+    box = [80, 40]             # joint torques |tau_i| <= T_i, N m
+    joint_speed = [2, 1.5]     # |thetadot_i| <= W_i, rad/s
+    [motor]
+    max_speed = 120            # rad/s at every motor shaft
+    max_torque = 5             # optional: reject designs that need more
+    [gears]
+    teeth = "15..100"
+    max_stages = 2             # per component (reduction, or step with its idlers)
+    module = 1                 # optional, with offsets
+    offsets = [50]
+    max_gears = 20             # optional
+    idlers = true              # optional: false forbids simple and compound idlers
+
+Every key is checked; an unknown key, a missing one or a bad value raises
+:class:`~synthesis.io.InputError` naming the file and the key.  The
+end-effector form of ``[requirements]`` (``pose``, ``accel``, ``vel`` with an
+``[arm]``) is recognised and refused with a message saying so: the design
+search sizes for a joint-torque box only.
+
+References
+----------
+.. [1] Chang & Tsai 1993, Sec. 5: the required joint-torque box of Eq. 25;
+   φ̇ = Aᵀθ̇ (Eq. 4–5) for the motor speeds.
+
+See Also
+--------
+synthesis.design.optimum : the continuous optimum for a requirement.
+synthesis.sizing.requirements_from_table : the ``[requirements]`` of a mechanism spec.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import sympy
+
+from ..gears import parse_teeth
+from ..io import InputError, exact_str
+
+__all__ = ["Requirement", "read_requirement", "requirement_from_text"]
+
+_KEYS = {"": {"dof", "drives", "requirements", "motor", "gears"},
+         "requirements": {"box", "joint_speed"},
+         "motor": {"max_speed", "max_torque"},
+         "gears": {"teeth", "max_stages", "module", "offsets", "max_gears", "idlers"}}
+_EFFECTOR = {"pose", "accel", "vel", "workspace", "arm"}
+
+
+@dataclass(frozen=True)
+class Requirement:
+    """What the arm must do and what gears may be used (DESIGN.md §10).
+
+    Numbers are exact rationals.  ``offsets`` and ``module`` are both given
+    or both None; ``max_torque`` and ``max_gears`` are None when not limited.
+
+    >>> r = requirement_from_text('dof = 2\\n[requirements]\\nbox = [100, 50]\\njoint_speed = [1, 1]\\n'
+    ...                           '[motor]\\nmax_speed = 50\\n[gears]\\nteeth = "10..100"\\nmax_stages = 2')
+    >>> r.drives, r.box, r.teeth[-1]
+    (3, (100, 50), 100)
+    """
+
+    dof: int
+    drives: int
+    box: tuple
+    joint_speed: tuple
+    max_speed: sympy.Rational
+    teeth: tuple
+    max_stages: int
+    max_torque: sympy.Rational | None = None
+    module: sympy.Rational | None = None
+    offsets: tuple | None = None
+    max_gears: int | None = None
+    idlers: bool = True
+
+    def to_dict(self) -> dict:
+        """The requirement as JSON: exact numbers as strings."""
+        out = {"dof": self.dof, "drives": self.drives, "box": [exact_str(t) for t in self.box],
+               "joint_speed": [exact_str(w) for w in self.joint_speed], "max_speed": exact_str(self.max_speed),
+               "max_torque": None if self.max_torque is None else exact_str(self.max_torque),
+               "teeth": f"{self.teeth[0]}..{self.teeth[-1]}" if self.teeth == tuple(range(self.teeth[0], self.teeth[-1] + 1))
+               else ",".join(map(str, self.teeth)),
+               "max_stages": self.max_stages}
+        if self.module is not None:
+            out["module"], out["offsets"] = exact_str(self.module), [exact_str(a) for a in self.offsets]
+        if self.max_gears is not None:
+            out["max_gears"] = self.max_gears
+        out["idlers"] = self.idlers
+        return out
+
+
+def read_requirement(path) -> Requirement:
+    """Read a requirement file (see the module notes)."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"cannot read requirement {path}: {getattr(err, 'strerror', None) or err}") from None
+    return requirement_from_text(text, str(path))
+
+
+def _number(value, where: str, *, positive: bool = True) -> sympy.Rational:
+    if isinstance(value, bool) or not isinstance(value, (int, sympy.Rational)):
+        raise InputError(f"{where} must be a number, got {value!r}")
+    if positive and value <= 0:
+        raise InputError(f"{where} must be positive, got {value}")
+    return sympy.Rational(value)
+
+
+def _numbers(value, n: int, where: str) -> tuple:
+    if not isinstance(value, list) or len(value) != n:
+        raise InputError(f"{where} must be a list of {n} numbers (one per joint), got {value!r}")
+    return tuple(_number(v, f"{where}[{i}]") for i, v in enumerate(value, start=1))
+
+
+def _integer(value, where: str, low: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise InputError(f"{where} must be an integer >= {low}, got {value!r}")
+    return value
+
+
+def _table(data: dict, key: str, source: str) -> dict:
+    table = data.get(key)
+    if not isinstance(table, dict):
+        raise InputError(f"{source}: [{key}] is required and must be a table")
+    for k in table:
+        if k in _EFFECTOR and key == "requirements":
+            raise InputError(f"{source}: requirements.{k}: the end-effector form (pose/accel/vel with [arm]) "
+                             "is not supported by design yet; give the joint-torque box")
+        if k not in _KEYS[key]:
+            raise InputError(f"{source}: unknown key {key}.{k} (allowed: {', '.join(sorted(_KEYS[key]))})")
+    return table
+
+
+def requirement_from_text(text: str, source: str = "<string>") -> Requirement:
+    """Read a requirement from TOML text.
+
+    >>> requirement_from_text('dof = 2\\ncolour = 1')
+    Traceback (most recent call last):
+    ...
+    synthesis.io.InputError: <string>: unknown key colour (allowed: dof, drives, gears, motor, requirements)
+    """
+    try:
+        data = tomllib.loads(text, parse_float=sympy.Rational)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"{source}: malformed TOML: {err}") from None
+    except (TypeError, ValueError):
+        raise InputError(f"{source}: numbers must be finite (no nan or inf)") from None
+    for k in data:
+        if k in _EFFECTOR:
+            raise InputError(f"{source}: [{k}]: the end-effector form is not supported by design yet; give the joint-torque box")
+        if k not in _KEYS[""]:
+            raise InputError(f"{source}: unknown key {k} (allowed: {', '.join(sorted(_KEYS['']))})")
+    try:
+        n = _integer(data.get("dof"), "dof", 1)
+        k = _integer(data.get("drives", n + 1), "drives", n + 1)
+        need, motor, gears = (_table(data, key, source) for key in ("requirements", "motor", "gears"))
+        for table, key, keys in ((need, "requirements", ("box", "joint_speed")), (motor, "motor", ("max_speed",)),
+                                 (gears, "gears", ("teeth", "max_stages"))):
+            for name in keys:
+                if name not in table:
+                    raise InputError(f"{key}.{name} is required")
+        if not isinstance(gears["teeth"], str):
+            raise InputError(f"gears.teeth must be a string LOW..HIGH or A,B,C, got {gears['teeth']!r}")
+        if ("module" in gears) != ("offsets" in gears):
+            raise InputError("gears.module and gears.offsets go together: give both or neither")
+        offsets = None
+        if "offsets" in gears:
+            offsets = _numbers(gears["offsets"], n - 1, "gears.offsets") if n > 1 else ()
+        idlers = gears.get("idlers", True)
+        if not isinstance(idlers, bool):
+            raise InputError(f"gears.idlers must be true or false, got {idlers!r}")
+        return Requirement(
+            n, k, _numbers(need["box"], n, "requirements.box"), _numbers(need["joint_speed"], n, "requirements.joint_speed"),
+            _number(motor["max_speed"], "motor.max_speed"), parse_teeth(gears["teeth"]),
+            _integer(gears["max_stages"], "gears.max_stages", 1),
+            max_torque=_number(motor["max_torque"], "motor.max_torque") if "max_torque" in motor else None,
+            module=_number(gears["module"], "gears.module") if "module" in gears else None, offsets=offsets,
+            max_gears=_integer(gears["max_gears"], "gears.max_gears", 1) if "max_gears" in gears else None,
+            idlers=idlers)
+    except InputError as err:
+        raise InputError(f"{source}: {err}") from None
+
+
+def speed_span(requirement: Requirement) -> float:
+    """The largest ratio magnitude one component reaches: (largest / smallest tooth) ** max_stages."""
+    return math.pow(requirement.teeth[-1] / requirement.teeth[0], requirement.max_stages)
