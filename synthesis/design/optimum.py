@@ -89,6 +89,10 @@ def _normal(M: np.ndarray) -> np.ndarray:
 def float_ratings(A: np.ndarray, box: np.ndarray, objective: str = "total") -> np.ndarray:
     """The least ratings ξ̂ for the box in floats (Eq. 25 for k = n + 1, else the LP); inf when none load.
 
+    For k = n + 1 the motor senses are those of Eq. 17 (the closed form does
+    not depend on column signs); for k > n + 1 the LP is solved for every
+    choice of senses (drive 1 kept) and the best is taken.
+
     >>> A = np.array([[40.96, -40.96, 0], [5.12, 0, -24]])
     >>> np.round(float_ratings(A, np.array([100.0, 50.0])), 6)
     array([ 9.765625, 12.207031,  2.604167])
@@ -103,7 +107,10 @@ def float_ratings(A: np.ndarray, box: np.ndarray, objective: str = "total") -> n
                 along = abs(c @ A[:, d])
                 out[d] = max(out[d], math.inf if along < 1e-12 * (1 + need) else need / along)
         return out
-    return _programme(A, box, objective)
+    reduce = np.sum if objective == "total" else np.max
+    tries = [_programme(A * np.array((1.0,) + senses), box, objective)
+             for senses in itertools.product((1.0, -1.0), repeat=k - 1)]  # the motor senses (Eq. 17 for k > n + 1)
+    return min(tries, key=lambda r: float(reduce(r)))
 
 
 def _programme(A: np.ndarray, box: np.ndarray, objective: str) -> np.ndarray:

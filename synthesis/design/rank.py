@@ -34,6 +34,7 @@ synthesis.design.output : tables, plot and folder of the ranked designs.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import multiprocessing
 from dataclasses import dataclass
 from fractions import Fraction
@@ -47,7 +48,7 @@ from ..io import InputError, exact_rows, exact_str
 from ..patterns import Pattern, admissible_patterns
 from ..sizing import box_vertices, size_actuators
 from ..spec import MechanismSpec
-from ..statics import normalize_signs
+from ..statics import normalize_signs, unidirectional_controllability
 from .optimum import continuous_optimum
 from .requirement import Requirement
 
@@ -136,15 +137,35 @@ def exact_design(spec: MechanismSpec, requirement: Requirement, *, objective: st
     if k == n + 1:
         normalized = normalize_signs(A)
         An, flipped = normalized.structure_matrix, normalized.flipped_drives
+        sizing = size_actuators(An, corners, objective)
     else:
-        An, flipped = A, ()
-    sizing = size_actuators(An, corners, objective)
+        An, flipped, sizing = _best_senses(A, corners, objective)
     speeds = tuple(sum((abs(A[i, j]) * requirement.joint_speed[i] for i in range(n)), sympy.Integer(0)) for j in range(k))
     lost = failsafe(An, domains=False)
     columns = spec.pattern.columns
     return Design(spec.pattern.name, spec_toml(spec), A, tuple(flipped), tuple(sizing.actuator_limits), speeds,
                   len(spec.teeth), max(spec.teeth.values()), sum(1 for s, _ in columns if s > 1),
                   spec.pattern.nonzeros, all(x.backlash_control for x in lost))
+
+
+def _best_senses(A, corners, objective: str):
+    """k > n + 1: the motor senses (drive 1 kept) whose LP sizing is least; InputError when none can be loaded."""
+    best, why = None, "no choice of motor senses keeps every drive unidirectional"
+    for flips in itertools.product((1, -1), repeat=A.cols - 1):
+        signs = sympy.diag(1, *flips)
+        if not unidirectional_controllability(A * signs).controllable:
+            continue
+        try:
+            sizing = size_actuators(A * signs, corners, objective)
+        except (InputError, sympy.SympifyError) as err:  # SympifyError: an infeasible LP in sizing (issue 17)
+            why = str(err)
+            continue
+        value = sum(sizing.actuator_limits) if objective == "total" else max(sizing.actuator_limits)
+        if best is None or value < best[0]:
+            best = (value, sympy.ImmutableMatrix(A * signs), tuple(j for j, f in enumerate(flips, start=2) if f < 0), sizing)
+    if best is None:
+        raise InputError(why)
+    return best[1:]
 
 
 def _target(optimum, requirement: Requirement) -> tuple[list, sympy.Rational]:

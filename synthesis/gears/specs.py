@@ -34,7 +34,7 @@ import sympy
 from ..construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
 from ..io import InputError
 from ..mechanism import Mechanism
-from ..patterns import Pattern
+from ..patterns import Pattern, pattern_from_name
 from ..spec import MechanismSpec
 
 __all__ = ["LineTrain", "derived_mechanism", "train_spec", "line_trains", "line_steps", "spec_toml", "decimal_text"]
@@ -196,6 +196,21 @@ def _table(title: str, table: dict, array: bool = False) -> str:
     return out
 
 
+def _pattern_line(pattern: Pattern) -> str:
+    """``pattern = "name"``, or ``columns = [...]`` when the name reads back as another pattern (g3-1 is n = 2).
+
+    >>> from synthesis.patterns import check_pattern
+    >>> _pattern_line(check_pattern([[1, 1, 1]]).pattern)
+    'columns = [[1, 1], [1, 1], [1, 1]]'
+    """
+    try:
+        if pattern_from_name(pattern.name) == pattern:
+            return f'pattern = "{pattern.name}"'
+    except InputError:
+        pass
+    return "columns = [" + ", ".join(f"[{s}, {e}]" for s, e in pattern.columns) + "]"
+
+
 def spec_toml(spec: MechanismSpec) -> str:
     """The TOML text of a spec: name, pattern, module, offsets, the derived lines, the teeth.
 
@@ -228,7 +243,7 @@ def spec_toml(spec: MechanismSpec) -> str:
         head += f"module = {decimal_text(spec.module)}\n"
     if spec.offsets is not None:
         head += "offsets = [" + ", ".join(decimal_text(a) for a in spec.offsets) + "]\n"
-    body = [f'pattern = "{spec.pattern.name}"']
+    body = [_pattern_line(spec.pattern)]
     for line in line_trains(spec):
         if not line.plain:
             body += _line_table(line)

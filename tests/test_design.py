@@ -1,0 +1,222 @@
+"""synthesis design: requirement → continuous optimum → realised trains → exact designs (issue 12)."""
+
+import itertools
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.optimize import linprog
+from sympy import Rational as R
+
+from synthesis.design import continuous_optimum, float_ratings, requirement_from_text
+from synthesis.patterns import pattern_from_name
+from synthesis.sizing import box_vertices, size_actuators
+from synthesis.spec import spec_from_text
+from synthesis.statics import normalize_signs
+from test_cli_patterns import run_exit as run
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "requirement-2dof.toml"
+EQ16 = sympy.Matrix([[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]])
+
+
+def requirement_text(box="[100, 50]", speed="[1, 1]", max_speed="50", extra_motor="", teeth="10..100", stages=3,
+                     head="dof = 2", extra_gears=""):
+    return (f"{head}\n[requirements]\nbox = {box}\njoint_speed = {speed}\n[motor]\nmax_speed = {max_speed}\n{extra_motor}"
+            f'[gears]\nteeth = "{teeth}"\nmax_stages = {stages}\n{extra_gears}')
+
+
+@pytest.fixture(scope="module")
+def example_json():
+    from synthesis.cli import main
+    import contextlib
+    import io
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        status = main(["design", str(EXAMPLE), "--format", "json"])
+    return status, json.loads(buf.getvalue())
+
+
+def paper_total():
+    """Eq. 16 → Eq. 17 → Eq. 25 for the box [100, 50], and the paper's worst motor speeds at |θ̇| <= 1."""
+    limits = size_actuators(normalize_signs(EQ16).structure_matrix, box_vertices([100, 50])).actuator_limits
+    speeds = [sum(abs(EQ16[i, j]) for i in range(2)) for j in range(3)]
+    return sum(limits), speeds
+
+
+def test_the_paper_train_is_feasible_and_the_best_g2s_2_design_is_strictly_better(example_json):
+    status, data = example_json
+    total, speeds = paper_total()
+    assert total == R(18875, 768) and max(speeds) <= 50  # the paper's train meets the requirement
+    assert status == 0
+    g2s2 = next(d for d in data["designs"] if d["pattern"] == "g2s-2")
+    assert R(g2s2["total"]) < total  # strictly: the limit 50 leaves headroom over 46.08, 40.96, 24
+    assert R(g2s2["total"]) < total * R(1, 2)
+
+
+def test_every_admissible_pattern_is_a_design_or_rejected(example_json):
+    _, data = example_json
+    names = sorted([d["pattern"] for d in data["designs"]] + [r["pattern"] for r in data["rejected"]])
+    assert names == ["g2s-1", "g2s-2", "g3-1", "g3-2"]
+    assert [d["rank"] for d in data["designs"]] == list(range(1, len(data["designs"]) + 1))
+    assert [sorted(d)[:11] for d in data["designs"]][0] == sorted(
+        ["pattern", "rank", "spec", "actuator_limits", "total", "motor_speeds", "gears", "largest_gear",
+         "moving_actuators", "nonzeros", "pareto", "largest", "structure_matrix", "flipped_drives",
+         "backlash_control_after_loss"])[:11]
+
+
+def test_every_design_re_read_from_its_spec_has_its_numbers(example_json, tmp_path, capsys):
+    _, data = example_json
+    box, W, V = [100, 50], [1, 1], 50
+    for d in data["designs"]:
+        path = tmp_path / f"{d['pattern']}.toml"
+        path.write_text(d["spec"])
+        status, out, _ = run(capsys, "mechanism", str(path), "--format", "json")
+        assert status == 0
+        A = sympy.Matrix([[R(x) for x in row] for row in json.loads(out)["structure_matrix"]["numeric"]])
+        assert A == sympy.Matrix([[R(x) for x in row] for row in d["structure_matrix"]])
+        assert A == spec_from_text(d["spec"]).numeric_structure_matrix()
+        speeds = [sum(abs(A[i, j]) * W[i] for i in range(2)) for j in range(3)]
+        assert [str(s) for s in speeds] == d["motor_speeds"] and max(speeds) <= V
+        limits = size_actuators(normalize_signs(A).structure_matrix, box_vertices(box)).actuator_limits
+        assert [str(x) for x in limits] == d["actuator_limits"] and str(sum(limits)) == d["total"]
+        teeth = spec_from_text(d["spec"]).teeth
+        assert d["gears"] == len(teeth) and d["largest_gear"] == max(teeth.values())
+        assert set(teeth.values()) <= set(range(10, 101))
+        assert d["moving_actuators"] == sum(1 for s, _ in pattern_from_name(d["pattern"]).columns if s > 1)
+
+
+def test_the_ranking_and_the_pareto_marks(example_json):
+    _, data = example_json
+    keys = [(R(d["total"]), d["gears"], d["moving_actuators"]) for d in data["designs"]]
+    assert [k[0] for k in keys] == sorted(k[0] for k in keys)
+    for d, mine in zip(data["designs"], keys):
+        beaten = any(all(o <= m for o, m in zip(other, mine)) and other != mine for other in keys)
+        assert d["pareto"] == (not beaten)
+
+
+def lp_ratings(A, box):
+    """The least total ratings by an LP of our own: per box corner some 0 <= xi <= xi_hat with A xi = tau.
+
+    A (2 x 3) is first sign-normalised: mu = row 1 x row 2, and each column with mu_j < 0 flipped (Eq. 17).
+    """
+    A = A * np.sign(np.cross(A[0], A[1]))
+    n, k = A.shape
+    corners = [np.array(s) * box for s in itertools.product((-1, 1), repeat=n)]
+    size = k + k * len(corners)
+    A_eq, b_eq, A_ub = [], [], []
+    for v, tau in enumerate(corners):
+        for r in range(n):
+            row = np.zeros(size)
+            row[k + k * v:k + k * (v + 1)] = A[r]
+            A_eq.append(row)
+            b_eq.append(tau[r])
+        for j in range(k):
+            row = np.zeros(size)
+            row[k + k * v + j], row[j] = 1, -1
+            A_ub.append(row)
+    res = linprog(np.r_[np.ones(k), np.zeros(size - k)], A_ub=A_ub, b_ub=np.zeros(len(A_ub)), A_eq=A_eq, b_eq=b_eq,
+                  bounds=[(0, None)] * size, method="highs")
+    return res.fun
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(0.2, 5), min_size=4, max_size=4), st.lists(st.sampled_from([-1, 1]), min_size=4, max_size=4))
+def test_the_closed_form_ratings_agree_with_a_linear_programme(mags, signs):
+    a = [m * s for m, s in zip(mags, signs)]
+    A = np.array([[a[0], a[1], 0.0], [a[2], 0.0, a[3]]])  # g2s-2
+    box = np.array([100.0, 50.0])
+    assert float(np.sum(float_ratings(A, box))) == pytest.approx(lp_ratings(A, box), rel=1e-6)
+
+
+def test_the_continuous_optimum_matches_a_brute_force_grid():
+    """g2s-2 on the speed limits: column 1 is (V p / W1, ±V (1 − p) / W2), columns 2, 3 are V / W_i."""
+    requirement = requirement_from_text(requirement_text(speed="[2, 1]", max_speed="60"))
+    best = continuous_optimum(pattern_from_name("g2s-2"), requirement)
+    box, W, V = np.array([100.0, 50.0]), [2.0, 1.0], 60.0
+    grid = min(lp_ratings(np.array([[g1 * V * p / W[0], V / W[0], 0], [g2 * V * (1 - p) / W[1], 0, V / W[1]]]), box)
+               for p in np.linspace(0.005, 0.995, 199) for g1 in (-1, 1) for g2 in (-1, 1))
+    assert best.value <= grid + 1e-9
+    assert best.value == pytest.approx(grid, rel=2e-3)
+    A = np.array(best.structure_matrix)
+    assert [abs(A[:, j]) @ W for j in range(3)] == pytest.approx([V] * 3)  # the optimum saturates every motor
+
+
+def test_k_greater_than_n_plus_1_uses_the_linear_programme(capsys, tmp_path):
+    path = tmp_path / "req.toml"
+    path.write_text(requirement_text(box="[10]", speed="[1]", max_speed="20", head="dof = 1\ndrives = 3", stages=2))
+    status, out, _ = run(capsys, "design", str(path), "--format", "json")
+    data = json.loads(out)
+    assert status == 0 and data["designs"]
+    for d in data["designs"]:
+        A = spec_from_text(d["spec"]).numeric_structure_matrix()
+        senses = sympy.diag(*[-1 if j in d["flipped_drives"] else 1 for j in range(1, 4)])
+        limits = size_actuators(A * senses, box_vertices([10])).actuator_limits
+        assert [str(x) for x in limits] == d["actuator_limits"]
+        assert all(abs(a) <= 20 for a in A)
+        # no other choice of senses needs less in total (drive 1 kept)
+        for flips in itertools.product((1, -1), repeat=2):
+            try:
+                other = size_actuators(A * sympy.diag(1, *flips), box_vertices([10])).actuator_limits
+            except Exception:
+                continue
+            assert sum(other) >= sum(limits)
+
+
+def test_an_infeasible_requirement_is_status_1_with_reasons(capsys, tmp_path):
+    path = tmp_path / "req.toml"
+    path.write_text(requirement_text(extra_motor="max_torque = 1\n"))
+    status, out, _ = run(capsys, "design", str(path), "--format", "json")
+    data = json.loads(out)
+    assert status == 1 and data["designs"] == []
+    assert sorted(r["pattern"] for r in data["rejected"]) == ["g2s-1", "g2s-2", "g3-1", "g3-2"]
+    assert all("motor speed limit leaves no torque margin" in r["reason"] for r in data["rejected"])
+    path.write_text(requirement_text(teeth="10..12", stages=1))
+    status, out, _ = run(capsys, "design", str(path))
+    assert status == 1 and out.startswith("no design meets the requirement")
+    assert out.count("no train within 1 stages") == 4
+
+
+@pytest.mark.parametrize("text, words", [
+    (requirement_text() + "colour = 1\n", "unknown key gears.colour"),
+    (requirement_text().replace("dof = 2", "dof = 2\nspeed = 3"), "unknown key speed"),
+    (requirement_text().replace("max_speed = 50", ""), "motor.max_speed is required"),
+    (requirement_text(box="[100]"), "requirements.box must be a list of 2 numbers"),
+    (requirement_text(box="[100, nan]"), "finite"),
+    (requirement_text(teeth="50..10"), "is empty"),
+    (requirement_text().replace("box = [100, 50]", 'box = [100, 50]\npose = ["pi/6", "pi/2"]'), "end-effector form"),
+    (requirement_text(extra_gears="module = 1\n"), "module and gears.offsets go together"),
+    (requirement_text(head="dof = 2\ndrives = 2"), "drives must be an integer >= 3"),
+    ("dof = [", "malformed TOML"),
+])
+def test_a_bad_requirement_is_one_line_and_status_2(capsys, tmp_path, text, words):
+    path = tmp_path / "req.toml"
+    path.write_text(text)
+    status, out, err = run(capsys, "design", str(path))
+    assert status == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and words in err and "Traceback" not in err
+
+
+def test_a_missing_requirement_file_is_status_2(capsys, tmp_path):
+    status, _, err = run(capsys, "design", str(tmp_path / "none.toml"))
+    assert status == 2 and "cannot read requirement" in err
+
+
+@pytest.mark.slow
+def test_the_out_folder_and_jobs(capsys, tmp_path, example_json):
+    out = tmp_path / "designs"
+    status, _, _ = run(capsys, "design", str(EXAMPLE), "--out", str(out), "--top", "1", "--jobs", "2")
+    assert status == 0
+    names = sorted(p.name for p in out.iterdir())
+    first = example_json[1]["designs"][0]
+    stem = f"01-{first['pattern']}"
+    assert {"designs.md", "designs.tex", "designs.pdf", "pareto.svg", "design.json", f"{stem}.toml", f"{stem}-report"} <= set(names)
+    assert json.loads((out / "design.json").read_text()) == example_json[1]  # --jobs 2 gives the same answer
+    spec = spec_from_text((out / f"{stem}.toml").read_text())
+    assert spec.requirements == {"box": [100, 50]}
+    assert (out / f"{stem}-report" / "report.md").exists()
+    assert (out / "pareto.svg").read_bytes().startswith(b"<?xml")
+    assert first["pattern"] in (out / "designs.md").read_text()
