@@ -57,7 +57,7 @@ def design(requirement: Requirement, *, objective: str = "total", jobs: int = 1,
     ...                           '[motor]\\nmax_speed = 20\\n[gears]\\nteeth = "10..100"\\nmax_stages = 2')
     >>> best = design(r).designs[0]
     >>> best.pattern, [str(x) for x in best.motor_speeds], round(float(best.total), 3)
-    ('g2-1', ['484/25', '99/5'], 1.021)
+    ('g2-1', ['484/25', '99/5'], 1.022)
 
     The optimum 10/20 + 10/20 = 1 saturates both motors at 20 rad/s; the
     realised train keeps the 2 % speed margin of the tolerance search.

@@ -44,6 +44,7 @@ synthesis.sizing.size_actuators : the exact Eq. 25 and its linear programme.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -56,8 +57,10 @@ from .requirement import Requirement, speed_span
 
 __all__ = ["Optimum", "float_ratings", "column_directions", "continuous_optimum"]
 
-#: Starts of the Nelder–Mead search per sign class (the first is the simplex centre).
-STARTS = 3
+#: Random points that screen each sign class; the best classes are then searched by Nelder–Mead.
+SCREEN = 24
+#: Sign classes searched, and Nelder–Mead starts in each (the best screened points).
+CLASSES, STARTS = 3, 2
 
 
 @dataclass(frozen=True)
@@ -86,6 +89,28 @@ def _normal(M: np.ndarray) -> np.ndarray:
     return np.array([(-1) ** r * np.linalg.det(np.delete(M, r, axis=0)) for r in range(n)])
 
 
+@functools.cache
+def _pairs(k: int) -> tuple:
+    """Per facet pair (i, j): the drives i, j and the other columns, as index arrays."""
+    pairs = list(itertools.combinations(range(k), 2))
+    others = np.array([[s for s in range(k) if s not in p] for p in pairs], dtype=int).reshape(len(pairs), k - 2)
+    return np.array(pairs, dtype=int), others
+
+
+def _normals(A: np.ndarray, others: np.ndarray) -> np.ndarray:
+    """The cofactor normal c ⊥ the columns ``others[p]`` of A, one row per facet pair p."""
+    n = A.shape[0]
+    if n == 1:
+        return np.ones((len(others), 1))
+    if n == 2:
+        col = A[:, others[:, 0]]
+        return np.stack([col[1], -col[0]], axis=1)
+    if n == 3:
+        (a1, a2, a3), (b1, b2, b3) = A[:, others[:, 0]], A[:, others[:, 1]]
+        return np.stack([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1], axis=1)
+    return np.array([_normal(A[:, row]) for row in others])
+
+
 def float_ratings(A: np.ndarray, box: np.ndarray, objective: str = "total") -> np.ndarray:
     """The least ratings ξ̂ for the box in floats (Eq. 25 for k = n + 1, else the LP); inf when none load.
 
@@ -99,13 +124,14 @@ def float_ratings(A: np.ndarray, box: np.ndarray, objective: str = "total") -> n
     """
     n, k = A.shape
     if k == n + 1:
+        pairs, others = _pairs(k)  # the facet pair omitting drives i and j bounds both
+        C = _normals(A, others)
+        need = np.abs(C) @ box
         out = np.zeros(k)
-        for i, j in itertools.combinations(range(k), 2):  # the facet pair omitting drives i and j bounds both
-            c = _normal(A[:, [s for s in range(k) if s not in (i, j)]])
-            need = abs(c) @ box
-            for d in (i, j):
-                along = abs(c @ A[:, d])
-                out[d] = max(out[d], math.inf if along < 1e-12 * (1 + need) else need / along)
+        for side in (0, 1):
+            along = np.abs(np.einsum("pr,rp->p", C, A[:, pairs[:, side]]))
+            ratio = np.where(along > 1e-12 * (1 + need), need / np.maximum(along, 1e-300), math.inf)
+            np.maximum.at(out, pairs[:, side], ratio)
         return out
     reduce = np.sum if objective == "total" else np.max
     tries = [_programme(A * np.array((1.0,) + senses), box, objective)
@@ -170,34 +196,54 @@ def column_directions(pattern: Pattern, requirement: Requirement) -> list[tuple]
     return out
 
 
-def _matrix(pattern: Pattern, requirement: Requirement, signs: tuple, x: np.ndarray) -> np.ndarray:
-    """A on the speed limits: |a_ij| W_i = V p_i with p = softmax(0, x_1, …) per column."""
-    n, k = pattern.dof, pattern.drives
-    A = np.zeros((n, k))
-    V = float(requirement.max_speed)
-    W = [float(w) for w in requirement.joint_speed]
-    at = 0
-    for j, ((s, e), col) in enumerate(zip(pattern.columns, signs)):
-        logits = np.concatenate(([0.0], x[at:at + e - s]))
-        at += e - s
-        p = np.exp(logits - logits.max())
-        p /= p.sum()
-        for i, g, share in zip(range(s, e + 1), col, p):
-            A[i - 1, j] = g * V * share / W[i - 1]
+@dataclass(frozen=True)
+class _Layout:
+    """The non-zeros of a pattern as index arrays: rows, columns, the logit of each, first entries and steps."""
+
+    rows: np.ndarray
+    cols: np.ndarray
+    free: np.ndarray
+    firsts: np.ndarray
+    steps: np.ndarray
+
+    @classmethod
+    def of(cls, pattern: Pattern) -> "_Layout":
+        rows, cols, free, firsts, steps = [], [], [], [], []
+        for j, (s, e) in enumerate(pattern.columns):
+            for i in range(s, e + 1):
+                (firsts if i == s else free).append(len(rows))
+                if i > s:
+                    steps.append((len(rows) - 1, len(rows)))
+                rows.append(i - 1)
+                cols.append(j)
+        return cls(np.array(rows), np.array(cols), np.array(free, dtype=int), np.array(firsts, dtype=int),
+                   np.array(steps, dtype=int).reshape(-1, 2))
+
+
+def _matrix(layout: _Layout, shape: tuple, V: float, W: np.ndarray, signs: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """A on the speed limits: |a_ij| W_i = V p_i with p = softmax(0, x_1, …) per column (the first logit 0)."""
+    logits = np.zeros(len(layout.rows))
+    logits[layout.free] = np.clip(x, -60, 60)
+    e = np.exp(logits)
+    p = e / np.bincount(layout.cols, e)[layout.cols]
+    A = np.zeros(shape)
+    A[layout.rows, layout.cols] = signs * V * p / W[layout.rows]
     return A
 
 
-def _penalty(pattern: Pattern, A: np.ndarray, span: float) -> float:
+def _penalty(layout: _Layout, A: np.ndarray, span: float) -> float:
     """How far the reductions and step ratios go beyond what the allowed stages reach (in log units)."""
-    out = 0.0
-    for j, (s, e) in enumerate(pattern.columns):
-        ratios = [abs(A[s - 1, j])] + [abs(A[m, j] / A[m - 1, j]) for m in range(s, e)]
-        out += sum(max(0.0, abs(math.log(r)) - math.log(span)) for r in ratios)
-    return out
+    a = np.abs(A[layout.rows, layout.cols])
+    ratios = np.concatenate([a[layout.firsts], a[layout.steps[:, 1]] / a[layout.steps[:, 0]]])
+    return float(np.sum(np.maximum(0.0, np.abs(np.log(ratios)) - math.log(span))))
 
 
 def continuous_optimum(pattern: Pattern, requirement: Requirement, *, objective: str = "total") -> Optimum:
-    """The best A of ``pattern`` on the speed limits, over every sign class and several starts.
+    """The best A of ``pattern`` on the speed limits: sign classes screened, the best searched by Nelder–Mead.
+
+    Every sign class is evaluated at :data:`SCREEN` points of the simplex
+    (its centre and random ones, seeded); the :data:`CLASSES` best classes
+    are searched by Nelder–Mead from their :data:`STARTS` best points.
 
     >>> from synthesis.patterns import pattern_from_name
     >>> from synthesis.design.requirement import requirement_from_text
@@ -212,24 +258,30 @@ def continuous_optimum(pattern: Pattern, requirement: Requirement, *, objective:
     dim = sum(e - s for s, e in pattern.columns)
     rng = np.random.default_rng(0)
     reduce = np.sum if objective == "total" else np.max
+    layout, shape = _Layout.of(pattern), (pattern.dof, pattern.drives)
+    V, W = float(requirement.max_speed), np.array([float(w) for w in requirement.joint_speed])
+
+    def matrix(signs, x):
+        return _matrix(layout, shape, V, W, np.array([g for col in signs for g in col], dtype=float), x)
 
     def cost(x, signs):
-        A = _matrix(pattern, requirement, signs, x)
+        A = matrix(signs, x)
         value = float(reduce(float_ratings(A, box, objective)))
-        return value * (1 + 10 * _penalty(pattern, A, span)) if math.isfinite(value) else 1e300
+        return value * (1 + 10 * _penalty(layout, A, span)) if math.isfinite(value) else 1e300
 
-    best = None
-    for signs in column_directions(pattern, requirement):
-        starts = [np.zeros(dim)] + [rng.normal(0, 1.5, dim) for _ in range(STARTS - 1)] if dim else [np.zeros(0)]
-        for x0 in starts:
-            if dim:
-                res = minimize(cost, x0, args=(signs,), method="Nelder-Mead",
-                               options={"xatol": 1e-5, "fatol": 1e-8, "maxiter": 300 * dim})
-                x, value = res.x, float(res.fun)
-            else:
-                x, value = x0, cost(x0, signs)
-            if best is None or value < best[0]:
-                best = (value, signs, x)
-    value, signs, x = best
-    A = _matrix(pattern, requirement, signs, x)
+    points = [np.zeros(dim)] + [rng.normal(0, 1.5, dim) for _ in range(SCREEN - 1)] if dim else [np.zeros(0)]
+    screened = sorted((cost(x, signs), n, c, signs, x) for c, signs in enumerate(column_directions(pattern, requirement))
+                      for n, x in enumerate(points))
+    best, classes = [], []
+    for value, _, c, signs, x in screened:
+        if c not in classes and len(classes) >= CLASSES or sum(1 for b in best if b[1] == c) >= STARTS:
+            continue
+        classes += [c] if c not in classes else []
+        if dim:
+            res = minimize(cost, x, args=(signs,), method="Nelder-Mead",
+                           options={"xatol": 1e-4, "fatol": 1e-8, "maxiter": 120 * dim})
+            x, value = res.x, float(res.fun)
+        best.append((value, c, signs, x))
+    value, _, signs, x = min(best, key=lambda b: b[0])
+    A = matrix(signs, x)
     return Optimum(pattern, tuple(map(tuple, A.tolist())), tuple(float_ratings(A, box, objective)), value, signs)
