@@ -62,10 +62,12 @@ def test_every_admissible_pattern_is_a_design_or_rejected(example_json):
     names = sorted([d["pattern"] for d in data["designs"]] + [r["pattern"] for r in data["rejected"]])
     assert names == ["g2s-1", "g2s-2", "g3-1", "g3-2"]
     assert [d["rank"] for d in data["designs"]] == list(range(1, len(data["designs"]) + 1))
-    assert [sorted(d)[:11] for d in data["designs"]][0] == sorted(
-        ["pattern", "rank", "spec", "actuator_limits", "total", "motor_speeds", "gears", "largest_gear",
-         "moving_actuators", "nonzeros", "pareto", "largest", "structure_matrix", "flipped_drives",
-         "backlash_control_after_loss"])[:11]
+    contract = {"pattern", "rank", "spec", "actuator_limits", "total", "motor_speeds", "gears", "largest_gear",
+                "moving_actuators", "nonzeros", "pareto"}  # issue 12, and three keys more
+    for d in data["designs"]:
+        assert set(d) == contract | {"largest", "structure_matrix", "flipped_drives", "backlash_control_after_loss"}
+        assert all(isinstance(x, str) for x in d["actuator_limits"] + d["motor_speeds"] + [d["total"]])
+    assert set(data) == {"requirement", "designs", "rejected"}
 
 
 def test_every_design_re_read_from_its_spec_has_its_numbers(example_json, tmp_path, capsys):
