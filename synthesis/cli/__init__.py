@@ -41,6 +41,7 @@ COMMANDS = {
     "report": "report",
     "gears": "gears",
     "simulate": "simulate",
+    "design": "design",
 }
 
 
