@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from contextlib import nullcontext
 
 from ..design import design, read_requirement, write_design_folder
-from ..io import InputError
+from ..io import InputError, check_output_folder, set_aside
 from ._common import Progress, emit, to_json
 
 
@@ -25,18 +26,26 @@ def register(commands) -> None:
     d.add_argument("--top", type=int, default=3, metavar="K", help="designs shown in text and given a spec and report in --out (default 3)")
     d.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes (default 1)")
     d.add_argument("--format", choices=["text", "json", "md", "latex"], default="text", help="output format (default text)")
-    d.add_argument("--out", metavar="DIR", help="write a folder: tables (Markdown, LaTeX, PDF), pareto.svg, top K specs and reports")
+    d.add_argument("--out", metavar="DIR", help="write a folder: tables (Markdown, LaTeX, PDF), pareto.svg, top K specs and "
+                   "reports (replaced atomically, but only when absent, empty or the tool's own; else --force)")
+    d.add_argument("--force", action="store_true", help="replace --out even when the tool did not write it")
     d.set_defaults(func=run_design)
 
 
 def run_design(args: argparse.Namespace) -> int:
     if args.top < 1:
         raise InputError(f"--top must be at least 1, got {args.top}")
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {args.jobs}")
     requirement = read_requirement(args.requirement)
+    if args.out and not args.force:
+        check_output_folder(args.out)  # before the work, not after it
     with Progress("patterns") as bar:
         result = design(requirement, objective=args.objective, jobs=args.jobs, progress=bar.step)
     if args.out:
-        write_design_folder(result, args.out, top=args.top)
+        with set_aside(args.out) if args.force else nullcontext():
+            write_design_folder(result, args.out, top=args.top)
+        print(f"{args.out}: {len(result.designs)} designs, {len(result.rejected)} patterns rejected")
     else:
         text = {"json": lambda: to_json(result.to_dict()), "md": result.to_markdown, "latex": result.to_latex,
                 "text": lambda: result.to_text(args.top)}[args.format]()

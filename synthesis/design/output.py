@@ -20,7 +20,7 @@ from pathlib import Path
 
 from ..gears.specs import decimal_text
 from ..io import atomic_directory, exact_str
-from ..templating import tex_escape
+from ..render.templates import tex_escape
 from .requirement import Requirement
 
 __all__ = ["DesignResult", "plot_pareto", "write_design_folder"]
@@ -84,7 +84,7 @@ class DesignResult:
 
 def plot_pareto(result: DesignResult):
     """Total rating against the number of gears; the marker shows the moving actuators, Pareto designs filled."""
-    from ..plots import plt  # the Agg backend, set once there
+    from ..render.figures import plt  # the Agg backend, set once there
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     markers = "os^Dv<>ph"
@@ -111,8 +111,8 @@ def write_design_folder(result: DesignResult, out, *, top: int = 3, pdf: bool = 
     Written atomically (:func:`synthesis.io.atomic_directory`).  A report
     needs k = n + 1; for k > n + 1 the spec is written without one.
     """
-    from ..catalog import compile_latex  # matplotlib, graphviz and LaTeX only when a folder is written
-    from ..plots import figure_bytes
+    from ..render.figures import figure_bytes  # matplotlib, graphviz and LaTeX only when a folder is written
+    from ..render.latex import compile_latex
     from ..report import build_report
 
     with atomic_directory(out) as tmp:

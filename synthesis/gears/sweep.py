@@ -157,10 +157,7 @@ def plot_sweep(rows: tuple):
     >>> plot_sweep(sweep(arm, {"N2": (12, 16, 20)}, [1, 1])).axes[0].get_ylabel()
     'rating xi_hat_j'
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..render.figures import plt  # matplotlib with its backend chosen once, there
 
     wheels = list(rows[0].teeth)
     fig, (ax_limits, ax_mu) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.4))
