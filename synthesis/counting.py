@@ -1,0 +1,327 @@
+"""Counting admissible patterns without listing them (R2 as Hall's condition).
+
+A pattern is a multiset of k row intervals ``(s, e)`` on the rows 1..n
+(R3, R4).  R2 asks that deleting any one column leaves structural rank n;
+by Hall's theorem that is ``|N(S)| >= |S| + 1`` for every non-empty row set
+S, where N(S) are the columns that meet S.  Written for the complement U of
+S, it bounds the columns that lie *inside* U.  A column is an interval, so it
+lies inside one maximal run of U, and R2 becomes
+
+    sum over the runs I of U of (c(I) - |I|)  <=  k - n - 1     (the slack)
+
+for every set of pairwise separated row intervals other than the single
+interval [1, n], where c(I) is the number of columns inside I.
+
+The sweep places the columns axis by axis, s = 1, 2, ..., n (an axis holds
+the columns that start on it; their number is the family's entry).  Once
+axis s is placed, every column inside an interval [a, b] with b <= s is
+known, so the best separated set of intervals within rows 1..s, ``best[s]``,
+is final.  What the rest of the sweep needs from the placed columns is,
+for every later row b > s,
+
+    P_s(b) = max over a <= s + 1 of  best[a - 2] + #{placed columns inside
+             [a, b]} - (s - a + 1)
+
+(for b = n without a = 1, the excluded interval [1, n]).  Placing axis s + 1
+with N(<= b) columns ending by row b gives
+
+    best[s + 1] = max(best[s], P_s(s + 1) + N(<= s + 1) - 1),
+    P_{s+1}(b)  = max(P_s(b) + N(<= b) - 1, best[s]).
+
+With r columns still to place, no later value can grow by more than r, so
+every value is raised to at least ``slack - r`` without changing a verdict.
+The state ``(best[s], best[s-1], P_s)`` is small, and a memoised count over
+(axis, state, the family's remaining entries) gives the number of patterns of
+a family, exact, for n far past what can be listed.  The same count prunes
+the listing: a branch is entered only when it has a completion.
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Sec. 3, rules
+   R1-R4 and Tables 1-2 (the 2- and 3-DOF patterns).
+.. [2] Hall, P., "On representatives of subsets", J. London Math. Soc. 10,
+   1935 (the marriage condition used for R2).
+
+See Also
+--------
+synthesis.patterns : the listing, names and checks that use these counts.
+synthesis.construction : the next stage, a pattern's transmission lines.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from typing import Callable, Iterator, Sequence, TypeVar
+
+__all__ = ["family_vectors", "count_family", "count_by_family", "MAX_FAMILIES", "walk"]
+
+#: The largest number of families whose counts are worked out; past it the
+#: per-family table (Catalan(n) lines for k = n + 1) is itself too long to use.
+MAX_FAMILIES = 200_000
+
+State = tuple[int, tuple[int, ...]]
+Acc = TypeVar("Acc")
+
+
+def family_vectors(dof: int, drives: int) -> Iterator[tuple[int, ...]]:
+    """Count vectors that can be admissible, in descending lexicographic order.
+
+    The columns that meet rows 1..s are those mounted on axes 1..s, so
+    Hall's condition on {1..s} asks for at least s + 1 of them.
+
+    >>> list(family_vectors(3, 4))
+    [(4, 0, 0), (3, 1, 0), (3, 0, 1), (2, 2, 0), (2, 1, 1)]
+    """
+    prefix: list[int] = []
+    # An explicit stack of the next choice per axis (no recursion: any n).
+    choice = [drives]
+    while choice:
+        axis = len(choice)
+        c = choice[-1]
+        placed = sum(prefix)
+        if c < 0 or placed + c < axis + 1 and axis < dof:
+            choice.pop()
+            if prefix:
+                prefix.pop()
+                choice[-1] -= 1
+            continue
+        if axis == dof:
+            yield tuple(prefix + [drives - placed])
+            choice.pop()
+            if prefix:
+                prefix.pop()
+                choice[-1] -= 1
+            continue
+        prefix.append(c)
+        choice.append(drives - placed - c)
+
+
+def number_of_families(dof: int, drives: int) -> int:
+    """How many count vectors :func:`family_vectors` yields (a ballot count).
+
+    >>> number_of_families(3, 4), number_of_families(9, 10)
+    (5, 4862)
+    """
+    ways = {0: 1}  # columns placed on axes 1..s -> number of prefixes
+    for axis in range(1, dof):
+        step: dict[int, int] = {}
+        for placed, w in ways.items():
+            for total in range(max(placed, axis + 1), drives + 1):
+                step[total] = step.get(total, 0) + w
+        ways = step
+    return sum(ways.values())
+
+
+def _start(dof: int, drives: int) -> State:
+    slack = drives - dof - 1
+    low = slack - drives
+    return (max(0, low), tuple(max(0, low + b) for b in range(1, dof)) + (low + dof,))
+
+
+def _place(slack: int, axis: int, state: State, ends: tuple[int, ...], left: int) -> State | None:
+    """The state once ``axis`` holds columns with ``ends[b]`` ending at each row.
+
+    ``ends`` counts the new columns ending at rows axis..n; ``left`` is the
+    number of columns on the later axes.  ``None`` when R2 already fails.
+    A value that cannot exceed the slack, even if every later column and no
+    later row joined it, is raised to that bound (``P(b)`` gains at least
+    the rows axis+1..b), which merges states without changing a verdict.
+    """
+    best, profile = state
+    low = slack - left
+    n_ending = ends[0]
+    new_best = max(best, profile[0] + n_ending - 1)
+    if new_best > slack:
+        return None
+    new_profile = []
+    for rows, (later, here) in enumerate(zip(profile[1:], ends[1:]), start=1):
+        n_ending += here
+        new_profile.append(max(later + n_ending - 1, best, low + rows))
+    if new_profile and new_profile[-1] > low + len(new_profile):
+        return None  # the interval [axis + 1, n] would hold too many columns
+    return (max(new_best, low), tuple(new_profile))
+
+
+@functools.lru_cache(maxsize=None)
+def _moves(slack: int, axis: int, state: State, columns: int, left: int) -> tuple[tuple[State, int], ...]:
+    """The distinct states after placing ``columns`` columns on ``axis``.
+
+    The same recurrence as :func:`_place`, taken row by row over the end
+    rows, so that the ways to end the columns that agree so far are merged.
+    """
+    best, profile = state
+    low = slack - left
+    rows = len(profile) - 1
+    # (columns ending so far, best after the axis, profile so far) -> ways
+    ways: dict[tuple[int, int, tuple[int, ...]], int] = {}
+    for here in range(0 if rows else columns, columns + 1):
+        new_best = max(best, profile[0] + here - 1)
+        if new_best > slack:
+            break
+        ways[(here, max(new_best, low), ())] = 1
+    for row in range(1, rows + 1):
+        step: dict[tuple[int, int, tuple[int, ...]], int] = {}
+        later = profile[row]
+        floor = max(best, low + row)
+        for (ending, new_best, done), w in ways.items():
+            first = columns - ending if row == rows else 0
+            for total in range(ending + first, columns + 1):
+                key = (total, new_best, done + (max(later + total - 1, floor),))
+                step[key] = step.get(key, 0) + w
+        ways = step
+    found: dict[State, int] = {}
+    for (_, new_best, done), w in ways.items():
+        if done and done[-1] > low + rows:
+            continue  # the interval [axis + 1, n] would hold too many columns
+        found[(new_best, done)] = found.get((new_best, done), 0) + w
+    return tuple(found.items())
+
+
+@functools.lru_cache(maxsize=None)
+def _completions(slack: int, axis: int, state: State, rest: tuple[int, ...]) -> int:
+    """The number of ways to place ``rest`` (columns on axes axis+1..n)."""
+    if not rest:
+        return 1
+    left = sum(rest) - rest[0]
+    return sum(w * _completions(slack, axis + 1, after, rest[1:])
+               for after, w in _moves(slack, axis + 1, state, rest[0], left))
+
+
+def _check_size(dof: int, drives: int) -> None:
+    families = number_of_families(dof, drives)
+    if families > MAX_FAMILIES:
+        from .io import InputError
+
+        raise InputError(
+            f"{dof} joints with {drives} drives have {families} families, more than the "
+            f"{MAX_FAMILIES} this tool counts one by one"
+        )
+
+
+def count_family(dof: int, counts: Sequence[int]) -> int:
+    """The number of admissible patterns of one family, exactly.
+
+    Parameters
+    ----------
+    dof : int
+        The number of joints n.
+    counts : sequence of int
+        The family: the number of actuators on each axis 1..n (k in all).
+
+    Returns
+    -------
+    int
+        The number of canonical (R4) admissible patterns with these counts.
+
+    Examples
+    --------
+    >>> count_family(2, (2, 1))  # g2s: Eq. 15's pattern and one more
+    2
+    >>> count_family(3, (2, 1, 1))
+    8
+    """
+    counts = tuple(counts)
+    slack = sum(counts) - dof - 1
+    return _completions(slack, 0, _start(dof, sum(counts)), counts)
+
+
+def count_by_family(dof: int, drives: int) -> dict[tuple[int, ...], int]:
+    """The number of admissible patterns of every family, in catalog order.
+
+    Families with no admissible pattern are left out.  The counts are
+    exact integers; nothing is listed.
+
+    Raises
+    ------
+    InputError
+        When there are more than :data:`MAX_FAMILIES` families to count.
+
+    Examples
+    --------
+    >>> count_by_family(2, 3)
+    {(3, 0): 2, (2, 1): 2}
+    >>> sum(count_by_family(4, 5).values())
+    442
+    """
+    _check_size(dof, drives)
+    out = {}
+    for counts in family_vectors(dof, drives):
+        found = count_family(dof, counts)
+        if found:
+            out[counts] = found
+    return out
+
+
+def _blocks(axis: int, count: int, dof: int) -> list[tuple[tuple[int, ...], tuple[int, ...]]]:
+    """The ways to mount ``count`` columns on ``axis``, in name order.
+
+    Each is the end rows (non-increasing: longest first) and the number of
+    them ending at each row axis..n.
+    """
+    out = []
+    for ends in itertools.combinations_with_replacement(range(dof, axis - 1, -1), count):
+        out.append((ends, tuple(ends.count(b) for b in range(axis, dof + 1))))
+    return out
+
+
+def walk(
+    dof: int,
+    counts: Sequence[int],
+    extend: Callable[[Acc, int, tuple[int, ...]], Acc],
+    root: Acc,
+) -> Iterator[tuple[Acc, range]]:
+    """The admissible patterns of one family, in name order, by their last axes.
+
+    The search places axes 1..n-2 (``extend(acc, axis, ends)`` adds a block
+    of columns ``(axis, e) for e in ends`` to an accumulator) and enters a
+    branch only when :func:`count_family`'s count says it has a completion.
+    For each surviving branch it yields the accumulator and the range of j,
+    the number of axis n-1 columns that end on row n (the others end on
+    n-1; all axis-n columns are (n, n)), in name order (largest j first).
+    For n = 1 it yields ``(root, range(0, 1))``.
+
+    Examples
+    --------
+    >>> [(acc, list(js)) for acc, js in walk(3, (2, 1, 1), lambda a, s, e: a + e, ())]
+    [((3, 3), [1, 0]), ((3, 2), [1, 0]), ((3, 1), [1, 0]), ((2, 1), [1, 0])]
+    """
+    counts = tuple(counts)
+    k = sum(counts)
+    slack = k - dof - 1
+    if dof == 1:
+        yield root, range(0, 1)
+        return
+    blocks = [_blocks(s, counts[s - 1], dof) for s in range(1, dof - 1)]
+    stack = [(0, _start(dof, k), root, iter(blocks[0]) if blocks else iter(()))]
+    if dof == 2:
+        stack = [(0, _start(dof, k), root, None)]
+    while stack:
+        axis, state, acc, choices = stack[-1]
+        if axis == dof - 2:
+            stack.pop()
+            js = _last_two(slack, dof, state, counts)
+            if js:
+                yield acc, js
+            continue
+        for ends, by_row in choices:
+            left = sum(counts[axis + 1:])
+            after = _place(slack, axis + 1, state, by_row, left)
+            if after is not None and _completions(slack, axis + 1, after, counts[axis + 1:]):
+                nxt = iter(blocks[axis + 1]) if axis + 1 < dof - 2 else None
+                stack.append((axis + 1, after, extend(acc, axis + 1, ends), nxt))
+                break
+        else:
+            stack.pop()
+
+
+def _last_two(slack: int, dof: int, state: State, counts: tuple[int, ...]) -> range:
+    """The j that complete axes n-1 and n (see :func:`walk`), largest first."""
+    c, last = counts[-2], counts[-1]
+    good = [j for j in range(c, -1, -1)
+            if (after := _place(slack, dof - 1, state, (c - j, j), last)) is not None
+            and _place(slack, dof, after, (last,), 0) is not None]
+    if not good:
+        return range(0)
+    return range(good[0], good[-1] - 1, -1)
