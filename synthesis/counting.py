@@ -55,11 +55,17 @@ import functools
 import itertools
 from typing import Callable, Iterator, Sequence, TypeVar
 
-__all__ = ["family_vectors", "count_family", "count_by_family", "MAX_FAMILIES", "walk"]
+from .io import InputError
 
-#: The largest number of families whose counts are worked out; past it the
-#: per-family table (Catalan(n) lines for k = n + 1) is itself too long to use.
-MAX_FAMILIES = 200_000
+__all__ = ["family_vectors", "number_of_families", "count_family", "count_by_family", "walk",
+           "MAX_FAMILIES"]
+
+#: The largest number of families whose counts are worked out.  There are
+#: Catalan(n) of them for k = n + 1 (58 786 for n = 11, 208 012 for n = 12),
+#: and the time grows about tenfold a joint (n = 9 takes some 20 s), so past
+#: this a count or listing (of all families or one) is refused with one line
+#: (``InputError``).
+MAX_FAMILIES = 60_000
 
 State = tuple[int, tuple[int, ...]]
 Acc = TypeVar("Acc")
@@ -98,8 +104,12 @@ def family_vectors(dof: int, drives: int) -> Iterator[tuple[int, ...]]:
         choice.append(drives - placed - c)
 
 
-def number_of_families(dof: int, drives: int) -> int:
+def number_of_families(dof: int, drives: int, *, stop: int | None = None) -> int:
     """How many count vectors :func:`family_vectors` yields (a ballot count).
+
+    Every admissible prefix of a family can be completed, so the count of
+    prefixes never falls from one axis to the next; with ``stop`` the count
+    ends as soon as it passes ``stop`` and returns that partial count.
 
     >>> number_of_families(3, 4), number_of_families(9, 10)
     (5, 4862)
@@ -111,6 +121,8 @@ def number_of_families(dof: int, drives: int) -> int:
             for total in range(max(placed, axis + 1), drives + 1):
                 step[total] = step.get(total, 0) + w
         ways = step
+        if stop is not None and sum(ways.values()) > stop:
+            break
     return sum(ways.values())
 
 
@@ -190,13 +202,11 @@ def _completions(slack: int, axis: int, state: State, rest: tuple[int, ...]) -> 
 
 
 def _check_size(dof: int, drives: int) -> None:
-    families = number_of_families(dof, drives)
+    families = number_of_families(dof, drives, stop=MAX_FAMILIES)
     if families > MAX_FAMILIES:
-        from .io import InputError
-
         raise InputError(
-            f"{dof} joints with {drives} drives have {families} families, more than the "
-            f"{MAX_FAMILIES} this tool counts one by one"
+            f"{dof} joints with {drives} drives have more than {MAX_FAMILIES} families to count "
+            "one by one; the counts are worked out up to that size (n <= 11 for k = n + 1)"
         )
 
 
@@ -215,6 +225,11 @@ def count_family(dof: int, counts: Sequence[int]) -> int:
     int
         The number of canonical (R4) admissible patterns with these counts.
 
+    Raises
+    ------
+    InputError
+        When n and k have more than :data:`MAX_FAMILIES` families.
+
     Examples
     --------
     >>> count_family(2, (2, 1))  # g2s: Eq. 15's pattern and one more
@@ -223,8 +238,17 @@ def count_family(dof: int, counts: Sequence[int]) -> int:
     8
     """
     counts = tuple(counts)
-    slack = sum(counts) - dof - 1
-    return _completions(slack, 0, _start(dof, sum(counts)), counts)
+    _check_size(dof, sum(counts))
+    slack, left = sum(counts) - dof - 1, sum(counts)
+    ways = {_start(dof, left): 1}  # forward, axis by axis: no recursion for any n
+    for axis, columns in enumerate(counts, start=1):
+        left -= columns
+        step: dict[State, int] = {}
+        for state, w in ways.items():
+            for after, more in _moves(slack, axis, state, columns, left):
+                step[after] = step.get(after, 0) + w * more
+        ways = step
+    return sum(ways.values())
 
 
 def count_by_family(dof: int, drives: int) -> dict[tuple[int, ...], int]:
@@ -247,8 +271,9 @@ def count_by_family(dof: int, drives: int) -> dict[tuple[int, ...], int]:
     """
     _check_size(dof, drives)
     out = {}
+    slack, start = drives - dof - 1, _start(dof, drives)
     for counts in family_vectors(dof, drives):
-        found = count_family(dof, counts)
+        found = _completions(slack, 0, start, counts)
         if found:
             out[counts] = found
     return out
@@ -285,11 +310,12 @@ def walk(
     Examples
     --------
     >>> [(acc, list(js)) for acc, js in walk(3, (2, 1, 1), lambda a, s, e: a + e, ())]
-    [((3, 3), [1, 0]), ((3, 2), [1, 0]), ((3, 1), [1, 0]), ((2, 1), [1, 0])]
+    [((3, 3), [1, 0]), ((3, 2), [1, 0]), ((3, 1), [1, 0]), ((2, 2), [1]), ((2, 1), [1])]
     """
     counts = tuple(counts)
     k = sum(counts)
     slack = k - dof - 1
+    _check_size(dof, k)
     if dof == 1:
         yield root, range(0, 1)
         return

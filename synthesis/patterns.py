@@ -36,16 +36,14 @@ from __future__ import annotations
 
 import functools
 import itertools
-import json
 import re
-import shutil
-import tempfile
 from dataclasses import dataclass
 from typing import Iterator, Sequence
 
 import networkx as nx
 import sympy
 
+from .counting import count_by_family, count_family, family_vectors, walk
 from .io import InputError
 
 __all__ = [
@@ -60,7 +58,8 @@ __all__ = [
     "family_latex",
     "parse_family",
     "count_patterns",
-    "dump_json",
+    "validate_size",
+    "wanted_family",
 ]
 
 Column = tuple[int, int]
@@ -155,10 +154,6 @@ class Pattern:
             "actuators_per_axis": list(self.counts),
         }
 
-    def json_line(self) -> str:
-        """``json.dumps(self.to_dict())``, built from cached pieces (fast)."""
-        return _json_line(self.name, self.family, self.columns, self.dof, _row_json(self.counts))
-
     def table(self, mark: str = "#") -> str:
         """The paper's Table 1 style: ``#`` for a non-zero, ``0`` for zero."""
         return "\n".join(
@@ -199,30 +194,6 @@ class CheckResult:
 def _column_vector(column: Column, dof: int) -> tuple[int, ...]:
     s, e = column
     return tuple(int(s <= i <= e) for i in range(1, dof + 1))
-
-
-def _json_line(name: str, family: str, columns: tuple[Column, ...], dof: int, counts_json: str) -> str:
-    rows = zip(*map(_column_vector, columns, itertools.repeat(dof)))
-    return (
-        f'{{"name": "{name}", "family": "{family}", "columns": [{", ".join(map(_column_json, columns))}], '
-        f'"pattern": [{", ".join(map(_row_json, rows))}], "nonzeros": {sum(map(_column_size, columns))}, '
-        f'"actuators_per_axis": {counts_json}}}'
-    )
-
-
-@functools.lru_cache(maxsize=None)
-def _column_size(column: Column) -> int:
-    return column[1] - column[0] + 1
-
-
-@functools.lru_cache(maxsize=None)
-def _column_json(column: Column) -> str:
-    return json.dumps(list(column))
-
-
-@functools.lru_cache(maxsize=None)
-def _row_json(row: tuple[int, ...]) -> str:
-    return json.dumps(list(row))
 
 
 # --------------------------------------------------------------------------
@@ -439,17 +410,22 @@ def _validate_matrix(matrix) -> tuple[int, int]:
 def _named(dof: int, canon: tuple[Column, ...]) -> Pattern:
     """Find the index of an admissible canonical pattern within its family."""
     counts = _counts(canon, dof)
-    for index, columns in enumerate(_fill(dof, counts), start=1):
+    for index, columns in enumerate(_family_columns(dof, counts), start=1):
         if columns == canon:
             return Pattern(dof, canon, index)
     raise AssertionError(f"{canon} passed the check but is not enumerated")
 
 
 # --------------------------------------------------------------------------
-# Fast enumeration
+# Enumeration, pruned by the counts
 
 
-def _validate_size(dof, drives) -> tuple[int, int]:
+def validate_size(dof: int, drives: int | None = None) -> tuple[int, int]:
+    """Check a size ``(n, k)`` (k = n + 1 when ``drives`` is None) and return it.
+
+    >>> validate_size(3)
+    (3, 4)
+    """
     if isinstance(dof, bool) or not isinstance(dof, int):
         raise InputError(f"the number of joints must be an integer, got {dof!r}")
     if dof < 1:
@@ -462,103 +438,18 @@ def _validate_size(dof, drives) -> tuple[int, int]:
     return dof, k
 
 
-def _wanted_family(family: str | None, dof: int, drives: int) -> tuple[int, ...] | None:
+def wanted_family(family: str | None, dof: int, drives: int) -> tuple[int, ...] | None:
+    """The count vector of a ``--family`` option, checked against n and k.
+
+    >>> wanted_family("g2se", 3, 4)
+    (2, 1, 1)
+    """
     if family is None:
         return None
     counts = parse_family(family, dof)
     if sum(counts) != drives:
         raise InputError(f"family {family!r} has {sum(counts)} drives, not {drives}")
     return counts
-
-
-def _families(dof: int, drives: int) -> Iterator[tuple[int, ...]]:
-    """Count vectors in descending lexicographic order that can be admissible.
-
-    The columns that touch rows 1..s are exactly those mounted on axes
-    1..s, so Hall's condition for R2 on the row set {1..s} asks for at least
-    s + 1 of them: the cheap test that discards a family before any search.
-    """
-
-    def build(prefix: list[int], left: int, total: int):
-        axis = len(prefix) + 1
-        if axis == dof:
-            if total + left >= dof + 1:
-                yield tuple(prefix + [left])
-            return
-        for c in range(left, -1, -1):
-            if total + c >= axis + 1:
-                yield from build(prefix + [c], left - c, total + c)
-
-    yield from build([], drives, 0)
-
-
-def _blocks(axis: int, count: int, dof: int) -> list[tuple[tuple[Column, ...], tuple[int, ...]]]:
-    """The ways to mount ``count`` columns on ``axis``, in name order.
-
-    Each is the columns (end rows non-increasing) and, for every row b, the
-    number of them that end at or before b.
-    """
-    blocks = []
-    for ends in itertools.combinations_with_replacement(range(dof, axis - 1, -1), count):
-        ending = tuple(sum(1 for e in ends if e <= b) for b in range(dof + 1))
-        blocks.append((tuple((axis, e) for e in ends), ending))
-    return blocks
-
-
-def _fill(dof: int, counts: Sequence[int]) -> Iterator[tuple[Column, ...]]:
-    """Admissible canonical column sequences of one family, in name order.
-
-    R2 is Hall's condition |N(S)| >= |S| + 1 for every non-empty row set S.
-    Written for the complement U of S, it bounds the columns that lie inside
-    U; a column is an interval, so it lies inside one maximal run of U, and
-    the condition becomes: for every set of pairwise separated row intervals
-    (other than the single interval [1, n]),
-
-        sum over the intervals I of (columns inside I - |I|) <= k - n - 1.
-
-    For k = n + 1 that is: no proper row interval holds more columns than it
-    has rows.  The search fills axis 1, then axis 2, ...; once axis b is
-    filled, every column that can lie inside an interval [a, b] is placed, so
-    the best separated set of intervals ending by row b (a small dynamic
-    programme) is final and is tested there, pruning the subtree.
-    """
-    slack = sum(counts) - dof - 1
-    per_axis = [_blocks(s, counts[s - 1], dof) for s in range(1, dof + 1)]
-    ending: list[tuple[int, ...]] = []  # per filled axis a: its columns ending by row b
-    best = [0] * (dof + 2)  # best[b + 1]: the best separated set within rows 1..b
-
-    def holds(b: int) -> bool:
-        top = best[b]
-        excess = 0  # columns inside [a, b] minus its b - a + 1 rows
-        for a in range(b, 1 if b == dof else 0, -1):
-            excess += ending[a - 1][b] - 1
-            if excess + best[a - 1] > top:
-                top = excess + best[a - 1]
-        best[b + 1] = top
-        return top <= slack
-
-    # The last axis has one way to mount its columns, all on (n, n).
-    (last_columns, last_ends), = per_axis[-1]
-
-    def on_axis(s: int, prefix: tuple[Column, ...]):
-        for columns, ends in per_axis[s - 1]:
-            ending.append(ends)
-            if holds(s):
-                if s < dof - 1:
-                    yield from on_axis(s + 1, prefix + columns)
-                else:
-                    ending.append(last_ends)
-                    if holds(dof):
-                        yield prefix + columns + last_columns
-                    ending.pop()
-            ending.pop()
-
-    if dof == 1:
-        ending.append(last_ends)
-        if holds(1):
-            yield last_columns
-        return
-    yield from on_axis(1, ())
 
 
 def admissible_patterns(
@@ -589,59 +480,40 @@ def admissible_patterns(
     >>> sum(1 for _ in admissible_patterns(3))
     34
     """
-    n, k = _validate_size(dof, drives)
-    wanted = _wanted_family(family, n, k)
-    for counts in _families(n, k):
-        if wanted is not None and counts != wanted:
-            continue
+    n, k = validate_size(dof, drives)
+    wanted = wanted_family(family, n, k)
+    for counts in family_vectors(n, k) if wanted is None else [wanted]:
         name = family_name(counts)
-        for index, columns in enumerate(_fill(n, counts), start=1):
+        for index, columns in enumerate(_family_columns(n, counts), start=1):
             yield Pattern(n, columns, index, name)
 
 
-def dump_json(fp, dof: int, drives: int | None = None, family: str | None = None, on_pattern=None) -> dict[str, int]:
-    """Write the enumeration JSON to a text file, streaming.
+def _family_columns(dof: int, counts: tuple[int, ...]) -> Iterator[tuple[Column, ...]]:
+    """The admissible canonical column sequences of one family, in name order."""
+    if dof == 1:
+        yield ((1, 1),) * counts[0]
+        return
+    c, last = counts[-2], counts[-1]
+    for prefix, js in walk(dof, counts, _add_block, ()):
+        for j in js:
+            yield prefix + ((dof - 1, dof),) * j + ((dof - 1, dof - 1),) * (c - j) + ((dof, dof),) * last
 
-    The layout is the contract of ``synthesis enumerate --format json``:
-    ``{"dof", "drives", "count", "families", "matrices": [...]}``, one matrix
-    a line.  The matrices go to a temporary file first, so that the counts
-    can lead without holding every pattern in memory.  ``on_pattern`` is
-    called once a pattern (for progress).  Returns the per-family counts.
-    """
-    n, k = _validate_size(dof, drives)
-    families: dict[str, int] = {}
-    wanted = _wanted_family(family, n, k)
-    with tempfile.TemporaryFile("w+", encoding="utf-8") as body:
-        first = True
-        for counts in _families(n, k):
-            if wanted is not None and counts != wanted:
-                continue
-            name, counts_json = family_name(counts), _row_json(counts)
-            for index, columns in enumerate(_fill(n, counts), start=1):
-                body.write(("    " if first else ",\n    ") + _json_line(f"{name}-{index}", name, columns, n, counts_json))
-                first = False
-                families[name] = families.get(name, 0) + 1
-                if on_pattern is not None:
-                    on_pattern(index)
-        head = {"dof": n, "drives": k, "count": sum(families.values()), "families": families}
-        text = json.dumps(head, indent=2)
-        fp.write(text[:-2] + ',\n  "matrices": [' + ("\n" if not first else ""))
-        body.seek(0)
-        shutil.copyfileobj(body, fp)
-        fp.write(("\n  " if not first else "") + "]\n}\n")
-    return families
+
+def _add_block(prefix: tuple[Column, ...], axis: int, ends: tuple[int, ...]) -> tuple[Column, ...]:
+    return prefix + tuple((axis, e) for e in ends)
 
 
 def count_patterns(dof: int, drives: int | None = None) -> dict[str, int]:
     """The number of admissible patterns per family, in catalog order.
 
+    Counted without listing (:func:`synthesis.counting.count_by_family`),
+    exactly, for any n whose families can be tabulated.
+
     >>> count_patterns(2)
     {'g3': 2, 'g2s': 2}
     """
-    counts: dict[str, int] = {}
-    for p in admissible_patterns(dof, drives):
-        counts[p.family] = counts.get(p.family, 0) + 1
-    return counts
+    n, k = validate_size(dof, drives)
+    return {family_name(counts): found for counts, found in count_by_family(n, k).items()}
 
 
 def pattern_from_name(name: str, dof: int | None = None, drives: int | None = None) -> Pattern:
@@ -665,12 +537,12 @@ def pattern_from_name(name: str, dof: int | None = None, drives: int | None = No
     if m is None:
         raise InputError(f"not a pattern name: {name!r} (expected e.g. 'g2s-2')")
     counts = parse_family(m.group(1), dof)
-    n, k = _validate_size(len(counts), sum(counts))
+    n, k = validate_size(len(counts), sum(counts))
     if drives is not None and drives != k:
         raise InputError(f"family {m.group(1)!r} has {k} drives, not {drives}")
     index = int(m.group(2))
-    found = next(itertools.islice(_fill(n, counts), index - 1, None), None) if index >= 1 else None
+    found = next(itertools.islice(_family_columns(n, counts), index - 1, None), None) if index >= 1 else None
     if found is None:
-        total = sum(1 for _ in _fill(n, counts))
+        total = count_family(n, counts)
         raise InputError(f"unknown pattern {name!r}: family {m.group(1)} has {total} admissible patterns")
     return Pattern(n, found, index)

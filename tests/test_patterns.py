@@ -1,7 +1,11 @@
 """Enumeration of admissible structure matrices (R1–R4, DESIGN.md §2)."""
 
+import functools
+import io
 import itertools
+import json
 import random
+from collections import Counter
 
 import pytest
 from hypothesis import given, settings
@@ -9,7 +13,15 @@ from hypothesis import strategies as st
 
 from brute_force import brute_force
 from synthesis import InputError, admissible_patterns, check_pattern, count_patterns, pattern_from_name
+from synthesis.counting import count_by_family, count_family, family_vectors, number_of_families
+from synthesis.enumeration import write_enumeration
 from synthesis.patterns import canonical_columns, family_name, parse_family
+
+
+@functools.lru_cache(maxsize=None)
+def brute_force_cached(n, k):
+    """The brute force of tests/brute_force.py, once a size."""
+    return frozenset(brute_force(n, k))
 
 
 def test_two_dof_table_1():
@@ -44,7 +56,7 @@ def test_fast_search_agrees_with_brute_force(dof, extra):
     drives = dof + extra
     fast = [p.columns for p in admissible_patterns(dof, drives)]
     assert len(fast) == len(set(fast))
-    assert set(fast) == brute_force(dof, drives)
+    assert set(fast) == brute_force_cached(dof, drives)
 
 
 @pytest.mark.parametrize("dof,drives", [(3, 4), (3, 5), (4, 5)])
@@ -179,22 +191,118 @@ def test_check_agrees_with_the_brute_rules_on_random_matrices(size, data):
     assert result.admissible == (consecutive and admissible(matrix))
 
 
-@pytest.mark.parametrize("dof,drives,family", [(2, 3, None), (3, 4, None), (3, 5, "g2se2"), (4, 5, None), (4, 6, None)])
+@pytest.mark.parametrize("dof,drives,family", [(1, 3, None), (2, 3, None), (3, 4, None), (3, 5, "g2se2"), (4, 5, None), (4, 6, None)])
 def test_streamed_json_equals_the_plain_json(dof, drives, family):
-    import io
-    import json
-
-    from synthesis.patterns import dump_json
-
     buffer = io.StringIO()
-    families = dump_json(buffer, dof, drives, family)
-    data = json.loads(buffer.getvalue())
+    families = write_enumeration(buffer, dof, drives, family=family, fmt="json")
+    text = buffer.getvalue()
     patterns = list(admissible_patterns(dof, drives, family))
-    assert data == {
+    assert json.loads(text) == {
         "dof": dof,
         "drives": drives,
         "count": len(patterns),
         "families": families,
         "matrices": [p.to_dict() for p in patterns],
     }
-    assert all(p.json_line() == json.dumps(p.to_dict()) for p in patterns)
+    # The layout: the head on the first line, one pattern a line, "]}" last.
+    lines = text.splitlines()
+    assert lines[0] == json.dumps({"dof": dof, "drives": drives, "count": len(patterns), "families": families})[:-1] + ', "matrices": ['
+    assert [line.rstrip(",") for line in lines[1:-1]] == [json.dumps(p.to_dict()) for p in patterns]
+    assert lines[-1] == "]}"
+
+
+@pytest.mark.parametrize("dof,drives,family", [(1, 2, None), (2, 3, None), (3, 4, None), (3, 5, "g2se2"), (4, 6, None)])
+def test_streamed_text_is_the_table_of_every_pattern(dof, drives, family):
+    buffer = io.StringIO()
+    write_enumeration(buffer, dof, drives, family=family)
+    patterns = list(admissible_patterns(dof, drives, family))
+    families = Counter(p.family for p in patterns)
+    total = len(patterns)
+    head = [f"{dof}-DOF, {drives} drives: {total} admissible pattern{'s' if total != 1 else ''} in {len(families)} "
+            f"famil{'ies' if len(families) != 1 else 'y'}"] + [f"  {f:<12} {c}" for f, c in families.items()]
+    body = []
+    for p in patterns:
+        columns = " ".join(f"[{s},{e}]" for s, e in p.columns)
+        body += ["", f"{p.name}  (family {p.family}, {p.nonzeros} non-zeros, columns {columns})"]
+        body += ["  " + row for row in p.table().splitlines()]
+    assert buffer.getvalue() == "\n".join(head + body) + "\n"
+
+
+def test_count_only_is_one_compact_line():
+    buffer = io.StringIO()
+    write_enumeration(buffer, 3, fmt="json", count_only=True)
+    assert buffer.getvalue() == ('{"dof": 3, "drives": 4, "count": 34, "families": '
+                                 '{"g4": 5, "g3s": 8, "g3e": 5, "g2s2": 8, "g2se": 8}}\n')
+
+
+# --------------------------------------------------------------------------
+# Counting without listing (synthesis.counting)
+
+LISTED = [(n, k) for n in range(1, 7) for k in (n + 1, n + 2, n + 3)]
+QUICK = {(n, k) for n, k in LISTED if n <= 4 or (n, k) in {(5, 6), (5, 7)}}
+
+
+@pytest.mark.parametrize(
+    "dof,drives", [pytest.param(n, k, marks=() if (n, k) in QUICK else pytest.mark.slow) for n, k in LISTED]
+)
+def test_counting_equals_the_listing(dof, drives):
+    listed = Counter(p.counts for p in admissible_patterns(dof, drives))
+    counted = count_by_family(dof, drives)
+    assert counted == dict(listed)
+    assert list(counted) == sorted(counted, reverse=True)  # catalog order
+
+
+@pytest.mark.parametrize(
+    "dof,drives",
+    [pytest.param(n, k, marks=pytest.mark.slow if (n, k) in {(5, 8), (4, 7)} else ())
+     for n in range(1, 6) for k in (n + 1, n + 2, n + 3)],
+)
+def test_counting_equals_the_brute_force(dof, drives):
+    found = brute_force_cached(dof, drives)
+    by_family = Counter(tuple(sum(1 for s, _ in columns if s == axis) for axis in range(1, dof + 1)) for columns in found)
+    assert count_by_family(dof, drives) == dict(by_family)
+
+
+def test_counts_past_the_listing():
+    # n = 7 is 4 250 943 patterns (the foundation's listing); n = 8, 9 are counted only.
+    assert sum(count_by_family(7, 8).values()) == 4250943
+    assert count_patterns(7)["2.1.1.1.1.1.1"] == sum(1 for _ in admissible_patterns(7, family="2.1.1.1.1.1.1"))
+
+
+@pytest.mark.slow
+def test_counts_for_n_8_and_9():
+    assert len(count_by_family(8, 9)) == number_of_families(8, 9) == 1430  # every family of k = n + 1 is realised
+    assert sum(count_by_family(8, 9).values()) == 126331082
+    assert sum(count_by_family(9, 10).values()) == 4254696334
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 4).flatmap(lambda n: st.tuples(st.just(n), st.integers(n + 1, n + 3))), st.data())
+def test_family_counts_agree_with_the_brute_force(size, data):
+    n, k = size
+    family = data.draw(st.lists(st.integers(0, k), min_size=n, max_size=n).filter(lambda c: sum(c) == k)
+                       if n > 1 else st.just([k]))
+    found = brute_force_cached(n, k)
+    expected = sum(1 for columns in found if Counter(s for s, _ in columns) == Counter(
+        {axis: c for axis, c in enumerate(family, start=1) if c}))
+    assert count_family(n, family) == expected
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.sampled_from([(n, k) for n in range(2, 6) for k in (n + 1, n + 2) if (n, k) != (5, 7)]), st.data())
+def test_a_family_listed_is_a_family_counted(size, data):
+    n, k = size
+    counts = data.draw(st.sampled_from(list(family_vectors(n, k))))
+    name = family_name(counts)
+    listed = [p.columns for p in admissible_patterns(n, k, name)]
+    assert count_family(n, counts) == len(listed) == len(set(listed))
+    assert all(check_pattern([list(r) for r in pattern_from_name(f"{name}-{i}", dof=n).rows]).admissible
+               for i in (1, len(listed)) if listed)
+
+
+@pytest.mark.parametrize("dof,drives", [(12, 13), (1000, 1001), (200, 2000)])
+def test_sizes_past_the_limit_are_refused(dof, drives):
+    with pytest.raises(InputError, match="families"):
+        count_by_family(dof, drives)
+    with pytest.raises(InputError, match="families"):
+        count_family(dof, (drives,) + (0,) * (dof - 1))

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+from ..enumeration import write_enumeration
 from ..io import InputError, parse_json
-from ..patterns import Pattern, admissible_patterns, check_pattern, dump_json
+from ..patterns import Pattern, admissible_patterns, check_pattern
 from ..templating import render
 from ._common import Progress, add_output, emit, output, progress, to_json
 
@@ -35,47 +36,22 @@ def register(commands) -> None:
     c.set_defaults(func=run_check)
 
 
-def _collect(args) -> tuple[int, int, dict[str, int], list[Pattern]]:
-    n = args.dof
-    k = args.drives if args.drives is not None else (n + 1 if isinstance(n, int) else None)
-    families: dict[str, int] = {}
-    kept: list[Pattern] = []
-    stream = admissible_patterns(n, args.drives, args.family)
-    for p in progress(stream, f"enumerating {n}-DOF patterns"):
-        families[p.family] = families.get(p.family, 0) + 1
-        if not args.count:
-            kept.append(p)
-    return n, k, families, kept
-
-
 def run_enumerate(args: argparse.Namespace) -> int:
-    if args.format == "json" and not args.count:
-        with Progress(f"enumerating {args.dof}-DOF patterns") as bar, output(args.out) as fh:
-            dump_json(fh, args.dof, args.drives, args.family, on_pattern=lambda _: bar.step())
-        return 0
-    n, k, families, patterns = _collect(args)
-    total = sum(families.values())
-    if args.format == "json":
-        emit(to_json({"dof": n, "drives": k, "count": total, "families": families}), args.out)
-    elif args.format == "latex":
+    if args.format == "latex":
         if args.count:
             raise InputError("--count has no LaTeX form; use --format text or json")
-        emit(render("patterns.tex", dof=n, drives=k, patterns=patterns, columns=4), args.out)
-    else:
-        emit(_text(n, k, families, patterns, args.count), args.out)
+        patterns = list(progress(admissible_patterns(args.dof, args.drives, args.family), f"enumerating {args.dof}-DOF patterns"))
+        k = args.drives if args.drives is not None else args.dof + 1
+        emit(render("patterns.tex", dof=args.dof, drives=k, patterns=patterns, columns=4), args.out)
+        return 0
+    options = {"family": args.family, "fmt": args.format}
+    if args.count:
+        with output(args.out) as fh:
+            write_enumeration(fh, args.dof, args.drives, count_only=True, **options)
+        return 0
+    with Progress(f"writing {args.dof}-DOF patterns") as bar, output(args.out) as fh:
+        write_enumeration(fh, args.dof, args.drives, on_patterns=bar.step, **options)
     return 0
-
-
-def _text(n, k, families, patterns, count_only) -> str:
-    total = sum(families.values())
-    lines = [f"{n}-DOF, {k} drives: {total} admissible pattern{'s' if total != 1 else ''} in {len(families)} famil{'ies' if len(families) != 1 else 'y'}"]
-    lines += [f"  {name:<12} {count}" for name, count in families.items()]
-    if not count_only:
-        for p in patterns:
-            lines.append("")
-            lines.append(f"{p.name}  (family {p.family}, {p.nonzeros} non-zeros, columns {_columns(p)})")
-            lines += ["  " + row for row in p.table().splitlines()]
-    return "\n".join(lines) + "\n"
 
 
 def _columns(p: Pattern) -> str:
