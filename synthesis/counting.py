@@ -279,7 +279,8 @@ def count_by_family(dof: int, drives: int) -> dict[tuple[int, ...], int]:
     return out
 
 
-def _blocks(axis: int, count: int, dof: int) -> list[tuple[tuple[int, ...], tuple[int, ...]]]:
+@functools.lru_cache(maxsize=None)
+def _blocks(axis: int, count: int, dof: int) -> tuple[tuple[tuple[int, ...], tuple[int, ...]], ...]:
     """The ways to mount ``count`` columns on ``axis``, in name order.
 
     Each is the end rows (non-increasing: longest first) and the number of
@@ -288,7 +289,27 @@ def _blocks(axis: int, count: int, dof: int) -> list[tuple[tuple[int, ...], tupl
     out = []
     for ends in itertools.combinations_with_replacement(range(dof, axis - 1, -1), count):
         out.append((ends, tuple(ends.count(b) for b in range(axis, dof + 1))))
-    return out
+    return tuple(out)
+
+
+Suffix = tuple[tuple[int, ...], ...]
+
+
+@functools.lru_cache(maxsize=None)
+def _suffixes(slack: int, dof: int, axis: int, state: State, rest: tuple[int, ...]) -> tuple[Suffix, ...]:
+    """Every way to fill axes axis+1..n from ``state``, in name order.
+
+    Each way is the end rows of the columns on each of those axes.
+    """
+    if not rest:
+        return ((),)
+    left = sum(rest) - rest[0]
+    out: list[Suffix] = []
+    for ends, by_row in _blocks(axis + 1, rest[0], dof):
+        after = _place(slack, axis + 1, state, by_row, left)
+        if after is not None:
+            out.extend((ends,) + tail for tail in _suffixes(slack, dof, axis + 1, after, rest[1:]))
+    return tuple(out)
 
 
 def walk(
@@ -296,58 +317,51 @@ def walk(
     counts: Sequence[int],
     extend: Callable[[Acc, int, tuple[int, ...]], Acc],
     root: Acc,
-) -> Iterator[tuple[Acc, range]]:
-    """The admissible patterns of one family, in name order, by their last axes.
+    *,
+    depth: int | None = None,
+) -> Iterator[tuple[Acc, State, tuple[Suffix, ...]]]:
+    """The admissible patterns of one family, in name order, a branch at a time.
 
-    The search places axes 1..n-2 (``extend(acc, axis, ends)`` adds a block
-    of columns ``(axis, e) for e in ends`` to an accumulator) and enters a
-    branch only when :func:`count_family`'s count says it has a completion.
-    For each surviving branch it yields the accumulator and the range of j,
-    the number of axis n-1 columns that end on row n (the others end on
-    n-1; all axis-n columns are (n, n)), in name order (largest j first).
-    For n = 1 it yields ``(root, range(0, 1))``.
+    The search places axes 1..depth (default n - 3, at least 0):
+    ``extend(acc, axis, ends)`` adds the block of columns ``(axis, e) for e
+    in ends`` to an accumulator.  A branch is entered only when
+    :func:`count_family`'s count says it has a completion.  At depth it
+    yields the accumulator, the sweep's state (equal states have equal
+    completions) and every completion: for each, the end rows on each of the
+    axes depth+1..n.
+
+    Raises
+    ------
+    InputError
+        When n and k have more than :data:`MAX_FAMILIES` families.
 
     Examples
     --------
-    >>> [(acc, list(js)) for acc, js in walk(3, (2, 1, 1), lambda a, s, e: a + e, ())]
-    [((3, 3), [1, 0]), ((3, 2), [1, 0]), ((3, 1), [1, 0]), ((2, 2), [1]), ((2, 1), [1])]
+    >>> [(acc, ways) for acc, _, ways in walk(3, (2, 1, 1), lambda a, s, e: a + e, (), depth=1)]
+    ... # doctest: +NORMALIZE_WHITESPACE
+    [((3, 3), ((3,), (3,))), ((3, 2), ((3,), (3,))), ((3, 1), ((3,), (3,))),
+     ((2, 2), ((3,), (3,))), ((2, 1), ((3,), (3,)))]
     """
     counts = tuple(counts)
     k = sum(counts)
     slack = k - dof - 1
     _check_size(dof, k)
-    if dof == 1:
-        yield root, range(0, 1)
-        return
-    blocks = [_blocks(s, counts[s - 1], dof) for s in range(1, dof - 1)]
-    stack = [(0, _start(dof, k), root, iter(blocks[0]) if blocks else iter(()))]
-    if dof == 2:
-        stack = [(0, _start(dof, k), root, None)]
+    depth = max(0, dof - 3) if depth is None else depth
+    stack = [(0, _start(dof, k), root, iter(_blocks(1, counts[0], dof)))]
     while stack:
         axis, state, acc, choices = stack[-1]
-        if axis == dof - 2:
+        if axis == depth:
             stack.pop()
-            js = _last_two(slack, dof, state, counts)
-            if js:
-                yield acc, js
+            ways = _suffixes(slack, dof, axis, state, counts[axis:])
+            if ways:
+                yield acc, state, ways
             continue
+        left = sum(counts[axis + 1:])
         for ends, by_row in choices:
-            left = sum(counts[axis + 1:])
             after = _place(slack, axis + 1, state, by_row, left)
             if after is not None and _completions(slack, axis + 1, after, counts[axis + 1:]):
-                nxt = iter(blocks[axis + 1]) if axis + 1 < dof - 2 else None
+                nxt = iter(_blocks(axis + 2, counts[axis + 1], dof)) if axis + 1 < depth else None
                 stack.append((axis + 1, after, extend(acc, axis + 1, ends), nxt))
                 break
         else:
             stack.pop()
-
-
-def _last_two(slack: int, dof: int, state: State, counts: tuple[int, ...]) -> range:
-    """The j that complete axes n-1 and n (see :func:`walk`), largest first."""
-    c, last = counts[-2], counts[-1]
-    good = [j for j in range(c, -1, -1)
-            if (after := _place(slack, dof - 1, state, (c - j, j), last)) is not None
-            and _place(slack, dof, after, (last,), 0) is not None]
-    if not good:
-        return range(0)
-    return range(good[0], good[-1] - 1, -1)

@@ -66,54 +66,70 @@ def _pieces(lay: _Layout, dof: int, axis: int, ends: tuple[int, ...]) -> tuple[s
 
 
 def _lines(lay: _Layout, dof: int, counts: tuple[int, ...],
-           line: Callable[[int, str, str, int], str]) -> Iterator[list[str]]:
+           template: Callable[[str, str, int], str]) -> Iterator[list[str]]:
     """The lines of one family in name order, a batch at a time.
 
-    ``line(index, columns, rows, nonzeros)`` writes one pattern from its
-    column list and rows, already laid out.
+    The search (:func:`walk`) hands over a prefix of axes and every
+    completion of it.  The prefix becomes a ``str.format`` template (its
+    columns and rows written once), ``template(columns, rows, slot)`` for
+    the format; each completion's pieces are laid out once for each state
+    of the sweep, and a pattern's line is one ``format`` call.
     """
     k = sum(counts)
     cut, rcut, lcut = len(lay.sep), len(lay.rows_sep), len(lay.col_sep)
     zeros_after = [(lay.sep + lay.zero) * (k - sum(counts[:s])) for s in range(dof + 1)]
-
-    def row(entries: str) -> str:
-        return lay.rows_sep + lay.row_open + entries[cut:] + lay.row_close
+    opening, closing = lay.rows_sep + lay.row_open, lay.row_close
+    depth = max(0, min(dof - 4, dof // 3))  # measured best for n = 6, 7: two axes of prefix
 
     def extend(acc, axis: int, ends: tuple[int, ...]):
         columns, done, partial, nonzeros = acc
         more, rows, nz = _pieces(lay, dof, axis, ends)
         # Row `axis` is final: the later axes' columns do not reach it.
-        done += row(partial[0] + rows[0] + zeros_after[axis])
+        done += opening + (partial[0] + rows[0] + zeros_after[axis])[cut:] + closing
         return columns + more, done, tuple(p + q for p, q in zip(partial[1:], rows[1:])), nonzeros + nz
 
-    if dof == 1:
-        yield [line(1, lay.col_sep.join([lay.column.format(1, 1)] * k), row(zeros_after[0].replace(lay.zero, lay.one))[rcut:], k)]
-        return
-    c, last = counts[-2], counts[-1]
-    one, zero = lay.sep + lay.one, lay.sep + lay.zero
-    col_tail = [(lay.col_sep + lay.column.format(dof - 1, dof)) * j
-                + (lay.col_sep + lay.column.format(dof - 1, dof - 1)) * (c - j)
-                + (lay.col_sep + lay.column.format(dof, dof)) * last for j in range(c + 1)]
-    row_tail = [one * j + zero * (c - j) + one * last for j in range(c + 1)]
+    def lay_out(way: tuple[tuple[int, ...], ...]) -> tuple:
+        first = dof + 1 - len(way)
+        columns, rows, nonzeros = "", [""] * len(way), 0
+        for axis, ends in enumerate(way, start=first):
+            more, pieces, nz = _pieces(lay, dof, axis, ends)
+            columns, nonzeros = columns + more, nonzeros + nz
+            blank = (lay.sep + lay.zero) * len(ends)
+            for i in range(len(way)):
+                rows[i] += pieces[i + first - axis] if i + first >= axis else blank
+        if depth == 0:  # no prefix: the completion leads its rows and columns
+            return (columns[lcut:], *(r[cut:] for r in rows), nonzeros)
+        return (columns, *rows, nonzeros)
+
+    laid_out: dict = {}
     index = 0
-    for (columns, done, partial, nonzeros), js in walk(dof, counts, extend, ("", "", ("",) * dof, 0)):
-        head = (done + row(partial[0] + one * c + zero * last))[rcut:] + lay.rows_sep + lay.row_open
-        below, batch = partial[1], []
-        for j in js:
+    for (columns, done, partial, nonzeros), state, ways in walk(dof, counts, extend, ("", "", ("",) * dof, 0), depth=depth):
+        tails = laid_out.get(state)
+        if tails is None:
+            tails = laid_out[state] = [lay_out(way) for way in ways]
+        rows = _escape(done) + "".join(f"{opening}{_escape(p[cut:])}{{{i}}}{closing}" for i, p in enumerate(partial, 2))
+        fmt = template(_escape(columns[lcut:]), rows[rcut:], len(partial) + 2).format
+        batch = []
+        for tail in tails:
             index += 1
-            batch.append(line(index, (columns + col_tail[j])[lcut:], head + (below + row_tail[j])[cut:] + lay.row_close,
-                              nonzeros + c + j + last))
+            batch.append(fmt(index, *tail[:-1], nonzeros + tail[-1]))
         yield batch
 
 
-def _json_line(family: str, counts: tuple[int, ...]) -> Callable[[int, str, str, int], str]:
-    name, tail = f'{{"name": "{family}-', f', "actuators_per_axis": {json.dumps(list(counts))}}}'
-    middle = f'", "family": "{family}", "columns": ['
-    return lambda i, columns, rows, nz: f'{name}{i}{middle}{columns}], "pattern": [{rows}], "nonzeros": {nz}{tail}'
+def _escape(text: str) -> str:
+    return text.replace("{", "{{").replace("}", "}}")
 
 
-def _text_line(family: str, counts: tuple[int, ...]) -> Callable[[int, str, str, int], str]:
-    return lambda i, columns, rows, nz: f"\n{family}-{i}  (family {family}, {nz} non-zeros, columns {columns})\n{rows}\n"
+def _json_line(family: str, counts: tuple[int, ...]) -> Callable[[str, str, int], str]:
+    """The JSON line's template: slot 0 the index, 1 the last columns, ``slot`` the non-zeros."""
+    tail = f", \"actuators_per_axis\": {json.dumps(list(counts))}}}}}"
+    return lambda columns, rows, slot: (f'{{{{"name": "{family}-{{0}}", "family": "{family}", "columns": [{columns}{{1}}], '
+                                        f'"pattern": [{rows}], "nonzeros": {{{slot}}}{tail}')
+
+
+def _text_line(family: str, counts: tuple[int, ...]) -> Callable[[str, str, int], str]:
+    """The text block's template (slots as for :func:`_json_line`)."""
+    return lambda columns, rows, slot: f"\n{family}-{{0}}  (family {family}, {{{slot}}} non-zeros, columns {columns}{{1}})\n{rows}\n"
 
 
 def enumeration_header(dof: int, drives: int, families: dict[str, int], *, fmt: str = "text") -> str:

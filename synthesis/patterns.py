@@ -490,13 +490,10 @@ def admissible_patterns(
 
 def _family_columns(dof: int, counts: tuple[int, ...]) -> Iterator[tuple[Column, ...]]:
     """The admissible canonical column sequences of one family, in name order."""
-    if dof == 1:
-        yield ((1, 1),) * counts[0]
-        return
-    c, last = counts[-2], counts[-1]
-    for prefix, js in walk(dof, counts, _add_block, ()):
-        for j in js:
-            yield prefix + ((dof - 1, dof),) * j + ((dof - 1, dof - 1),) * (c - j) + ((dof, dof),) * last
+    for prefix, _, ways in walk(dof, counts, _add_block, ()):
+        first = dof + 1 - len(ways[0])
+        for way in ways:
+            yield prefix + tuple((axis, e) for axis, ends in enumerate(way, start=first) for e in ends)
 
 
 def _add_block(prefix: tuple[Column, ...], axis: int, ends: tuple[int, ...]) -> tuple[Column, ...]:

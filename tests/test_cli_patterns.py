@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from synthesis.cli import main
+from synthesis.patterns import admissible_patterns
 
 
 def run(capsys, *argv):
@@ -42,6 +43,27 @@ def test_enumerate_json_contract(capsys):
         "nonzeros": 4,
         "actuators_per_axis": [2, 1],
     }
+
+
+def test_enumerate_json_layout_is_the_readme_one(capsys):
+    # The head on the first line, one pattern a line (json.dumps of each), "]}" on the last.
+    status, out, _ = run(capsys, "enumerate", "--dof", "2", "--format", "json")
+    lines = out.splitlines()
+    assert lines[0] == '{"dof": 2, "drives": 3, "count": 4, "families": {"g3": 2, "g2s": 2}, "matrices": ['
+    assert lines[4] == ('{"name": "g2s-2", "family": "g2s", "columns": [[1, 2], [1, 1], [2, 2]], '
+                        '"pattern": [[1, 1, 0], [1, 0, 1]], "nonzeros": 4, "actuators_per_axis": [2, 1]}')
+    assert lines[1].endswith("},") and lines[5] == "]}" and len(lines) == 6
+    status, out, _ = run(capsys, "enumerate", "--dof", "2", "--format", "json", "--count")
+    assert out == '{"dof": 2, "drives": 3, "count": 4, "families": {"g3": 2, "g2s": 2}}\n'
+
+
+@pytest.mark.parametrize("dof,total,families", [(7, 4250943, 429), pytest.param(8, 126331082, 1430, marks=pytest.mark.slow)])
+def test_enumerate_counts_without_listing(capsys, dof, total, families):
+    status, out, _ = run(capsys, "enumerate", "--dof", str(dof), "--count", "--format", "json")
+    data = json.loads(out)
+    assert status == 0 and data["count"] == total and len(data["families"]) == families
+    one = "2" + ".1" * (dof - 1)  # one line from the ground and one direct drive on each axis
+    assert data["families"][one] == sum(1 for _ in admissible_patterns(dof, family=one))
 
 
 def test_enumerate_count_and_family(capsys):
@@ -101,6 +123,9 @@ def test_check(capsys):
         (["check", "--pattern", "[[1,1,0],[1,0,1]"], "malformed JSON"),
         (["check", "--pattern", "[[1,1],[1,1]]"], "at least 3 columns"),
         (["enumerate"], "required"),
+        (["enumerate", "--dof", "1000", "--count"], "more than 60000 families"),
+        (["enumerate", "--dof", "12", "--format", "json"], "more than 60000 families"),
+        (["enumerate", "--dof", "300", "--family", "301" + ".0" * 299], "more than 60000 families"),
     ],
 )
 def test_bad_input_is_one_line_and_status_2(capsys, argv, words):
