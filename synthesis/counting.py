@@ -337,10 +337,16 @@ def walk(
 
     Examples
     --------
-    >>> [(acc, ways) for acc, _, ways in walk(3, (2, 1, 1), lambda a, s, e: a + e, (), depth=1)]
-    ... # doctest: +NORMALIZE_WHITESPACE
-    [((3, 3), ((3,), (3,))), ((3, 2), ((3,), (3,))), ((3, 1), ((3,), (3,))),
-     ((2, 2), ((3,), (3,))), ((2, 1), ((3,), (3,)))]
+    The family g2se (n = 3) by the ends of its two axis-1 columns, with the
+    ends on axes 2 and 3 of each completion:
+
+    >>> for acc, _, ways in walk(3, (2, 1, 1), lambda a, s, e: a + e, (), depth=1):
+    ...     print(acc, ways)
+    (3, 3) (((3,), (3,)), ((2,), (3,)))
+    (3, 2) (((3,), (3,)), ((2,), (3,)))
+    (3, 1) (((3,), (3,)), ((2,), (3,)))
+    (2, 2) (((3,), (3,)),)
+    (2, 1) (((3,), (3,)),)
     """
     counts = tuple(counts)
     k = sum(counts)
