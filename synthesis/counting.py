@@ -28,12 +28,15 @@ with N(<= b) columns ending by row b gives
     best[s + 1] = max(best[s], P_s(s + 1) + N(<= s + 1) - 1),
     P_{s+1}(b)  = max(P_s(b) + N(<= b) - 1, best[s]).
 
-With r columns still to place, no later value can grow by more than r, so
-every value is raised to at least ``slack - r`` without changing a verdict.
-The state ``(best[s], best[s-1], P_s)`` is small, and a memoised count over
-(axis, state, the family's remaining entries) gives the number of patterns of
-a family, exact, for n far past what can be listed.  The same count prunes
-the listing: a branch is entered only when it has a completion.
+With r columns still to place, no later value can grow by more than r, and
+a value of P(b) also loses the rows s+1..b, so best[s] is raised to at least
+``slack - r`` and P_s(b) to at least ``slack - r + (b - s)`` without changing
+a verdict (P_s(n) is then that bound exactly, or R2 fails already).  The
+state ``(best[s], P_s)`` is small, and a memoised count over (axis, state,
+the family's remaining entries) gives the number of patterns of a family,
+exact, for n far past what can be listed (n = 9: 4 254 696 334 patterns, in
+about ten seconds).  The same count prunes the listing: a branch is entered
+only when it has a completion, and the completions of a state are listed once.
 
 References
 ----------

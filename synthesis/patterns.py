@@ -30,6 +30,19 @@ count vector itself joined by dots (``3.1.0.1``), which is unambiguous for any
 order, and the patterns of a family by the lexicographic order of their
 canonical column sequences under the key ``(s, -e)``; the name is
 ``<family>-<index>`` with a 1-based index.
+
+References
+----------
+.. [1] Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free
+   Robotic Mechanisms", ASME J. Mech. Design 115(2), 1993: Sec. 3 (rules
+   R1-R4), Table 1 (the 2-DOF patterns, Eq. 15's among them) and Table 2
+   (the 3-DOF families g4, g3s, g3e, g2s2, g2se).
+
+See Also
+--------
+synthesis.counting : the counts per family, without listing; they prune the search.
+synthesis.enumeration : the listing written as text or JSON, streamed.
+synthesis.construction : the next stage, a pattern's transmission lines.
 """
 
 from __future__ import annotations

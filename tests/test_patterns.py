@@ -4,7 +4,6 @@ import functools
 import io
 import itertools
 import json
-import random
 from collections import Counter
 
 import pytest

@@ -1,4 +1,10 @@
-"""``synthesis enumerate`` and ``synthesis check``: the patterns of R1–R4."""
+"""``synthesis enumerate`` and ``synthesis check``: the patterns of R1–R4.
+
+``enumerate`` writes through :func:`synthesis.enumeration.write_enumeration`
+(text or JSON, counts first, streamed, with progress on a terminal); its
+LaTeX form renders ``templates/patterns.tex``.  ``check`` calls
+:func:`synthesis.patterns.check_pattern`.
+"""
 
 from __future__ import annotations
 
