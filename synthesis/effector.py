@@ -65,7 +65,7 @@ from .ellipsoid import (
 )
 from .io import InputError, exact_rows, exact_str, latex
 from .sizing import DriveBound, drive_bounds
-from .statics import normalize_signs
+from .analysis import Analysis, analyze
 from .render.templates import render
 from .workspace import WorkspaceRatings, flipped_note, requirements_dict, workspace_ratings
 
@@ -295,7 +295,7 @@ def _float_facet(bound: DriveBound, terms: EffectorTerms, a_s: Number, v_s: Numb
 
 
 def end_effector_ratings(
-    A: MatrixLike, terms: EffectorTerms, accel: Number, vel: Number, *, W_a: MatrixLike | None = None,
+    A: Analysis | MatrixLike, terms: EffectorTerms, accel: Number, vel: Number, *, W_a: MatrixLike | None = None,
     W_v: MatrixLike | None = None,
 ) -> Ratings:
     """Per drive the three largest terms, their sum and the binding facet (Eq. 26–44).
@@ -341,8 +341,8 @@ def end_effector_ratings(
     (0, False)
     """
     terms_n = len(terms.G)
-    norm = normalize_signs(A)
-    A = norm.structure_matrix
+    given = analyze(A)
+    A = given.sign_normalized().structure_matrix
     if A.rows != terms_n:
         raise InputError(f"the structure matrix has {A.rows} joints but the arm has {terms_n}")
     if terms.exact:
@@ -357,11 +357,11 @@ def end_effector_ratings(
         DriveRating(j, tuple(facet(b, terms, a_s, v_s, W_a, W_v) for b in bounds if b.drive == j))
         for j in range(1, A.cols + 1)
     )
-    return Ratings(A, norm.flipped_drives, terms, a_s, v_s, W_a, W_v, drives)
+    return Ratings(A, given.flipped_drives, terms, a_s, v_s, W_a, W_v, drives)
 
 
 def rate_drives(
-    A: MatrixLike, arm: Arm, *, accel: Number, vel: Number, pose: Sequence | None = None, points: int | None = None,
+    A: Analysis | MatrixLike, arm: Arm, *, accel: Number, vel: Number, pose: Sequence | None = None, points: int | None = None,
     W_a: MatrixLike | None = None, W_v: MatrixLike | None = None, on_pose: Callable[[], None] | None = None,
 ) -> Ratings | WorkspaceRatings:
     """End-effector sizing of the drives of A on an arm: at one pose, or over the workspace.

@@ -28,7 +28,7 @@ from .render.dot import render_dot
 from .render.latex import compile_latex
 from .diagrams import to_dot
 from .domain import torque_domain
-from .dynamics import effector_terms, equations_of_motion
+from .dynamics import terms_at_pose
 from .effector import derivation_latex, end_effector_ratings
 from .failsafe import failsafe
 from .io import InputError, atomic_directory, exact_rows, exact_str, latex
@@ -82,8 +82,8 @@ def report_data(spec: MechanismSpec) -> dict:
     if spec.arm_model is not None and requirements.pose is not None:
         if requirements.accel is None or requirements.vel is None:
             raise InputError(f"{spec.source}: [requirements] with a pose needs accel and vel too")
-        terms = effector_terms(equations_of_motion(spec.arm_model), list(requirements.pose))
-        ratings = end_effector_ratings(An, terms, requirements.accel, requirements.vel)
+        terms = terms_at_pose(spec.arm_model, list(requirements.pose))
+        ratings = end_effector_ratings(analysis, terms, requirements.accel, requirements.vel)
     box = None if requirements.box is None else list(requirements.box)
     return {
         "title": spec.name or spec.pattern.name,

@@ -32,7 +32,7 @@ from .dynamics import numeric_model
 from .ellipsoid import MatrixLike, Number, float_facet_terms, magnitude, weight_matrix
 from .io import InputError, atomic_write, exact_rows, exact_str
 from .sizing import drive_bounds
-from .statics import normalize_signs
+from .analysis import Analysis, analyze
 
 __all__ = ["flipped_note", "requirements_dict", "WorkspaceRatings", "workspace_ratings", "plot_workspace"]
 
@@ -139,7 +139,7 @@ class WorkspaceRatings:
 
 
 def workspace_ratings(
-    A: MatrixLike, arm: Arm, *, accel: Number, vel: Number, points: int, W_a: MatrixLike | None = None,
+    A: Analysis | MatrixLike, arm: Arm, *, accel: Number, vel: Number, points: int, W_a: MatrixLike | None = None,
     W_v: MatrixLike | None = None, on_pose: Callable[[], None] | None = None,
 ) -> WorkspaceRatings:
     """The rating of every drive at each pose of a grid over the joint ranges.
@@ -179,8 +179,8 @@ def workspace_ratings(
     """
     if not isinstance(points, int) or points < 1:
         raise InputError(f"the number of grid points must be a positive integer, got {points!r}")
-    norm = normalize_signs(A)
-    A = norm.structure_matrix
+    given = analyze(A)
+    A = given.sign_normalized().structure_matrix
     n = arm.dof
     if A.rows != n:
         raise InputError(f"the structure matrix has {A.rows} joints but the arm has {n}")
@@ -206,7 +206,7 @@ def workspace_ratings(
         for drive, w in facets:
             key = (drive - 1,) + index
             ratings[key] = max(ratings[key], sum(float_facet_terms(w, G, P, f, a_s=float(a_s), v_s=float(v_s), Wa_inv=Wa_inv, Wv=Wv)))
-    return WorkspaceRatings(axes, ratings, skipped, a_s, v_s, W_a, W_v, A, norm.flipped_drives)
+    return WorkspaceRatings(axes, ratings, skipped, a_s, v_s, W_a, W_v, A, given.flipped_drives)
 
 
 def plot_workspace(ws: WorkspaceRatings, path: str | os.PathLike, fmt: str | None = None) -> None:

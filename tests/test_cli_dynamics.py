@@ -157,8 +157,8 @@ def test_workspace_json_and_plot(capsys, tmp_path):
         (["--pose", "[0, 1]", "--accel", "1"], "needs both --accel A_S and --vel V_S"),
         (["--accel", "1", "--vel", "1"], "give a --pose or --over-workspace N"),
         (["--pose", "[0, 1", "--accel", "1", "--vel", "1"], "malformed JSON in --pose"),
-        (["--pose", "[NaN, 1]", "--accel", "1", "--vel", "1"], "pose entry 1 must be a finite angle"),
-        (["--pose", "[Infinity, 1]", "--accel", "1", "--vel", "1"], "pose entry 1 must be a finite angle"),
+        (["--pose", "[NaN, 1]", "--accel", "1", "--vel", "1"], "--pose: NaN is not a finite number"),
+        (["--pose", "[Infinity, 1]", "--accel", "1", "--vel", "1"], "--pose: Infinity is not a finite number"),
         (["--pose", '["x", 1]', "--accel", "1", "--vel", "1"], "free symbols: ['x']"),
         (["--pose", "[0, 1, 2]", "--accel", "1", "--vel", "1"], "list of 2 joint angles"),
         (["--pose", "[0, 1]", "--accel", "-1", "--vel", "1"], "a_s must be a number >= 0"),
@@ -172,7 +172,7 @@ def test_workspace_json_and_plot(capsys, tmp_path):
 def test_bad_input_is_one_line_and_status_2(capsys, argv, message):
     status, out, err = size(capsys, *argv)
     assert status == 2 and out == ""
-    # the spec's sign note (printed by ``size`` before the end-effector part runs), then the one error line
-    *note, error = err.splitlines()
-    assert note == [NOTE]
+    # one line: the spec's sign note is said only when the command succeeds
+    (error,) = err.splitlines()
+    assert NOTE not in err
     assert error.startswith("synthesis size: error: ") and message in error and "Traceback" not in err

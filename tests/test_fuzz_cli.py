@@ -26,7 +26,8 @@ from hypothesis import strategies as st
 from synthesis.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
-SPECS = sorted((ROOT / "examples").glob("*.toml"))
+# the mechanism specs among the examples (requirement-*.toml are requirements for `synthesis design`)
+SPECS = sorted(p for p in (ROOT / "examples").glob("*.toml") if not p.name.startswith("requirement"))
 A = [[40.96, -40.96, 0], [5.12, 0, -24]]
 
 scalars = st.one_of(

@@ -66,7 +66,10 @@ def test_path_points():
     assert _path_points("M10,20 h48 M5,6 l-6,8") == [(10, 20), (58, 20), (5, 6), (-1, 14)]
 
 
-@pytest.mark.parametrize("spec", sorted((ROOT / "examples").glob("*.toml")), ids=lambda p: p.stem)
+SPECS = sorted(p for p in (ROOT / "examples").glob("*.toml") if not p.name.startswith("requirement"))
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=lambda p: p.stem)
 def test_example_sketches_hold_everything_drawn(spec):
     s = load_spec(spec)
     svg = sketch_svg(s.mechanism, s.name, s.teeth)

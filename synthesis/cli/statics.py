@@ -10,12 +10,11 @@ import sympy
 from ..analysis import Analysis, analyze
 from ..domain import closed_form, facet_expression, torque_domain
 from ..io import InputError, parse_json, parse_matrix, parse_number
-from ..render.figures import figure_bytes, plot_actuator_box, plot_domain
 from ..requirements import box_vertices, read_samples, vertex_torques
 from ..sizing import size_actuators
 from ..spec import MechanismSpec, load_spec
-from ..statics import statics_report
 from ..render.templates import render
+from ..statics import statics_report
 from ._common import add_output, emit, to_json
 from ._dynamics import add_end_effector_arguments, run_end_effector
 
@@ -122,6 +121,8 @@ def run_statics(args: argparse.Namespace) -> int:
         if limits is None:
             raise InputError("a plot needs numeric --limits")
         work = analysis.sign_normalized() if k == n + 1 else analysis
+        from ..render.figures import figure_bytes, plot_actuator_box  # matplotlib only for a picture
+
         emit(figure_bytes(plot_actuator_box(work.structure_matrix, limits), args.format), args.out)
         return 0
     report = statics_report(analysis, torque, preload, limits=limits)
@@ -142,6 +143,8 @@ def run_domain(args: argparse.Namespace) -> int:
     if args.format in ("svg", "png"):
         if limits is None:
             raise InputError("a plot needs numeric --limits")
+        from ..render.figures import figure_bytes, plot_domain  # matplotlib only for a picture
+
         emit(figure_bytes(plot_domain(A, limits, box), args.format), args.out)
         return 0
     domain = torque_domain(analysis, limits)
