@@ -20,7 +20,11 @@ sense (a column, Eq. 17) and flipping a joint's sense (a row) leave every
 rating unchanged.  So each column's first entry gets the sign a motor
 reduction of the allowed stages reaches most easily (positive for an even
 ``max_stages``, negative for an odd one), and the relative signs are taken
-up to row flips.  Each sign class is optimised over the simplex by
+up to row flips.  The end-effector form (:mod:`synthesis.design.performance`)
+keeps only the column flips of drives 2..k: gravity and the velocity term
+are not even in τ_i, and Eq. 17 keeps drive 1's sense, so that A and −A
+differ; there drive 1's first entry takes both signs and no row flip is
+identified.  Each sign class is optimised over the simplex by
 Nelder–Mead from several starts (softmax coordinates).  A component ratio
 beyond (largest/smallest tooth)^max_stages is penalised, since no train
 reaches it.
@@ -28,7 +32,10 @@ reaches it.
 Ratings in floats, for the search only: for k = n + 1 the closed form of
 Eq. 25 for a box, ξ̂_j = max_{i≠j} Σ_l |c_l| T_l / |c·A_j| with c ⊥ the
 columns other than i, j; for k > n + 1 the linear programme of DESIGN.md §5
-(scipy HiGHS).  The designs reported are recomputed exactly
+(scipy HiGHS); for the end-effector form Eq. 26–44 at the pose or over the
+grid (:class:`~synthesis.design.performance.FloatRater`).  The scaling
+argument holds there too: every term of Eq. 38, 44 and 30 is positively
+homogeneous of degree 1 in the facet weights w = c/(c·A_j).  The designs reported are recomputed exactly
 (:mod:`synthesis.design.rank`).
 
 References
@@ -53,9 +60,10 @@ import numpy as np
 from scipy.optimize import linprog, minimize
 
 from ..patterns import Pattern
+from .performance import float_rater
 from .requirement import Requirement, speed_span
 
-__all__ = ["Optimum", "float_ratings", "column_directions", "continuous_optimum"]
+__all__ = ["Optimum", "float_ratings", "requirement_ratings", "column_directions", "continuous_optimum"]
 
 #: Random points that screen each sign class; the best classes are then searched by Nelder–Mead.
 SCREEN = 24
@@ -168,6 +176,21 @@ def _programme(A: np.ndarray, box: np.ndarray, objective: str) -> np.ndarray:
     return res.x[:k] if res.status == 0 else np.full(k, math.inf)
 
 
+def requirement_ratings(requirement: Requirement, objective: str = "total"):
+    """The float ratings of the requirement as a function of A: the box's (:func:`float_ratings`) or Eq. 26–44's.
+
+    >>> from synthesis.design.requirement import requirement_from_text
+    >>> r = requirement_from_text('dof = 2\\n[requirements]\\nbox = [100, 50]\\njoint_speed = [1, 1]\\n'
+    ...                           '[motor]\\nmax_speed = 50\\n[gears]\\nteeth = "10..100"\\nmax_stages = 2')
+    >>> np.round(requirement_ratings(r)(np.array([[40.96, -40.96, 0], [5.12, 0, -24]])), 6)
+    array([ 9.765625, 12.207031,  2.604167])
+    """
+    if requirement.performance is not None:
+        return float_rater(requirement.performance)
+    box = np.array([float(t) for t in requirement.box])
+    return functools.partial(float_ratings, box=box, objective=objective)
+
+
 def _first_sign(requirement: Requirement) -> int:
     return -1 if requirement.max_stages % 2 else 1
 
@@ -184,6 +207,9 @@ def column_directions(pattern: Pattern, requirement: Requirement) -> list[tuple]
     """
     first = _first_sign(requirement)
     choices = [[(first,) + rest for rest in itertools.product((-1, 1), repeat=e - s)] for s, e in pattern.columns]
+    if requirement.performance is not None:  # no row flips; drive 1 both ways (A and −A differ)
+        choices[0] += [tuple(-g for g in col) for col in choices[0]]
+        return [tuple(signs) for signs in itertools.product(*choices)]
     seen, out = set(), []
     for signs in itertools.product(*choices):
         orbit = set()
@@ -253,7 +279,7 @@ def continuous_optimum(pattern: Pattern, requirement: Requirement, *, objective:
     >>> round(best.value, 3) < 24.577  # the paper's train (Eq. 16) totals 24.577
     True
     """
-    box = np.array([float(t) for t in requirement.box])
+    rate = requirement_ratings(requirement, objective)
     span = speed_span(requirement)
     dim = sum(e - s for s, e in pattern.columns)
     rng = np.random.default_rng(0)
@@ -266,7 +292,7 @@ def continuous_optimum(pattern: Pattern, requirement: Requirement, *, objective:
 
     def cost(x, signs):
         A = matrix(signs, x)
-        value = float(reduce(float_ratings(A, box, objective)))
+        value = float(reduce(rate(A)))
         return value * (1 + 10 * _penalty(layout, A, span)) if math.isfinite(value) else 1e300
 
     points = [np.zeros(dim)] + [rng.normal(0, 1.5, dim) for _ in range(SCREEN - 1)] if dim else [np.zeros(0)]
@@ -284,4 +310,4 @@ def continuous_optimum(pattern: Pattern, requirement: Requirement, *, objective:
         best.append((value, c, signs, x))
     value, _, signs, x = min(best, key=lambda b: b[0])
     A = matrix(signs, x)
-    return Optimum(pattern, tuple(map(tuple, A.tolist())), tuple(float_ratings(A, box, objective)), value, signs)
+    return Optimum(pattern, tuple(map(tuple, A.tolist())), tuple(rate(A)), value, signs)

@@ -18,8 +18,10 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
+import sympy
+
 from ..gears.specs import decimal_text
-from ..io import atomic_directory, exact_str
+from ..io import atomic_directory, exact_str, latex
 from ..render.templates import tex_escape
 from .requirement import Requirement
 
@@ -44,7 +46,7 @@ class DesignResult:
                 "designs": [d.to_dict() for d in self.designs], "rejected": [r.to_dict() for r in self.rejected]}
 
     def _rows(self, top: int | None) -> list[list[str]]:
-        return [[str(d.rank), d.pattern, exact_str(d.total), f"{float(d.total):.4g}", f"{float(d.largest):.4g}",
+        return [[str(d.rank), d.pattern, exact_str(d.total) if isinstance(d.total, sympy.Rational) else "-", f"{float(d.total):.4g}", f"{float(d.largest):.4g}",
                  ", ".join(f"{float(v):.4g}" for v in d.motor_speeds), str(d.gears), str(d.largest_gear),
                  str(d.moving_actuators), str(d.nonzeros), "yes" if d.failsafe else "no", "*" if d.pareto else ""]
                 for d in self.designs[:top]]
@@ -73,7 +75,7 @@ class DesignResult:
         head = " & ".join(tex_escape(h) for h in self._HEAD[:1] + self._HEAD[2:] if h != "total") + r" \\"
         body = "".join(" & ".join(tex_escape(v) for i, v in enumerate(r) if i not in (1, 2)) + r" \\" + "\n"
                        for r in self._rows(top))
-        names = "".join(f"{d.rank}: {tex_escape(d.pattern)}, total ${exact_str(d.total)}$.\n\n" for d in self.designs[:top])
+        names = "".join(f"{d.rank}: {tex_escape(d.pattern)}, total ${latex(d.total)}$.\n\n" for d in self.designs[:top])
         rejected = "".join(f"\\item {tex_escape(r.pattern)}: {tex_escape(r.reason)}\n" for r in self.rejected)
         return ("\\documentclass[10pt]{article}\n\\usepackage[margin=15mm,landscape]{geometry}\n\\begin{document}\n"
                 "\\section*{Designs from the requirement}\n\\begin{tabular}{" + "l" * (len(self._HEAD) - 2) + "}\n"
@@ -109,7 +111,9 @@ def write_design_folder(result: DesignResult, out, *, top: int = 3, pdf: bool = 
     """The folder: designs.md, designs.tex (+ .pdf), pareto.svg, design.json, and per top design its spec and report.
 
     Written atomically (:func:`synthesis.io.atomic_directory`).  A report
-    needs k = n + 1; for k > n + 1 the spec is written without one.
+    needs k = n + 1; for k > n + 1 the spec is written without one.  A
+    spec gets the box as its ``[requirements]``, or in the end-effector form
+    the pose, accel, vel and ``[arm]`` it already carries.
     """
     from ..render.figures import figure_bytes  # matplotlib, graphviz and LaTeX only when a folder is written
     from ..render.latex import compile_latex
@@ -124,9 +128,12 @@ def write_design_folder(result: DesignResult, out, *, top: int = 3, pdf: bool = 
         (tmp / "pareto.svg").write_bytes(figure_bytes(plot_pareto(result), "svg"))
         for d in result.designs[:top]:
             stem = f"{d.rank:02d}-{d.pattern}"
-            box = ", ".join(decimal_text(t) for t in result.requirement.box)
             spec_path = tmp / f"{stem}.toml"
-            spec_path.write_text(d.spec + f"\n[requirements]\nbox = [{box}]\n")
+            if result.requirement.box is None:  # the end-effector form: the spec carries its [requirements] and [arm]
+                spec_path.write_text(d.spec)
+            else:
+                box = ", ".join(decimal_text(t) for t in result.requirement.box)
+                spec_path.write_text(d.spec + f"\n[requirements]\nbox = [{box}]\n")
             if result.requirement.drives == result.requirement.dof + 1:
                 build_report(spec_path, tmp / f"{stem}-report", pdf=pdf)
     return Path(out)

@@ -11,6 +11,12 @@ motor senses of Eq. 17, the Eq. 25 ratings (the LP for k > n + 1), the
 worst motor speeds Σ_i |a_ij| W_i and the fail-safe class (Sec. 7).  The
 pattern's design is the train with the least objective, then fewest gears.
 Those exact numbers are what is reported, never the continuous optimum.
+In the end-effector form the ratings are those of Eq. 26–44 for the
+spec's exact A (:meth:`~synthesis.design.performance.Performance.rate`,
+the call behind ``synthesis size --spec … --pose``): exact at a pose of
+multiples of π, floats at any other pose and over a workspace grid; the
+design's spec then carries the ``[requirements]`` (pose, accel, vel) and
+the ``[arm]`` it was rated for.
 
 Criteria per design (DESIGN.md §10): total and largest rating, motor
 speeds, gears and the largest gear, actuators carried by moving links (a
@@ -50,6 +56,7 @@ from ..sizing import box_vertices, size_actuators
 from ..spec import MechanismSpec
 from ..statics import normalize_signs, unidirectional_controllability
 from .optimum import continuous_optimum
+from .performance import float_rater
 from .requirement import Requirement
 
 __all__ = ["Design", "Rejection", "design_pattern", "exact_design", "pareto_front", "search_designs", "DELTA"]
@@ -65,7 +72,9 @@ class Design:
     """One buildable design, every number recomputed exactly from ``spec``.
 
     ``actuator_limits`` are the Eq. 25 ratings for the sign-normalised A
-    (``flipped`` lists the motors whose sense Eq. 17 redefines);
+    (``flipped`` lists the motors whose sense Eq. 17 redefines), or in the
+    end-effector form the Eq. 26–44 limits (exact where an exact form
+    exists, else floats; ``end_effector`` holds the route and the floats);
     ``motor_speeds`` the worst |φ̇_j| = Σ_i |a_ij| W_i; ``failsafe`` whether
     backlash control survives the loss of any one drive.
     """
@@ -83,26 +92,37 @@ class Design:
     failsafe: bool
     rank: int = 0
     pareto: bool = False
+    end_effector: dict | None = None
 
     @property
-    def total(self) -> sympy.Rational:
-        """Σ ξ̂_j."""
+    def total(self) -> sympy.Expr | float:
+        """Σ ξ̂_j (a float when a limit is one)."""
+        if any(isinstance(x, float) for x in self.actuator_limits):
+            return float(sum(float(x) for x in self.actuator_limits))
         return sum(self.actuator_limits, sympy.Integer(0))
 
     @property
-    def largest(self) -> sympy.Rational:
+    def largest(self) -> sympy.Expr | float:
         """max ξ̂_j."""
-        return max(self.actuator_limits)
+        return max(self.actuator_limits, key=float)
 
     def to_dict(self) -> dict:
         """The JSON contract of issue 12, and the structure matrix, largest rating, senses and fail-safe class."""
-        return {"pattern": self.pattern, "rank": self.rank, "spec": self.spec,
-                "actuator_limits": [exact_str(x) for x in self.actuator_limits], "total": exact_str(self.total),
+        out = {"pattern": self.pattern, "rank": self.rank, "spec": self.spec,
+                "actuator_limits": [_json_number(x) for x in self.actuator_limits], "total": _json_number(self.total),
                 "motor_speeds": [exact_str(x) for x in self.motor_speeds], "gears": self.gears,
                 "largest_gear": self.largest_gear, "moving_actuators": self.moving_actuators,
                 "nonzeros": self.nonzeros, "pareto": self.pareto,
-                "largest": exact_str(self.largest), "structure_matrix": exact_rows(self.structure_matrix),
+                "largest": _json_number(self.largest), "structure_matrix": exact_rows(self.structure_matrix),
                 "flipped_drives": list(self.flipped), "backlash_control_after_loss": self.failsafe}
+        if self.end_effector is not None:
+            out["end_effector"] = self.end_effector
+        return out
+
+
+def _json_number(x) -> str | float:
+    """An exact number as its string, a float (no exact form) as a JSON number."""
+    return x if isinstance(x, float) else exact_str(x)
 
 
 @dataclass(frozen=True)
@@ -133,19 +153,43 @@ def exact_design(spec: MechanismSpec, requirement: Requirement, *, objective: st
     """
     A = spec.numeric_structure_matrix()
     n, k = A.shape
-    corners = box_vertices(list(requirement.box))
-    if k == n + 1:
+    effector = None
+    if requirement.performance is not None:
+        performance = requirement.performance
+        rated = performance.rate(A)
+        An, flipped = rated.structure_matrix, rated.flipped_drives
+        limits, effector = _effector_limits(rated, performance.route)
+        spec = dataclasses.replace(spec, requirements=performance.spec_requirements(), arm=performance.arm_table)
+    elif k == n + 1:
+        corners = box_vertices(list(requirement.box))
         normalized = normalize_signs(A)
         An, flipped = normalized.structure_matrix, normalized.flipped_drives
-        sizing = size_actuators(An, corners, objective)
+        limits = size_actuators(An, corners, objective).actuator_limits
     else:
-        An, flipped, sizing = _best_senses(A, corners, objective)
+        An, flipped, sizing = _best_senses(A, box_vertices(list(requirement.box)), objective)
+        limits = sizing.actuator_limits
     speeds = tuple(sum((abs(A[i, j]) * requirement.joint_speed[i] for i in range(n)), sympy.Integer(0)) for j in range(k))
     lost = failsafe(An, domains=False)
     columns = spec.pattern.columns
-    return Design(spec.pattern.name, spec_toml(spec), A, tuple(flipped), tuple(sizing.actuator_limits), speeds,
+    return Design(spec.pattern.name, spec_toml(spec), A, tuple(flipped), tuple(limits), speeds,
                   len(spec.teeth), max(spec.teeth.values()), sum(1 for s, _ in columns if s > 1),
-                  spec.pattern.nonzeros, all(x.backlash_control for x in lost))
+                  spec.pattern.nonzeros, all(x.backlash_control for x in lost), end_effector=effector)
+
+
+def _effector_limits(rated, route: str) -> tuple[tuple, dict]:
+    """The limits of Eq. 26–44 (exact where there is an exact form, else floats) and the JSON summary.
+
+    At a pose: each drive's limit (0 when it never loads).  Over a
+    workspace: each drive's largest rating over the grid, 0 when negative,
+    and the pose where it occurs.
+    """
+    if route == "workspace":
+        largest = rated.largest()
+        limits = tuple(max(0.0, value) for _, value, _ in largest)
+        return limits, {"route": route, "limits_float": list(limits), "poses": [list(pose) for _, _, pose in largest]}
+    limits = tuple(d.limit.value if d.limit.exact is None else d.limit.exact for d in rated.drives)
+    return limits, {"route": route, "limits_float": [d.limit.value for d in rated.drives],
+                    "loads": [d.loads for d in rated.drives]}
 
 
 def _best_senses(A, corners, objective: str):
@@ -176,8 +220,13 @@ def _target(optimum, requirement: Requirement) -> tuple[list, sympy.Rational]:
     return target, DELTA * requirement.max_speed / widest
 
 
+def _measure(x) -> sympy.Rational | float:
+    """A rating as a sort key: a rational as it is (exact ties), anything else (radicals, floats) as a float."""
+    return x if isinstance(x, sympy.Rational) else float(x)
+
+
 def _objective(design: Design, objective: str):
-    return design.total if objective == "total" else design.largest
+    return _measure(design.total if objective == "total" else design.largest)
 
 
 def design_pattern(pattern: Pattern, requirement: Requirement, *, objective: str = "total") -> Design | Rejection:
@@ -207,7 +256,7 @@ def design_pattern(pattern: Pattern, requirement: Requirement, *, objective: str
         if any(v > requirement.max_speed for v in d.motor_speeds):
             why.append("the realised train exceeds the motor speed limit")
             continue
-        if requirement.max_torque is not None and d.largest > requirement.max_torque:
+        if requirement.max_torque is not None and _measure(d.largest) > requirement.max_torque:
             why.append(f"the motor speed limit leaves no torque margin: the least largest rating {exact_str(d.largest)} "
                        f"exceeds max_torque {exact_str(requirement.max_torque)}")
             continue
@@ -223,13 +272,47 @@ def pareto_front(designs: list[Design]) -> list[bool]:
     >>> pareto_front([])
     []
     """
-    keys = [(d.total, d.gears, d.moving_actuators) for d in designs]
+    keys = [(_measure(d.total), d.gears, d.moving_actuators) for d in designs]
     return [not any(all(o <= s for o, s in zip(other, mine)) and other != mine for other in keys) for mine in keys]
 
 
 def _work(args: tuple) -> Design | Rejection:
     pattern, requirement, objective = args
     return design_pattern(pattern, requirement, objective=objective)
+
+
+def _pool(work: list, jobs: int, requirement: Requirement, progress) -> list:
+    """The patterns over ``jobs`` forked workers, the costliest first, one at a time; results in catalog order.
+
+    A pattern's cost grows with its non-zeros (the free ratios of the
+    optimum, the trains of the tolerance search), so handing out the
+    costliest first leaves short ones to fill the end.  The end-effector
+    form's Eq. 13 at every pose is evaluated before the fork, once, and the
+    workers inherit it.  The pool is closed and joined, so that the workers'
+    CPU time is accounted to this process (``RUSAGE_CHILDREN``).
+    """
+    if requirement.performance is not None:
+        float_rater(requirement.performance)
+    order = sorted(range(len(work)), key=lambda i: (-work[i][0].nonzeros, i))
+    results = [None] * len(work)
+    pool = multiprocessing.get_context("fork").Pool(min(jobs, len(work)))
+    try:
+        for index, result in pool.imap_unordered(_indexed, [(i, work[i]) for i in order], chunksize=1):
+            results[index] = result
+            if progress:
+                progress()
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
+    return results
+
+
+def _indexed(item: tuple) -> tuple:
+    index, args = item
+    return index, _work(args)
 
 
 def search_designs(requirement: Requirement, *, objective: str = "total", jobs: int = 1, progress=None) -> tuple[list, list]:
@@ -242,18 +325,14 @@ def search_designs(requirement: Requirement, *, objective: str = "total", jobs: 
     if not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"--jobs must be a positive integer, got {jobs!r}")
     work = [(p, requirement, objective) for p in admissible_patterns(requirement.dof, requirement.drives)]
-    results = []
     if jobs == 1:
+        results = []
         for item in work:
             results.append(_work(item))
             if progress:
                 progress()
     else:
-        with multiprocessing.get_context("fork").Pool(jobs) as pool:
-            for result in pool.imap(_work, work, chunksize=1):
-                results.append(result)
-                if progress:
-                    progress()
+        results = _pool(work, jobs, requirement, progress)
     designs = sorted((r for r in results if isinstance(r, Design)),
                      key=lambda d: (_objective(d, objective), d.gears, d.moving_actuators, d.pattern))
     front = pareto_front(designs)

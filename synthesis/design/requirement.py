@@ -18,25 +18,31 @@
     max_gears = 20             # optional
     idlers = true              # optional: false forbids simple and compound idlers
 
+The end-effector form replaces ``box`` by ``pose`` (or ``workspace = N``
+grid points per joint), ``accel``, ``vel`` and optional ``weights``, with an
+``[arm]`` table as in a mechanism spec (:mod:`synthesis.design.performance`);
+the required joint torques are then those of Eq. 13 and the ratings those
+of Eq. 26–44.  It needs k = n + 1.  ``joint_speed`` is required in both forms.
+
 Every key is checked; an unknown key, a missing one or a bad value raises
-:class:`~synthesis.io.InputError` naming the file and the key.  The
-end-effector form of ``[requirements]`` (``pose``, ``accel``, ``vel`` with an
-``[arm]``) is recognised and refused with a message saying so: the design
-search sizes for a joint-torque box only.
+:class:`~synthesis.io.InputError` naming the file and the key.
 
 References
 ----------
 .. [1] Chang & Tsai 1993, Sec. 5: the required joint-torque box of Eq. 25;
-   φ̇ = Aᵀθ̇ (Eq. 4–5) for the motor speeds.
+   φ̇ = Aᵀθ̇ (Eq. 4–5) for the motor speeds; Sec. 6, Eq. 13–14 and 26–44 for
+   the end-effector form.
 
 See Also
 --------
+synthesis.design.performance : the end-effector form.
 synthesis.design.optimum : the continuous optimum for a requirement.
 synthesis.sizing.requirements_from_table : the ``[requirements]`` of a mechanism spec.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from dataclasses import dataclass
@@ -46,14 +52,14 @@ import sympy
 
 from ..gears import parse_teeth
 from ..io import InputError, exact_str
+from .performance import PERFORMANCE_KEYS, Performance, performance_from_table
 
 __all__ = ["Requirement", "read_requirement", "requirement_from_text"]
 
-_KEYS = {"": {"dof", "drives", "requirements", "motor", "gears"},
-         "requirements": {"box", "joint_speed"},
+_KEYS = {"": {"dof", "drives", "requirements", "motor", "gears", "arm"},
+         "requirements": {"box", "joint_speed"} | PERFORMANCE_KEYS,
          "motor": {"max_speed", "max_torque"},
          "gears": {"teeth", "max_stages", "module", "offsets", "max_gears", "idlers"}}
-_EFFECTOR = {"pose", "accel", "vel", "workspace", "arm"}
 
 
 @dataclass(frozen=True)
@@ -62,6 +68,8 @@ class Requirement:
 
     Numbers are exact rationals.  ``offsets`` and ``module`` are both given
     or both None; ``max_torque`` and ``max_gears`` are None when not limited.
+    Exactly one of ``box`` (the box form) and ``performance`` (the
+    end-effector form) is given, the other None.
 
     >>> r = requirement_from_text('dof = 2\\n[requirements]\\nbox = [100, 50]\\njoint_speed = [1, 1]\\n'
     ...                           '[motor]\\nmax_speed = 50\\n[gears]\\nteeth = "10..100"\\nmax_stages = 2')
@@ -81,10 +89,11 @@ class Requirement:
     offsets: tuple | None = None
     max_gears: int | None = None
     idlers: bool = True
+    performance: Performance | None = None
 
     def to_dict(self) -> dict:
-        """The requirement as JSON: exact numbers as strings."""
-        out = {"dof": self.dof, "drives": self.drives, "box": [exact_str(t) for t in self.box],
+        """The requirement as JSON: exact numbers as strings; ``box`` null and ``end_effector`` in the end-effector form."""
+        out = {"dof": self.dof, "drives": self.drives, "box": None if self.box is None else [exact_str(t) for t in self.box],
                "joint_speed": [exact_str(w) for w in self.joint_speed], "max_speed": exact_str(self.max_speed),
                "max_torque": None if self.max_torque is None else exact_str(self.max_torque),
                "teeth": f"{self.teeth[0]}..{self.teeth[-1]}" if self.teeth == tuple(range(self.teeth[0], self.teeth[-1] + 1))
@@ -95,6 +104,8 @@ class Requirement:
         if self.max_gears is not None:
             out["max_gears"] = self.max_gears
         out["idlers"] = self.idlers
+        if self.performance is not None:
+            out["end_effector"] = self.performance.to_dict()
         return out
 
 
@@ -132,9 +143,6 @@ def _table(data: dict, key: str, source: str) -> dict:
     if not isinstance(table, dict):
         raise InputError(f"{source}: [{key}] is required and must be a table")
     for k in table:
-        if k in _EFFECTOR and key == "requirements":
-            raise InputError(f"{source}: requirements.{k}: the end-effector form (pose/accel/vel with [arm]) "
-                             "is not supported by design yet; give the joint-torque box")
         if k not in _KEYS[key]:
             raise InputError(f"{source}: unknown key {key}.{k} (allowed: {', '.join(sorted(_KEYS[key]))})")
     return table
@@ -146,7 +154,7 @@ def requirement_from_text(text: str, source: str = "<string>") -> Requirement:
     >>> requirement_from_text('dof = 2\\ncolour = 1')
     Traceback (most recent call last):
     ...
-    synthesis.io.InputError: <string>: unknown key colour (allowed: dof, drives, gears, motor, requirements)
+    synthesis.io.InputError: <string>: unknown key colour (allowed: arm, dof, drives, gears, motor, requirements)
     """
     try:
         data = tomllib.loads(text, parse_float=sympy.Rational)
@@ -155,15 +163,13 @@ def requirement_from_text(text: str, source: str = "<string>") -> Requirement:
     except (TypeError, ValueError):
         raise InputError(f"{source}: numbers must be finite (no nan or inf)") from None
     for k in data:
-        if k in _EFFECTOR:
-            raise InputError(f"{source}: [{k}]: the end-effector form is not supported by design yet; give the joint-torque box")
         if k not in _KEYS[""]:
             raise InputError(f"{source}: unknown key {k} (allowed: {', '.join(sorted(_KEYS['']))})")
     try:
         n = _integer(data.get("dof"), "dof", 1)
         k = _integer(data.get("drives", n + 1), "drives", n + 1)
         need, motor, gears = (_table(data, key, source) for key in ("requirements", "motor", "gears"))
-        for table, key, keys in ((need, "requirements", ("box", "joint_speed")), (motor, "motor", ("max_speed",)),
+        for table, key, keys in ((need, "requirements", ("joint_speed",)), (motor, "motor", ("max_speed",)),
                                  (gears, "gears", ("teeth", "max_stages"))):
             for name in keys:
                 if name not in table:
@@ -178,8 +184,9 @@ def requirement_from_text(text: str, source: str = "<string>") -> Requirement:
         idlers = gears.get("idlers", True)
         if not isinstance(idlers, bool):
             raise InputError(f"gears.idlers must be true or false, got {idlers!r}")
-        return Requirement(
-            n, k, _numbers(need["box"], n, "requirements.box"), _numbers(need["joint_speed"], n, "requirements.joint_speed"),
+        box = _box(need, data.get("arm"), n, k)
+        requirement = Requirement(
+            n, k, box, _numbers(need["joint_speed"], n, "requirements.joint_speed"),
             _number(motor["max_speed"], "motor.max_speed"), parse_teeth(gears["teeth"]),
             _integer(gears["max_stages"], "gears.max_stages", 1),
             max_torque=_number(motor["max_torque"], "motor.max_torque") if "max_torque" in motor else None,
@@ -188,6 +195,29 @@ def requirement_from_text(text: str, source: str = "<string>") -> Requirement:
             idlers=idlers)
     except InputError as err:
         raise InputError(f"{source}: {err}") from None
+    if box is not None:
+        return requirement
+    return dataclasses.replace(requirement, performance=performance_from_table(need, data.get("arm"), n, source))
+
+
+def _box(need: dict, arm: object, n: int, k: int) -> tuple | None:
+    """The box of the box form, None for the end-effector form (read next); exactly one form is given."""
+    effector = sorted(PERFORMANCE_KEYS & set(need))
+    if "box" in need and effector:
+        raise InputError(f"requirements: give the joint-torque box or the end-effector form "
+                         f"(pose or workspace, accel, vel with [arm]), not both (box and {effector[0]})")
+    if "box" in need:
+        if arm is not None:
+            raise InputError("[arm] belongs to the end-effector form (pose or workspace, accel, vel); "
+                             "the box form does not use it")
+        return _numbers(need["box"], n, "requirements.box")
+    if not effector:
+        raise InputError("requirements.box is required (or the end-effector form: pose or workspace, accel, vel "
+                         "with [arm])")
+    if k != n + 1:
+        raise InputError(f"the end-effector form needs drives = dof + 1 (Eq. 26–44 decouple the drives only then), "
+                         f"got drives = {k}")
+    return None
 
 
 def speed_span(requirement: Requirement) -> float:
