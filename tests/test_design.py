@@ -222,3 +222,174 @@ def test_the_out_folder_and_jobs(capsys, tmp_path, example_json):
     assert (out / f"{stem}-report" / "report.md").exists()
     assert (out / "pareto.svg").read_bytes().startswith(b"<?xml")
     assert first["pattern"] in (out / "designs.md").read_text()
+
+
+# --- the end-effector form (Eq. 13, 26-44) ---------------------------------------------------------------------
+
+EFFECTOR = Path(__file__).parents[1] / "examples" / "requirement-2dof-effector.toml"
+PAPER_SPEC = Path(__file__).parents[1] / "examples" / "experimental-arm.toml"
+
+
+def main_json(*args):
+    from synthesis.cli import main
+    import contextlib
+    import io
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        status = main([str(a) for a in args])
+    return status, json.loads(buf.getvalue())
+
+
+def effector_text(need):
+    """The example's end-effector requirement with its [requirements] pose/accel/vel lines replaced by ``need``."""
+    text = EFFECTOR.read_text()
+    start, end = text.index("pose = "), text.index("joint_speed")
+    return text[:start] + need + "\n" + text[end:]
+
+
+@pytest.fixture(scope="module")
+def effector_json():
+    return main_json("design", EFFECTOR, "--format", "json")
+
+
+def test_every_end_effector_design_has_the_ratings_synthesis_size_gives_on_its_own_spec(effector_json, tmp_path):
+    status, data = effector_json
+    assert status == 0
+    assert sorted([d["pattern"] for d in data["designs"]] + [r["pattern"] for r in data["rejected"]]) == \
+        ["g2s-1", "g2s-2", "g3-1", "g3-2"]
+    arguments = data["requirement"]["end_effector"]["size_arguments"]
+    assert arguments == ["--pose", '["pi/6", "pi/2"]', "--accel", "2", "--vel", "1/2"]
+    for d in data["designs"]:
+        path = tmp_path / f"{d['pattern']}.toml"
+        path.write_text(d["spec"])
+        status, sized = main_json("size", "--spec", path, *arguments, "--format", "json")
+        assert status == 0
+        assert [x["limit"]["exact"] for x in sized["drives"]] == d["actuator_limits"]  # the exact route
+        assert [x["limit"]["float"] for x in sized["drives"]] == d["end_effector"]["limits_float"]
+        assert sympy.sympify(d["total"]).equals(sum(sympy.sympify(x) for x in d["actuator_limits"]))
+        assert sized["flipped_drives"] == d["flipped_drives"]
+        A = spec_from_text(d["spec"]).numeric_structure_matrix()
+        assert [sum(abs(A[i, j]) for i in range(2)) for j in range(3)] == [R(x) for x in d["motor_speeds"]]
+        assert max(R(x) for x in d["motor_speeds"]) <= 50
+    totals = [float(sympy.sympify(d["total"])) for d in data["designs"]]
+    assert totals == sorted(totals)
+
+
+def test_the_paper_train_is_no_better_than_the_best_g2s_2_end_effector_design(effector_json):
+    _, data = effector_json
+    arguments = data["requirement"]["end_effector"]["size_arguments"]
+    status, paper = main_json("size", "--spec", PAPER_SPEC, *arguments, "--format", "json")
+    assert status == 0
+    speeds = [sum(abs(EQ16[i, j]) for i in range(2)) for j in range(3)]
+    assert max(speeds) <= 50  # the paper's train is feasible under the same speed limit
+    paper_total = sum(x["limit"]["float"] for x in paper["drives"])
+    assert paper_total == pytest.approx(0.100681, abs=1e-6)
+    g2s2 = next(d for d in data["designs"] if d["pattern"] == "g2s-2")
+    assert sum(g2s2["end_effector"]["limits_float"]) < paper_total  # strictly: the limit 50 leaves headroom
+
+
+def sampled_ratings(A, G, P, f, a_s, v_s, Wa, Wv, samples=4000):
+    """Eq. 25 with Eq. 13 by sampling: per facet max over the ellipsoids of w.tau, tau = G alpha + v'Pv + f.
+
+    A (2 x 3) is sign-normalised first (mu = row 1 x row 2, the columns with mu_j mu_1 < 0 flipped); the ellipsoid
+    alpha'W_a alpha = a_s^2 is sampled on its boundary (the alpha term is linear), v'W_v v = v_s^2 likewise (the v term
+    is a quadratic form, largest on the boundary).
+    """
+    mu = np.cross(A[0], A[1])
+    A = A * np.where(mu * np.sign(mu[0]) < 0, -1.0, 1.0)
+    t = np.linspace(0, 2 * np.pi, samples, endpoint=False)
+    circle = np.stack([np.cos(t), np.sin(t)])
+    alphas = a_s * np.linalg.solve(np.linalg.cholesky(Wa).T, circle)
+    vs = v_s * np.linalg.solve(np.linalg.cholesky(Wv).T, circle)
+    out = np.full(3, -np.inf)
+    for j in range(3):
+        for i in range(3):
+            if i != j:
+                other = [s for s in range(3) if s not in (i, j)][0]
+                c = np.array([A[1, other], -A[0, other]])
+                w = c / (c @ A[:, j])
+                acc = np.max(w @ G @ alphas)
+                vel = np.max(np.einsum("i,iab,am,bm->m", w, P, vs, vs))
+                out[j] = max(out[j], acc + vel + w @ f)
+    return np.maximum(out, 0)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.floats(0.2, 5), min_size=4, max_size=4), st.lists(st.sampled_from([-1, 1]), min_size=4, max_size=4),
+       st.floats(-1.2, 1.2), st.floats(0.4, 2.6))
+def test_the_float_end_effector_ratings_agree_with_sampling_the_ellipsoids(mags, signs, q1, q2):
+    from synthesis.design.performance import Performance, float_rater
+    from synthesis.dynamics import numeric_model
+    from synthesis.spec import load_spec
+    arm = load_spec(PAPER_SPEC).arm_model
+    Wa, Wv = np.diag([1.0, 2.0]), np.array([[2.0, 0.5], [0.5, 1.0]])
+    p = Performance(arm, R(2), R(1, 2), pose=(R(q1), R(q2)), accel_weights=sympy.ImmutableMatrix([[1, 0], [0, 2]]),
+                    vel_weights=sympy.ImmutableMatrix([[2, R(1, 2)], [R(1, 2), 1]]))
+    a = [m * s for m, s in zip(mags, signs)]
+    A = np.array([[a[0], a[1], 0.0], [a[2], 0.0, a[3]]])  # g2s-2
+    G, P, f = numeric_model(arm).effector_terms([float(R(q1)), float(R(q2))])
+    expected = sampled_ratings(A, G, P, f, 2.0, 0.5, Wa, Wv)
+    got = float_rater(p)(A)
+    assert np.all(got >= expected - 1e-12)  # sampling can only fall short of the largest value
+    assert got == pytest.approx(expected, rel=1e-5, abs=1e-12)
+
+
+def test_the_end_effector_optimum_matches_a_brute_force_grid():
+    """g2s-2 on the speed limits, every sign: column 1 (s1 V p / W1, s2 V (1 - p) / W2), columns 2, 3 -V / W_i."""
+    from synthesis.design.optimum import requirement_ratings
+    requirement = requirement_from_text(effector_text('pose = [0.5, 1.2]\naccel = 2\nvel = 1'))
+    best = continuous_optimum(pattern_from_name("g2s-2"), requirement)
+    rate, V = requirement_ratings(requirement), 50.0
+    grid = min(float(np.sum(rate(np.array([[s1 * V * p, -V, 0], [s2 * V * (1 - p), 0, -V]]))))
+               for p in np.linspace(0.0025, 0.9975, 399) for s1 in (-1, 1) for s2 in (-1, 1))
+    assert best.value <= grid + 1e-9
+    assert best.value == pytest.approx(grid, rel=2e-3)
+    A = np.array(best.structure_matrix)
+    assert [np.abs(A[:, j]).sum() for j in range(3)] == pytest.approx([V] * 3)  # the optimum saturates every motor
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("need, arguments", [
+    ("pose = [0.5, 1.2]\naccel = 2\nvel = 1", ["--pose", '["1/2", "6/5"]', "--accel", "2", "--vel", "1"]),
+    ("workspace = 3\naccel = 2\nvel = 0.5\nweights = { vel = [1, 4] }",
+     ["--over-workspace", "3", "--accel", "2", "--vel", "1/2", "--weights", '[["1", "0"], ["0", "1"]]',
+      '[["1", "0"], ["0", "4"]]']),
+])
+def test_the_numeric_and_workspace_routes_give_the_ratings_synthesis_size_gives(tmp_path, need, arguments):
+    path = tmp_path / "req.toml"
+    path.write_text(effector_text(need))
+    status, data = main_json("design", path, "--format", "json", "--jobs", "2")
+    assert status == 0 and data["designs"]
+    assert data["requirement"]["end_effector"]["size_arguments"] == arguments
+    for d in data["designs"]:
+        spec = tmp_path / f"{d['pattern']}.toml"
+        spec.write_text(d["spec"])
+        status, sized = main_json("size", "--spec", spec, *arguments, "--format", "json")
+        assert status == 0
+        if "--pose" in arguments:
+            assert [x["limit"]["float"] for x in sized["drives"]] == d["actuator_limits"]
+        else:
+            assert [max(0.0, x["rating"]) for x in sized["drives"]] == d["actuator_limits"]
+            assert [x["pose"] for x in sized["drives"]] == d["end_effector"]["poses"]
+        assert d["total"] == pytest.approx(sum(d["actuator_limits"]), rel=1e-12)
+
+
+@pytest.mark.parametrize("text, words", [
+    (effector_text('pose = ["pi/6", "pi/2"]\naccel = 2\nvel = 0.5\nbox = [1, 1]'), "not both"),
+    (effector_text('pose = ["pi/6", "pi/2"]\naccel = 2'), "needs requirements.vel"),
+    (effector_text('accel = 2\nvel = 1'), "needs requirements.pose or requirements.workspace"),
+    (effector_text('pose = ["pi/6"]\naccel = 2\nvel = 1'), "requirements.pose must be a list of 2"),
+    (effector_text('workspace = 0\naccel = 2\nvel = 1'), "requirements.workspace must be a positive integer"),
+    (effector_text('pose = [0, 1]\nworkspace = 3\naccel = 2\nvel = 1'), "exclude each other"),
+    (effector_text('pose = [0, 1]\naccel = 2\nvel = 1\nweights = { vel = [[1, 2], [2, 1]] }'), "positive definite"),
+    (effector_text('pose = [0, 1]\naccel = 2\nvel = 1').replace("dof = 2", "dof = 2\ndrives = 4"), "drives = dof + 1"),
+    (effector_text('pose = [0, 1]\naccel = 2\nvel = 1').split("\n[arm]\n")[0], "needs an [arm] table"),
+    (effector_text('pose = [0, 1]\naccel = -2\nvel = 1'), "requirements.accel"),
+    (requirement_text() + '[arm]\ntype = "planar"\n', "[arm] belongs to the end-effector form"),
+], ids=lambda x: x[:24] if len(x) < 60 else "")
+def test_a_bad_end_effector_requirement_is_one_line_and_status_2(capsys, tmp_path, text, words):
+    path = tmp_path / "req.toml"
+    path.write_text(text)
+    status, out, err = run(capsys, "design", str(path))
+    assert status == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and words in err and "Traceback" not in err
