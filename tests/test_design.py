@@ -252,6 +252,7 @@ def effector_json():
     return main_json("design", EFFECTOR, "--format", "json")
 
 
+@pytest.mark.slow
 def test_every_end_effector_design_has_the_ratings_synthesis_size_gives_on_its_own_spec(effector_json, tmp_path):
     status, data = effector_json
     assert status == 0
@@ -275,6 +276,7 @@ def test_every_end_effector_design_has_the_ratings_synthesis_size_gives_on_its_o
     assert totals == sorted(totals)
 
 
+@pytest.mark.slow
 def test_the_paper_train_is_no_better_than_the_best_g2s_2_end_effector_design(effector_json):
     _, data = effector_json
     arguments = data["requirement"]["end_effector"]["size_arguments"]

@@ -18,13 +18,16 @@ def register(commands) -> None:
         "(Eq. 25 ratings under the motor speed limit, which it saturates), realised in tooth numbers by the "
         "gear explorer's tolerance search, then recomputed exactly from the spec (A, Eq. 17 senses, Eq. 25 "
         "ratings, motor speeds, fail-safe class). Designs are ranked by the objective, then gears, then moving "
-        "actuators; Pareto-optimal ones over (total, gears, moving actuators) are marked. Exit status 1 when no "
-        "pattern gives a design (the reasons are listed).",
+        "actuators; Pareto-optimal ones over (total, gears, moving actuators) are marked. The end-effector form "
+        "of [requirements] (pose or workspace = N, accel, vel, optional weights, with an [arm] table) rates the "
+        "drives by Eq. 26-44 instead, as 'synthesis size --spec DESIGN.toml --pose ...' does. Exit status 1 when "
+        "no pattern gives a design (the reasons are listed).",
     )
-    d.add_argument("requirement", metavar="REQ.toml", help="the requirement file (see docs or examples/requirement-2dof.toml)")
+    d.add_argument("requirement", metavar="REQ.toml", help="the requirement file (see examples/requirement-2dof.toml and "
+                   "examples/requirement-2dof-effector.toml)")
     d.add_argument("--objective", choices=["total", "max"], default="total", help="minimise the total rating or the largest (default total)")
     d.add_argument("--top", type=int, default=3, metavar="K", help="designs shown in text and given a spec and report in --out (default 3)")
-    d.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes (default 1)")
+    d.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes, one pattern at a time each, the costliest first (default 1)")
     d.add_argument("--format", choices=["text", "json", "md", "latex"], default="text", help="output format (default text)")
     d.add_argument("--out", metavar="DIR", help="write a folder: tables (Markdown, LaTeX, PDF), pareto.svg, top K specs and "
                    "reports (replaced atomically, but only when absent, empty or the tool's own; else --force)")

@@ -3,6 +3,8 @@
 The stages, each a module:
 
 * :mod:`~synthesis.design.requirement` — the requirement file, read strictly;
+* :mod:`~synthesis.design.performance` — its end-effector form (a pose or a
+  workspace grid, a_s, v_s with an ``[arm]``: Eq. 13, 26–44);
 * :mod:`~synthesis.design.optimum` — the continuous optimum of A's
   magnitudes and signs (it saturates the motor speed limits);
 * :mod:`~synthesis.design.rank` — realised in tooth numbers by the gear
@@ -13,23 +15,26 @@ References
 ----------
 .. [1] Chang & Tsai 1993: Sec. 3 (the choice of structure matrix, "a
    compromise between mechanical complexity, inertia load and the
-   coupling"), Eq. 15–17, Eq. 25, Sec. 7.
+   coupling"), Eq. 15–17, Eq. 25, Sec. 6 (Eq. 13, 26–44), Sec. 7.
 
 See Also
 --------
 synthesis.gears : the tolerance search that realises the ratios.
 synthesis.sizing : Eq. 25.
+synthesis.effector : Eq. 26–44, the ratings of the end-effector form.
 """
 
 from __future__ import annotations
 
-from .optimum import Optimum, continuous_optimum, float_ratings
+from .optimum import Optimum, continuous_optimum, float_ratings, requirement_ratings
+from .performance import FloatRater, Performance, float_rater, performance_from_table
 from .output import DesignResult, plot_pareto, write_design_folder
 from .rank import Design, Rejection, design_pattern, exact_design, search_designs
 from .requirement import Requirement, read_requirement, requirement_from_text
 
 __all__ = ["design", "Requirement", "read_requirement", "requirement_from_text", "Optimum", "continuous_optimum",
-           "float_ratings", "Design", "Rejection", "design_pattern", "exact_design", "DesignResult", "plot_pareto",
+           "float_ratings", "requirement_ratings", "Performance", "performance_from_table", "FloatRater", "float_rater",
+           "Design", "Rejection", "design_pattern", "exact_design", "DesignResult", "plot_pareto",
            "write_design_folder"]
 
 
@@ -40,9 +45,10 @@ def design(requirement: Requirement, *, objective: str = "total", jobs: int = 1,
     ----------
     requirement : Requirement
     objective : {"total", "max"}, optional (default "total")
-        Minimise the sum of the Eq. 25 ratings, or their largest.
+        Minimise the sum of the Eq. 25 ratings (Eq. 26–44 in the end-effector
+        form), or their largest.
     jobs : int, optional (default 1)
-        Worker processes, one pattern at a time each.
+        Worker processes, one pattern at a time each, the costliest first.
     progress : callable, optional
         Called once per pattern done.
 
