@@ -57,6 +57,7 @@ def test_why_not_names_the_reason():
         analyze([[1, 1, 1], [1, 1, 2]]).sign_normalized()
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(st.tuples(st.integers(1, 3), st.integers(1, 3), st.integers(0, 10**6)))
 def test_sign_normalisation_against_brute_force_over_all_senses(case):

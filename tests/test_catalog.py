@@ -58,6 +58,7 @@ def test_catalog_json_validates_and_holds_table_1(two_dof):
     assert eq15["definitions"] == {"rho1_1": "N2/N1"}
 
 
+@pytest.mark.slow
 def test_symbolic_boundary_agrees_with_the_corner_images(two_dof):
     # Independent check: with random tooth numbers and limits, in the motor
     # senses that make the null vector positive (Eq. 17), every corner image
@@ -128,6 +129,7 @@ def test_builds_are_byte_identical_for_any_jobs(tmp_path, two_dof):
     assert digest(again) == digest(two_dof)
 
 
+@pytest.mark.slow
 def test_interrupted_run_leaves_the_earlier_catalog(tmp_path):
     target = build_catalog(2, tmp_path / "cat", pdf=False)
     before = digest(target)
@@ -172,6 +174,7 @@ def test_cli_catalog(tmp_path, capsys):
     assert main(["catalog", "--dof", "2", "--out", str(tmp_path / "d"), "--jobs", "0"]) == 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dof", [2, 3])
 def test_committed_catalogs_are_up_to_date(tmp_path, dof):
     fresh = build_catalog(dof, tmp_path / f"{dof}dof", jobs=2)

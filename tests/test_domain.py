@@ -83,6 +83,7 @@ def test_facets_equal_the_convex_hull_of_the_corners(n, extra):
             assert sympy.igcd(*q.normal) == 1 and next(x for x in q.normal if x) > 0
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None)
 @given(st.integers(2, 3), st.integers(1, 2), st.integers(0, 10**6), st.booleans())
 def test_every_vertex_lies_on_its_facets(n, extra, seed, both):

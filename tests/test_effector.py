@@ -51,6 +51,7 @@ def _drive_torques(A, tau):
     "pose, W_a, W_v",
     [(["pi/6", "pi/3"], None, None), (["-1/2", "6/5"], [[2, "1/2"], ["1/2", 1]], [3, "1/2"])],
 )
+@pytest.mark.slow
 def test_ratings_bound_sampled_motions_and_are_tight(pose, W_a, W_v, exact):
     a_s, v_s = 4, "3/2"
     out = end_effector_ratings(EQ16, terms_at_pose(ARM_2R, pose, exact=exact), a_s, v_s, W_a=W_a, W_v=W_v)
@@ -190,6 +191,7 @@ def _assert_routes_agree(exact, numeric):
         (ARM_SPATIAL, G2SE, ["pi/4", "pi/6", "pi/3"]),
     ],
 )
+@pytest.mark.slow
 def test_exact_and_float_routes_agree_on_eq_38_and_eq_44(arm, A, pose):
     W_v = list(range(1, arm.dof + 1))
     exact = end_effector_ratings(A, terms_at_pose(arm, pose, exact=True), 2, "1/2", W_v=W_v)
@@ -221,6 +223,7 @@ def test_weights_and_magnitudes_are_checked(eom):
     assert weight_matrix(None, 2) == sympy.eye(2)
 
 
+@pytest.mark.slow
 def test_workspace_matches_the_exact_ratings_and_plots(eom, tmp_path):
     ws = workspace_ratings(EQ16, ARM_2R, accel=2, vel=1, points=5)
     assert ws.ratings.shape == (3, 5, 5) and ws.skipped == 0

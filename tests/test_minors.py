@@ -25,7 +25,7 @@ def _teeth(form, mechanism, x):
     return expand_names(x, form.definitions | {r.symbol: r.teeth for r in stage_ratios(mechanism)})
 
 
-@pytest.mark.parametrize("n", [2, 3, 4])
+@pytest.mark.parametrize("n", [2, 3, pytest.param(4, marks=pytest.mark.slow)])
 def test_named_minors_substitute_back_to_the_determinants_in_tooth_numbers(n):
     # independent: sympy's own Matrix.det of the sub-matrices of A(N)
     k = n + 1
@@ -49,7 +49,7 @@ def test_named_minors_substitute_back_to_the_determinants_in_tooth_numbers(n):
                 assert sympy.cancel((normal.T * A[:, [c for c in keep]])) == sympy.zeros(1, len(keep))
 
 
-@pytest.mark.parametrize("n", [2, 3])
+@pytest.mark.parametrize("n", [2, pytest.param(3, marks=pytest.mark.slow)])
 def test_k_above_n_plus_1_gives_the_hyperplanes_of_the_full_domain(n):
     for pattern in _sample(n, n + 2, 4, 10 + n):
         m = basic_mechanism(pattern)

@@ -49,7 +49,7 @@ def test_counts_for_n_up_to_6():
     assert [len(list(admissible_patterns(n))) for n in range(1, 6)] == [1, 4, 34, 442, 7670]
 
 
-@pytest.mark.parametrize("dof", [1, 2, 3, 4, 5])
+@pytest.mark.parametrize("dof", [1, 2, 3, 4, pytest.param(5, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("extra", [1, 2])
 def test_fast_search_agrees_with_brute_force(dof, extra):
     drives = dof + extra

@@ -41,6 +41,7 @@ def test_report_data_reproduces_eq_15_to_19_and_25():
     assert [d.drive for d in data["ratings"].drives] == [1, 2, 3]
 
 
+@pytest.mark.slow
 def test_report_folder_compiles_and_is_reproducible(tmp_path, capsys):
     assert main(["report", str(EXAMPLE), "--out", str(tmp_path / "a")]) == 0
     out = tmp_path / "a"

@@ -144,6 +144,7 @@ def test_the_2r_arm_repeats_better_at_the_tip_too(arm_runs):
     assert (r.tip_repeatability < c.tip_repeatability).all()
 
 
+@pytest.mark.slow
 def test_the_fast_move_keeps_every_mesh_loaded_at_preload_half_a_newton_metre():
     # the README's fast move, 0.5 rad in 0.15 s, at ξ_min = 0.5 N·m: the first round lost contact
     # 4 times here (benchmarks/bench_simulate.py); feedforward through the motor and line dynamics
@@ -157,6 +158,7 @@ def test_the_fast_move_keeps_every_mesh_loaded_at_preload_half_a_newton_metre():
     assert plain.contact_losses == (0, 0) and 0 < plain.line_torques.min() < s.line_torques.min()
 
 
+@pytest.mark.slow
 def test_zero_backlash_both_controllers_track_alike():
     t = bidirectional_moves([0.0], [0.4], cycles=1, move_time=0.25, dwell=0.05)
     c, r = (simulate(TRAIN, name, t, parameters=Parameters(backlash=0, line_damping=0), samples=300)
@@ -245,6 +247,7 @@ def test_the_default_arm_matches_the_textbook_2r_closed_form():
         assert np.allclose(arm.bias(q, w), h, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_the_line_compliance_is_the_only_tracking_error():
     # zero backlash: the computed-torque law is exact for the rigid arm, so the error
     # falls in proportion to the line compliance, 1/K (a tenfold stiffness: a tenth, within 20 %)
@@ -370,6 +373,7 @@ def test_cli_text_and_png(tmp_path, capsys, train_spec):
     assert int.from_bytes(png.read_bytes()[16:20], "big") == 900 and int.from_bytes(png.read_bytes()[20:24], "big") == 600
 
 
+@pytest.mark.slow
 def test_the_plot_legends_sit_beside_the_curves_and_theta_d_is_a_subscript():
     t = bidirectional_moves([0.0], [0.2], cycles=1, move_time=0.2, dwell=0.1)
     fig = plot_simulations([simulate(TRAIN, name, t, samples=100) for name in ("conventional", "redundant")])

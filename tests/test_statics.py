@@ -50,6 +50,7 @@ def test_rank_deficient_and_wrong_shapes():
         normalize_signs([[1, 1, 1], [1, 1, 2]])
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(st.integers(1, 4).flatmap(lambda n: st.lists(st.lists(st.fractions(-20, 20, max_denominator=12), min_size=n + 1, max_size=n + 1), min_size=n, max_size=n)))
 def test_null_vector_of_random_rational_matrices(rows):
