@@ -3,43 +3,60 @@
 An n-DOF arm driven by k >= n+1 unidirectional drives whose structure matrix
 A has a null vector free of zeros keeps every gear mesh loaded: a bias along
 the null vector changes no joint torque but keeps every drive pushing one way
-(Chang & Tsai, 1993).  The pipeline, one module a stage:
+(Chang & Tsai, 1993).  The pipeline, in the order a design goes through it:
 
-``patterns``
-    admissible structure-matrix patterns (R1–R4), families and names.
-``mechanism``
+``patterns``, ``counting``, ``enumeration``
+    admissible structure-matrix patterns (R1–R4), families and names; their
+    counts without listing; the streamed listing ``synthesis enumerate`` writes.
+``mechanism``, ``construction``
     the mechanism graph (bodies, turning pairs, meshes, actuators) and its
-    validation.
-``construction``
-    transmission lines, basic mechanisms, idlers, reductions, mesh kinds.
+    validation; transmission lines, basic mechanisms, idlers, reductions.
 ``kinematics``
     the structure matrix A(N) from the fundamental-circuit equations (Eq. 15).
-``spec``
-    the TOML mechanism spec a designer writes (with its ``requirements``).
+``spec``, ``requirements``
+    the TOML mechanism spec a designer writes, with its ``[requirements]``
+    (the required torques) and ``[arm]`` (``arm``) parsed into values.
 ``exact``, ``analysis``
-    the exact kernel, and the one analysis of A (μ, Eq. 17, A⁺) every stage takes.
+    the exact kernel, and the one :class:`Analysis` of A (μ, Eq. 16–17, A⁺)
+    handed to every later stage.
 ``statics``
-    null space, sign normalisation (Eq. 16–17), pseudo-inverse, Eq. 11–12, the bias.
-``domain``
-    the available joint-torque domain: facets, vertices, closed form (Eq. 19, 23).
-``sizing``
-    the least actuator limits for a required torque domain (Eq. 25).
-``failsafe``
-    the arm with one drive lost (Sec. 7).
-``dynamics``
-    arm models (planar 2R/3R, the spatial 3-DOF arm of Fig. 5), Lagrange's
-    equations and Eq. 13's G_i, P_i, f_i at a pose.
-``effector``
-    actuator sizing from end-effector performance (Eq. 26–44).
-``diagrams``, ``sketch``, ``plots``
-    the graph in Graphviz DOT, the functional sketch (Fig. 2, 4), the domain
-    plots (Fig. 8, 9).
+    null space, pseudo-inverse, Eq. 11–12, the least bias.
+``domain``, ``minors``
+    the available joint-torque domain: facets, vertices, closed form
+    (Eq. 19, 22–23), and the closed form with named minors.
+``sizing``, ``failsafe``
+    the least actuator limits for a required torque domain (Eq. 25); the arm
+    with one drive lost (Sec. 7).
+``arm``, ``dynamics``, ``effector``, ``workspace``
+    arm models (planar 2R/3R, the spatial arm of Fig. 5); Lagrange's equations
+    and Eq. 13 at a pose (exact or compiled); the end-effector sizing
+    (Eq. 26–44) at a pose and over the workspace.
+``gears``, ``design``
+    tooth numbers that realise a target A (complete specs, ranked) and the
+    forward sweep; every pattern searched for its best train for a requirement.
 ``simulate``
-    time-domain backlash simulation, conventional and redundant control
-    (imported as ``synthesis.simulate``, not through this façade).
-``gears``
-    tooth numbers, stages and idlers that realise a target structure
-    matrix (complete mechanism specs, ranked); the forward sweep.
+    time-domain backlash simulation, conventional and redundant control.
+``diagrams``, ``sketch``, ``render``
+    the graph in Graphviz DOT, the functional sketch (Fig. 2, 4), and the one
+    rendering layer (LaTeX, DOT, matplotlib figures such as Fig. 9, templates).
+``catalog``, ``report``
+    the catalogs of basic mechanisms, and the derivation for one spec.
+
+The names below are loaded on first use.  Three stages are reached as
+modules only, because a function of theirs has the module's own name:
+``synthesis.design.design``, ``synthesis.simulate.simulate`` (and
+``compare``, ``simulate_spec``); ``failsafe`` is the exception that is
+imported eagerly (see below).
+
+References
+----------
+Chang, S.-L., Tsai, L.-W., "On the Redundant-Drive Backlash-Free Robotic
+Mechanisms", ASME J. Mech. Design 115(2), 1993: Eq. 5 (τ = Aξ), Eq. 11–19,
+Eq. 25, Eq. 26–44, Sec. 7.
+
+See Also
+--------
+synthesis.cli : the command line, a thin layer over these names.
 
 >>> from synthesis import admissible_patterns
 >>> [p.name for p in admissible_patterns(2)]
@@ -49,58 +66,72 @@ the null vector changes no joint torque but keeps every drive pushing one way
 import importlib
 
 # The façade loads each stage on first use (PEP 562), so that a command or an
-# ``import synthesis`` pays only for the stages it touches.
+# ``import synthesis`` pays only for the stages it touches.  In pipeline order.
 _EXPORTS = {
-    "Analysis": "analysis",
-    "analyze": "analysis",
-    "add_idler": "construction",
-    "add_reduction": "construction",
-    "basic_mechanism": "construction",
-    "set_mesh_kind": "construction",
-    "transmission_line": "construction",
-    "to_dot": "diagrams",
-    "TorqueDomain": "domain",
-    "closed_form": "domain",
-    "torque_domain": "domain",
-    "Arm": "dynamics",
-    "Link": "dynamics",
-    "arm_from_table": "dynamics",
-    "effector_terms": "dynamics",
-    "equations_of_motion": "dynamics",
-    "end_effector_ratings": "effector",
-    "workspace_ratings": "effector",
-    "GearSearch": "gears",
-    "GearTrain": "gears",
-    "realise": "gears",
-    "stage_ratios": "gears",
-    "sweep": "gears",
     "InputError": "io",
-    "singular_drives": "kinematics",
-    "structure_matrix": "kinematics",
-    "substitute_teeth": "kinematics",
-    "Mechanism": "mechanism",
+    # patterns, their counts and listing
     "CheckResult": "patterns",
     "Pattern": "patterns",
     "admissible_patterns": "patterns",
     "check_pattern": "patterns",
     "count_patterns": "patterns",
     "pattern_from_name": "patterns",
-    "Requirements": "requirements",
-    "box_vertices": "requirements",
-    "read_samples": "requirements",
-    "requirements_from_table": "requirements",
-    "size_actuators": "sizing",
+    "count_by_family": "counting",
+    "write_enumeration": "enumeration",
+    # mechanisms and A(N)
+    "Mechanism": "mechanism",
+    "transmission_line": "construction",
+    "basic_mechanism": "construction",
+    "add_idler": "construction",
+    "add_reduction": "construction",
+    "set_mesh_kind": "construction",
+    "structure_matrix": "kinematics",
+    "substitute_teeth": "kinematics",
+    "singular_drives": "kinematics",
+    "StageRatio": "kinematics",
     "MechanismSpec": "spec",
     "load_spec": "spec",
     "spec_from_text": "spec",
     "summarize": "spec",
-    "normalize_signs": "statics",
-    "null_space": "statics",
+    "to_dot": "diagrams",
+    # the analysis of A, statics, domain, sizing
+    "Analysis": "analysis",
+    "analyze": "analysis",
+    "statics_report": "statics",
     "null_vector": "statics",
+    "null_space": "statics",
+    "normalize_signs": "statics",
     "pseudo_inverse": "statics",
     "solve_torques": "statics",
-    "statics_report": "statics",
     "unidirectional_controllability": "statics",
+    "TorqueDomain": "domain",
+    "torque_domain": "domain",
+    "closed_form": "domain",
+    "minor_form": "minors",
+    "Requirements": "requirements",
+    "requirements_from_table": "requirements",
+    "box_vertices": "requirements",
+    "read_samples": "requirements",
+    "size_actuators": "sizing",
+    # dynamics and the end-effector sizing
+    "Arm": "arm",
+    "Link": "arm",
+    "arm_from_table": "arm",
+    "equations_of_motion": "dynamics",
+    "effector_terms": "dynamics",
+    "numeric_model": "dynamics",
+    "terms_at_pose": "dynamics",
+    "end_effector_ratings": "effector",
+    "rate_drives": "effector",
+    "workspace_ratings": "workspace",
+    # gear trains and design
+    "GearSearch": "gears",
+    "GearTrain": "gears",
+    "realise": "gears",
+    "stage_ratios": "gears",
+    "sweep": "gears",
+    "Requirement": "design",
+    "read_requirement": "design",
 }
 
 
@@ -121,60 +152,4 @@ def __dir__():
     return sorted(set(globals()) | set(_EXPORTS))
 
 
-__all__ = [
-    "InputError",
-    # patterns
-    "CheckResult",
-    "Pattern",
-    "admissible_patterns",
-    "check_pattern",
-    "count_patterns",
-    "pattern_from_name",
-    # mechanisms
-    "Mechanism",
-    "transmission_line",
-    "basic_mechanism",
-    "add_idler",
-    "add_reduction",
-    "set_mesh_kind",
-    "structure_matrix",
-    "substitute_teeth",
-    "singular_drives",
-    "MechanismSpec",
-    "load_spec",
-    "spec_from_text",
-    "summarize",
-    "to_dot",
-    # statics, domain, sizing
-    "Analysis",
-    "analyze",
-    "statics_report",
-    "null_vector",
-    "null_space",
-    "normalize_signs",
-    "pseudo_inverse",
-    "solve_torques",
-    "unidirectional_controllability",
-    "TorqueDomain",
-    "torque_domain",
-    "closed_form",
-    "Requirements",
-    "requirements_from_table",
-    "box_vertices",
-    "read_samples",
-    "size_actuators",
-    "failsafe",
-    # dynamics
-    "Arm",
-    "Link",
-    "arm_from_table",
-    "equations_of_motion",
-    "effector_terms",
-    "end_effector_ratings",
-    "workspace_ratings",
-    "GearSearch",
-    "GearTrain",
-    "realise",
-    "stage_ratios",
-    "sweep",
-]
+__all__ = [*_EXPORTS, "failsafe"]

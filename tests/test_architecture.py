@@ -219,3 +219,22 @@ def test_matplotlib_backend_is_chosen_once():
         and isinstance(node.func.value, ast.Name) and node.func.value.id == "matplotlib"
     ]
     assert calls == ["synthesis.render.figures"]
+
+
+def test_the_facade_names_resolve_lazily_to_their_stage():
+    # every exported name comes from the stage the façade says, and `import synthesis`
+    # loads none of the heavy stages (run in a fresh interpreter)
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, synthesis\n"
+        "heavy = [m for m in ('synthesis.gears', 'synthesis.design', 'synthesis.dynamics', 'synthesis.simulate',\n"
+        "                     'synthesis.render.figures', 'matplotlib', 'scipy') if m in sys.modules]\n"
+        "print(heavy)\n"
+        "bad = [n for n in synthesis.__all__ if n != 'failsafe' and not getattr(synthesis, n).__module__.startswith(\n"
+        "       'synthesis.' + synthesis._EXPORTS[n])]\n"
+        "print(bad, len(synthesis.__all__) == len(set(synthesis.__all__)))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.splitlines() == ["[]", "[] True"]
