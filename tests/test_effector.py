@@ -199,6 +199,7 @@ def test_exact_and_float_routes_agree_on_eq_38_and_eq_44(arm, A, pose):
     _assert_routes_agree(exact, numeric)
 
 
+@pytest.mark.slow
 def test_eq_44_exact_at_half_a_radian_by_hand():
     # 2 × 2, W = I: λ_max of S = (H + Hᵀ)/2 is (tr S + √((S00 − S11)² + 4 S01²))/2, a form free of det S
     out = end_effector_ratings(EQ16, terms_at_pose(ARM_2R, ["1/2", "6/5"], exact=True), 2, 1)

@@ -253,7 +253,7 @@ def test_counting_equals_the_listing(dof, drives):
 
 @pytest.mark.parametrize(
     "dof,drives",
-    [pytest.param(n, k, marks=pytest.mark.slow if (n, k) in {(5, 8), (4, 7)} else ())
+    [pytest.param(n, k, marks=pytest.mark.slow if (n, k) in {(5, 8), (4, 7), (5, 7)} else ())
      for n in range(1, 6) for k in (n + 1, n + 2, n + 3)],
 )
 def test_counting_equals_the_brute_force(dof, drives):
@@ -275,6 +275,7 @@ def test_counts_for_n_8_and_9():
     assert sum(count_by_family(9, 10).values()) == 4254696334
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None)
 @given(st.integers(1, 4).flatmap(lambda n: st.tuples(st.just(n), st.integers(n + 1, n + 3))), st.data())
 def test_family_counts_agree_with_the_brute_force(size, data):

@@ -91,6 +91,7 @@ def test_requirements_are_checked_by_the_shared_readers():
             raise AssertionError(f"{table} was accepted")
 
 
+@pytest.mark.slow
 def test_fresh_report_has_no_overfull_box(tmp_path):
     from synthesis.render.latex import compile_latex, overfull_boxes
 
