@@ -24,6 +24,19 @@ in drive order, each line walked from its motor to its output link, and on
 each mesh the driving wheel before the driven one; a wheel met again (a
 simple idler's) keeps its number.  The numbers therefore depend only on the
 finished mechanism, never on the order of the operations.
+
+References
+----------
+Chang & Tsai 1993, Sec. 3: the basic mechanisms of a pattern (Fig. 2, Fig. 4), the
+derived mechanisms with idlers and input reductions (Fig. 3), bevel
+meshes for the spatial arm (Fig. 5); the train of Eq. 15.
+
+See Also
+--------
+synthesis.patterns : the admissible patterns a mechanism realises (the stage before).
+synthesis.mechanism : the mechanism graph these functions build and check.
+synthesis.kinematics : A(N) from the finished mechanism (the stage after).
+synthesis.spec : the TOML spec that names these operations.
 """
 
 from __future__ import annotations

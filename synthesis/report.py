@@ -15,6 +15,20 @@ fail-safe table (Sec. 7).  A report folder holds::
 The LaTeX uses the PNG plots and the graph's PDF; the sketch (SVG only) is in
 the Markdown.  The folder is replaced atomically, and the same spec gives the
 same bytes.
+
+References
+----------
+Chang & Tsai 1993: Eq. 15–17 (A(N), A, the sign-normalised A), Eq. 19 and 23
+(the torque domain, Fig. 8 and 9), Eq. 25 (sizing), Eq. 26–44 (end-effector
+sizing), Sec. 7 (fail-safe).
+
+See Also
+--------
+synthesis.spec : the spec read, and its cached Analysis.
+synthesis.domain, synthesis.sizing, synthesis.effector, synthesis.failsafe :
+    the stages whose results the report shows.
+synthesis.render : LaTeX, DOT, figures and templates the report is written with.
+synthesis.catalog : the same for every basic mechanism of a DOF.
 """
 
 from __future__ import annotations
