@@ -41,6 +41,7 @@ def test_report_data_reproduces_eq_15_to_19_and_25():
     assert [d.drive for d in data["ratings"].drives] == [1, 2, 3]
 
 
+@pytest.mark.slow
 def test_report_folder_compiles_and_is_reproducible(tmp_path, capsys):
     assert main(["report", str(EXAMPLE), "--out", str(tmp_path / "a")]) == 0
     out = tmp_path / "a"
@@ -90,6 +91,7 @@ def test_requirements_are_checked_by_the_shared_readers():
             raise AssertionError(f"{table} was accepted")
 
 
+@pytest.mark.slow
 def test_fresh_report_has_no_overfull_box(tmp_path):
     from synthesis.render.latex import compile_latex, overfull_boxes
 
