@@ -319,7 +319,7 @@ def drive_law(model: Model, control: Controller, trajectory: Trajectory, *,
         # a lost drive's motor still rides on the arm: its reflected inertia joins M
         xi = control.allocate((M + carried[gone]) @ u + h, gone)
         xi += model.inertia * (model.A.T @ u + acc_p / model.stiffness)
-        xi -= control.line_gain * (y[2 * n + k:] - model.A.T @ omega - rate_p / model.stiffness)
+        xi -= control.line_gain * (y[2 * n + k:2 * n + 2 * k] - model.A.T @ omega - rate_p / model.stiffness)
         xi[list(gone)] = 0.0
         return xi
 

@@ -1,15 +1,17 @@
 """Time integration of the plant, with the contact losses and regains of every dead zone as events.
 
 The state is y = (θ, θ̇, φ, φ̇): the joint angles and rates, then the motor
-angles and rates.  scipy's ``solve_ivp`` (RK45, rtol 1e-7, atol 1e-10, steps
+angles and rates (the per-mesh model appends its intermediate gear bodies'
+angles and rates, :mod:`synthesis.simulate.meshes`).  scipy's ``solve_ivp`` (RK45, rtol 1e-7, atol 1e-10, steps
 of 1 ms at most) integrates
 
     M(θ)θ̈ = A f − h(θ, θ̇),    J φ̈ = ξ − f,
 
-with the line torques f of :meth:`synthesis.simulate.plant.Model.line_torques`.
-An event fires where a deflection δ_j crosses a flank ±b_j/2: leaving the
-contact side is a loss, arriving is a regain, whose impact velocity
-|δ̇_j|/r_j (arm side) is recorded.
+with the line torques f of :meth:`synthesis.simulate.plant.Model.line_torques`
+(the model's own :meth:`derivative`).  An event fires where the deflection
+δ_i = P_i y of a contact element (a line, or a mesh in the per-mesh model)
+crosses a flank ±b_i/2: leaving the contact side is a loss, arriving is a
+regain, whose impact velocity (arm side) is recorded.
 
 References
 ----------
@@ -25,11 +27,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from .plant import Model
+
+if TYPE_CHECKING:
+    from .meshes import MeshModel
 
 __all__ = ["Response", "equilibrium", "integrate"]
 
@@ -41,9 +47,9 @@ class Response:
     Attributes
     ----------
     times : numpy array of sample times
-    states : numpy array (2n + 2k × samples): θ, θ̇, φ, φ̇
-    losses, regains : tuple (per line) of tuples of event times
-    impact_velocities : tuple (per line) of |δ̇_j|/r_j at each regain, rad/s at the arm
+    states : numpy array (2n + 2k (+ 2 gear bodies) × samples): θ, θ̇, φ, φ̇ (, g, ġ)
+    losses, regains : tuple (per contact element: line, or mesh) of tuples of event times
+    impact_velocities : tuple (per element) of the deflection rate at each regain, rad/s at the arm
     evaluations : int, right-hand-side evaluations
     """
 
@@ -55,33 +61,31 @@ class Response:
     evaluations: int = 0
 
 
-def equilibrium(model: Model, theta, xi) -> np.ndarray:
-    """The state at rest at θ with motor torques ξ held: each line deflected to carry ξ_j.
+def equilibrium(model, theta, xi) -> np.ndarray:
+    """The state at rest at θ with motor torques ξ held: each line (or mesh) deflected to carry its torque.
+
+    The model's own :meth:`rest_state` (lumped: :class:`~synthesis.simulate.plant.Model`, per mesh:
+    :class:`~synthesis.simulate.meshes.MeshModel`).
 
     >>> from synthesis.simulate.plant import constant_inertia, line_model
     >>> equilibrium(line_model([[-2, -3]], constant_inertia()), [0.0], np.array([1.0, 1.0])).round(6).tolist()
     [0.0, 0.0, 0.003, 0.006, 0.0, 0.0]
     """
-    half = model.backlash / 2
-    xi = np.asarray(xi, dtype=float)
-    delta = np.sign(xi) * half + xi / model.stiffness
-    n, k = model.A.shape
-    theta = np.asarray(theta, dtype=float)
-    return np.concatenate([theta, np.zeros(n), model.A.T @ theta + delta, np.zeros(k)])
+    return model.rest_state(theta, xi)
 
 
-def _events(model: Model) -> list[Callable]:
-    n, k = model.A.shape
+def _events(model) -> list[Callable]:
+    P, half = model.deflection_matrix, model.gaps / 2
     events = []
-    for j in range(k):
+    for i in range(len(half)):
         for side in (1, -1):
-            def g(t, y, j=j, side=side):
-                return y[2 * n + j] - model.A[:, j] @ y[:n] - side * model.backlash[j] / 2
+            def g(t, y, i=i, side=side):
+                return P[i] @ y - side * half[i]
             events.append(g)
     return events
 
 
-def integrate(model: Model, y0, t_end: float, drive: Callable | None = None, *, samples: int = 1000,
+def integrate(model: Model | MeshModel, y0, t_end: float, drive: Callable | None = None, *, samples: int = 1000,
               at=()) -> Response:
     """Integrate the model from y0 over [0, t_end] (module docstring).
 
@@ -105,29 +109,26 @@ def integrate(model: Model, y0, t_end: float, drive: Callable | None = None, *, 
     arm = model.arm
 
     def rhs(t, y):
-        theta, omega, motor_rate = y[:n], y[n:2 * n], y[2 * n + k:]
-        f, _ = model.line_torques(y)
-        M, h = arm.mass_matrix(theta), arm.bias(theta, omega)
-        qdd = np.linalg.solve(M, model.A @ f - h)
-        return np.concatenate([omega, qdd, motor_rate, (drive(t, y, M, h) - f) / model.inertia])
+        M, h = arm.mass_matrix(y[:n]), arm.bias(y[:n], y[n:2 * n])
+        return model.derivative(y, drive(t, y, M, h), M, h)
 
-    events = _events(model) if np.any(model.backlash > 0) else None
+    events = _events(model) if np.any(model.gaps > 0) else None
     times = np.union1d(np.linspace(0.0, t_end, samples), np.asarray(at, dtype=float))
     sol = solve_ivp(rhs, (0.0, t_end), np.asarray(y0, dtype=float), method="RK45", t_eval=times,
                     events=events, rtol=1e-7, atol=1e-10, max_step=1e-3)
     if sol.status < 0:
         raise RuntimeError(f"the integration failed: {sol.message}")
     losses, regains, impacts = [], [], []
-    r = model.ratio_floats()
-    for j in range(k):
+    V, scale = model.rate_matrix, model.arm_scale
+    for i in range(len(model.gaps)):
         lost, gained = [], []
-        for side, i in ((1, 2 * j), (-1, 2 * j + 1)):
-            for t, y in zip(sol.t_events[i] if events else [], sol.y_events[i] if events else []):
-                rate = float(y[2 * n + k + j] - model.A[:, j] @ y[n:2 * n])
+        for side, e in ((1, 2 * i), (-1, 2 * i + 1)):
+            for t, y in zip(sol.t_events[e] if events else [], sol.y_events[e] if events else []):
+                rate = float(V[i] @ y)
                 if rate * side < 0:
                     lost.append(float(t))
                 else:
-                    gained.append((float(t), abs(rate) / r[j]))
+                    gained.append((float(t), abs(rate) * scale[i]))
         gained.sort()
         losses.append(tuple(sorted(lost)))
         regains.append(tuple(t for t, _ in gained))

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
+from functools import cached_property
 
 import numpy as np
 import sympy
@@ -53,7 +54,7 @@ from ..dynamics import Arm, Link
 from ..io import InputError
 
 __all__ = ["Parameters", "NumericArm", "numeric_model", "constant_inertia", "default_arm", "Model", "line_ratios",
-           "line_model", "energy"]
+           "line_model", "dead_zone_torque", "energy"]
 
 
 @dataclass(frozen=True)
@@ -192,6 +193,33 @@ class Model:
     damping: np.ndarray
     inertia: np.ndarray
 
+    @cached_property
+    def deflection_matrix(self) -> np.ndarray:
+        """P with δ = P y: δ_j = φ_j − (Aᵀθ)_j, one row per contact element (here the k lines)."""
+        n, k = self.A.shape
+        return np.hstack([-self.A.T, np.zeros((k, n)), np.eye(k), np.zeros((k, k))])
+
+    @cached_property
+    def rate_matrix(self) -> np.ndarray:
+        """V with δ̇ = V y."""
+        n, k = self.A.shape
+        return np.hstack([np.zeros((k, n)), -self.A.T, np.zeros((k, k)), np.eye(k)])
+
+    @property
+    def gaps(self) -> np.ndarray:
+        """The dead-zone width of each contact element (motor side)."""
+        return self.backlash
+
+    @property
+    def arm_scale(self) -> np.ndarray:
+        """What turns an element's deflection rate into rad/s at the arm: 1/r_j."""
+        return 1.0 / self.ratio_floats()
+
+    @property
+    def element_lines(self) -> tuple[int, ...]:
+        """The 0-based line of each contact element: each line is one element."""
+        return tuple(range(self.A.shape[1]))
+
     def line_torques(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Line torques f (k, or k × samples) and deflections δ of states y, at the motors.
 
@@ -200,18 +228,50 @@ class Model:
         >>> f.round(6).tolist(), delta.tolist()
         ([1.0, 0.0], [0.003, 0.0])
         """
+        delta, rate = self.deflection_matrix @ y, self.rate_matrix @ y
+        return dead_zone_torque(delta, rate, self.backlash, self.stiffness, self.damping), delta
+
+    contact_torques = line_torques
+
+    def derivative(self, y: np.ndarray, xi: np.ndarray, M: np.ndarray, h: np.ndarray) -> np.ndarray:
+        """ẏ of M θ̈ = A f − h, J φ̈ = ξ − f (module docstring), given M(θ) and h(θ, θ̇) at y."""
         n, k = self.A.shape
-        delta = y[2 * n:2 * n + k] - self.A.T @ y[:n]
-        rate = y[2 * n + k:] - self.A.T @ y[n:2 * n]
-        half = (self.backlash / 2).reshape((k,) + (1,) * (y.ndim - 1))
-        spring = np.where(delta > half, delta - half, np.where(delta < -half, delta + half, 0.0))
-        contact = np.abs(delta) > half
-        K, C = (v.reshape(half.shape) for v in (self.stiffness, self.damping))
-        return K * spring + np.where(contact, C * rate, 0.0), delta
+        f, _ = self.line_torques(y)
+        qdd = np.linalg.solve(M, self.A @ f - h)
+        return np.concatenate([y[n:2 * n], qdd, y[2 * n + k:], (xi - f) / self.inertia])
+
+    def rest_state(self, theta, xi) -> np.ndarray:
+        """The state at rest at θ with motor torques ξ held: each line deflected to carry ξ_j.
+
+        >>> line_model([[-2, -3]], constant_inertia()).rest_state([0.0], np.array([1.0, 1.0])).round(6).tolist()
+        [0.0, 0.0, 0.003, 0.006, 0.0, 0.0]
+        """
+        xi = np.asarray(xi, dtype=float)
+        delta = np.sign(xi) * self.backlash / 2 + xi / self.stiffness
+        n, k = self.A.shape
+        theta = np.asarray(theta, dtype=float)
+        return np.concatenate([theta, np.zeros(n), self.A.T @ theta + delta, np.zeros(k)])
 
     def ratio_floats(self) -> np.ndarray:
         """r_j in floats."""
         return np.array([float(r) for r in self.ratios])
+
+
+def dead_zone_torque(delta: np.ndarray, rate: np.ndarray, backlash: np.ndarray, stiffness: np.ndarray,
+                     damping: np.ndarray) -> np.ndarray:
+    """The Kelvin–Voigt contact torque K(δ ∓ b/2) + C δ̇ outside the dead zone |δ| ≤ b/2, 0 inside.
+
+    ``delta`` and ``rate`` are (elements,) or (elements × samples); the
+    parameters one value per element.
+
+    >>> dead_zone_torque(np.array([0.002, 0.0005, -0.002]), np.zeros(3), np.full(3, 0.002), np.full(3, 1000.0),
+    ...                  np.zeros(3)).round(9).tolist()
+    [1.0, 0.0, -1.0]
+    """
+    shape = (len(backlash),) + (1,) * (np.ndim(delta) - 1)
+    half, K, C = (np.reshape(v, shape) for v in (np.asarray(backlash) / 2, stiffness, damping))
+    spring = np.where(delta > half, delta - half, np.where(delta < -half, delta + half, 0.0))
+    return K * spring + np.where(np.abs(delta) > half, C * rate, 0.0)
 
 
 def line_ratios(A: sympy.Matrix) -> tuple:
