@@ -37,6 +37,7 @@ from ..failsafe import failsafe
 from ..io import InputError, exact_rows
 from .control import conventional_controller, drive_law, motor_senses, redundant_controller
 from .integrate import Response, equilibrium, integrate
+from .meshes import MeshModel, MeshParameters, MeshTrain, mesh_model, mesh_train
 from .plant import Model, NumericArm, Parameters, constant_inertia, default_arm, line_model, numeric_model
 from .trajectory import Trajectory
 
@@ -55,7 +56,7 @@ class Simulation:
     Attributes
     ----------
     controller : str
-    model : Model, the arm and the lines the drives act through
+    model : Model or MeshModel, the arm and the lines (or meshes) the drives act through
     response : Response
     tracking_error : numpy array (n × samples), θ_d − θ, rad
     line_torques : numpy array (k × samples), f_j r_j, N·m at the arm
@@ -67,7 +68,7 @@ class Simulation:
     """
 
     controller: str
-    model: Model
+    model: Model | MeshModel
     response: Response
     tracking_error: np.ndarray
     line_torques: np.ndarray
@@ -83,9 +84,30 @@ class Simulation:
         return self.model.structure_matrix
 
     @property
+    def per_mesh(self) -> bool:
+        """Whether the model is the per-mesh one (:mod:`~synthesis.simulate.meshes`)."""
+        return isinstance(self.model, MeshModel)
+
+    def _per_line(self, counts) -> tuple:
+        k = self.model.A.shape[1]
+        return tuple(sum(c for c, j in zip(counts, self.model.element_lines) if j == line) for line in range(k))
+
+    @property
     def contact_losses(self) -> tuple[int, ...]:
-        """The count of contact losses per line."""
-        return tuple(len(x) for x in self.response.losses)
+        """The count of contact losses per line (per-mesh model: the sum over the line's meshes)."""
+        return self._per_line(len(x) for x in self.response.losses)
+
+    @property
+    def mesh_contact_losses(self) -> tuple[int, ...] | None:
+        """The count of contact losses per mesh, in the per-mesh model (else None)."""
+        return tuple(len(x) for x in self.response.losses) if self.per_mesh else None
+
+    @property
+    def impact_velocities(self) -> tuple:
+        """Per line, the impact velocities of its regains (all its meshes'), rad/s at the arm."""
+        k = self.model.A.shape[1]
+        return tuple(tuple(v for x, j in zip(self.response.impact_velocities, self.model.element_lines) if j == line
+                           for v in x) for line in range(k))
 
     @property
     def repeatability(self) -> np.ndarray:
@@ -101,7 +123,7 @@ class Simulation:
 
     def losses_after(self, time: float) -> tuple[int, ...]:
         """Contact losses per line from ``time`` on."""
-        return tuple(sum(t >= time for t in x) for x in self.response.losses)
+        return self._per_line(sum(t >= time for t in x) for x in self.response.losses)
 
     @property
     def redefined_senses(self) -> tuple[int, ...]:
@@ -128,7 +150,7 @@ class Simulation:
             {"line": j, "contact_losses": losses, "max_impact_velocity": _g(max(impacts, default=0.0)),
              "torque_range": [_g(f.min()), _g(f.max())]}
             for j, (losses, impacts, f) in enumerate(
-                zip(self.contact_losses, self.response.impact_velocities, self.line_torques), start=1)
+                zip(self.contact_losses, self.impact_velocities, self.line_torques), start=1)
         ]
         tip = self.tip_repeatability
         lost = None
@@ -138,7 +160,7 @@ class Simulation:
                     "redefined_senses": list(self.redefined_senses),
                     "backlash_control_kept": self.backlash_control_kept,
                     "failsafe_backlash_control": self.failsafe_backlash_control}
-        return {
+        out = {
             "controller": self.controller,
             "structure_matrix": exact_rows(self.structure_matrix),
             "max_tracking_error": [_g(x) for x in np.abs(err).max(1)],
@@ -150,6 +172,20 @@ class Simulation:
             "tip_repeatability": None if tip is None else [_g(x) for x in tip],
             "lost_drive": lost,
         }
+        if self.per_mesh:
+            out["contact_losses_per_mesh"] = self.mesh_summary()
+        return out
+
+    def mesh_summary(self) -> list[dict]:
+        """Each mesh of the per-mesh model: its numbers (arm side), contact losses, impacts and torque range."""
+        m = self.model
+        f, _ = m.contact_torques(self.response.states)
+        return [{"mesh": name, "line": j + 1, "bodies": list(bodies), "backlash": _g(b), "stiffness": _g(K),
+                 "damping": _g(C), "contact_losses": len(lost), "max_impact_velocity": _g(max(impacts, default=0.0)),
+                 "torque_range": [_g(fm.min()), _g(fm.max())]}
+                for name, j, bodies, b, K, C, lost, impacts, fm in zip(
+                    m.train.names, m.train.lines, m.train.bodies, m.mesh_backlash, m.mesh_stiffness, m.mesh_damping,
+                    self.response.losses, self.response.impact_velocities, f)]
 
     def to_text(self) -> str:
         """A few lines for a reader: errors, repeatability, and each line's contacts."""
@@ -162,6 +198,11 @@ class Simulation:
             out.append(f"  line {line['line']}: {line['contact_losses']} contact losses, "
                        f"max impact velocity {line['max_impact_velocity']:g} rad/s, "
                        f"torque {line['torque_range'][0]:g} .. {line['torque_range'][1]:g} N m")
+        for mesh in d.get("contact_losses_per_mesh", ()):
+            out.append(f"    mesh {mesh['mesh']} (line {mesh['line']}, {mesh['bodies'][0]}-{mesh['bodies'][1]}): "
+                       f"{mesh['contact_losses']} contact losses, max impact velocity "
+                       f"{mesh['max_impact_velocity']:g} rad/s, torque {mesh['torque_range'][0]:g} .. "
+                       f"{mesh['torque_range'][1]:g} N m")
         if d["lost_drive"]:
             lost = d["lost_drive"]
             out.append(f"  drive {lost['drive']} lost at {lost['time']:g} s: backlash control "
@@ -181,7 +222,8 @@ def _plant(arm: NumericArm | Arm | None, n: int) -> NumericArm:
 
 def simulate(A, controller: str, trajectory: Trajectory, *, arm: NumericArm | Arm | None = None,
              parameters: Parameters = Parameters(), samples: int = 1000,
-             lose_drive: tuple[int, float] | None = None) -> Simulation:
+             lose_drive: tuple[int, float] | None = None, meshes: MeshTrain | None = None,
+             mesh_parameters: MeshParameters = MeshParameters()) -> Simulation:
     """Run one controller on the arm of A along a trajectory (module docstring).
 
     Parameters
@@ -196,6 +238,11 @@ def simulate(A, controller: str, trajectory: Trajectory, *, arm: NumericArm | Ar
     samples : int, the number of output samples
     lose_drive : (drive, time), optional; the 1-based redundant drive that
         delivers nothing from that time on
+    meshes : MeshTrain, optional; the redundant drives then act through
+        every mesh of the mechanism graph with its own dead zone
+        (:func:`~synthesis.simulate.meshes.mesh_model`), not through one lumped dead zone per line.
+        The conventional controller (A = I) has no graph: it stays lumped.
+    mesh_parameters : MeshParameters, the per-mesh numbers (with ``meshes``)
 
     Examples
     --------
@@ -231,7 +278,10 @@ def simulate(A, controller: str, trajectory: Trajectory, *, arm: NumericArm | Ar
         A = sympy.ImmutableMatrix(sympy.eye(n))
     else:
         raise InputError(f"controller must be conventional or redundant, not {controller!r}")
-    model = line_model(A, plant, parameters)
+    if meshes is not None and controller == "redundant":
+        model = mesh_model(meshes, A, plant, parameters, mesh_parameters)
+    else:
+        model = line_model(A, plant, parameters)
     response = integrate(model, _start(model, control, trajectory), trajectory.duration,
                          drive_law(model, control, trajectory, lose_drive=lose_drive), samples=samples,
                          at=trajectory.arrivals(trajectory.waypoints[1]))
@@ -283,12 +333,15 @@ class Comparison:
     parameters : Parameters
     trajectory : Trajectory
     simulations : tuple of Simulation
+    mesh_parameters : MeshParameters or None, the per-mesh numbers when the redundant drives act
+        through every mesh (None: the lumped model)
     """
 
     structure_matrix: sympy.ImmutableMatrix
     parameters: Parameters
     trajectory: Trajectory
     simulations: tuple
+    mesh_parameters: MeshParameters | None = None
 
     @property
     def repeatability_ratio(self) -> list | None:
@@ -301,7 +354,7 @@ class Comparison:
     def to_dict(self) -> dict:
         """The JSON contract of ``synthesis simulate`` (see :mod:`synthesis.cli.simulate`)."""
         t = self.trajectory
-        return {
+        out = {
             "structure_matrix": exact_rows(self.structure_matrix),
             "parameters": {k: _g(v) for k, v in vars(self.parameters).items()},
             "trajectory": {"waypoints": [list(w) for w in t.waypoints], "move_time": t.move_time,
@@ -309,11 +362,16 @@ class Comparison:
             "simulations": [s.to_dict() for s in self.simulations],
             "repeatability_ratio": self.repeatability_ratio,
         }
+        if self.mesh_parameters is not None:
+            out["backlash_model"] = "mesh"
+            out["mesh_parameters"] = {"gear_inertia": _g(self.mesh_parameters.gear_inertia)}
+        return out
 
     def to_text(self) -> str:
         """The summary for a reader."""
         t = self.trajectory
-        out = [f"{len(t.waypoints) - 1} moves, {t.duration:g} s\n"] + [s.to_text() for s in self.simulations]
+        model = "" if self.mesh_parameters is None else ", backlash in every mesh"
+        out = [f"{len(t.waypoints) - 1} moves, {t.duration:g} s{model}\n"] + [s.to_text() for s in self.simulations]
         if self.repeatability_ratio:
             out.append(f"repeatability conventional / redundant: {self.repeatability_ratio}\n")
         return "".join(out)
@@ -322,8 +380,11 @@ class Comparison:
 def compare(A, trajectory: Trajectory, *, arm: NumericArm | Arm | None = None,
             controllers: tuple[str, ...] = ("conventional", "redundant"),
             parameters: Parameters = Parameters(), samples: int = 1000,
-            lose_drive: tuple[int, float] | None = None) -> Comparison:
+            lose_drive: tuple[int, float] | None = None, meshes: MeshTrain | None = None,
+            mesh_parameters: MeshParameters = MeshParameters()) -> Comparison:
     """Simulate each controller on the same arm and moves; a lost drive applies to the redundant one.
+
+    With ``meshes`` the redundant drives act through every mesh (:func:`simulate`).
 
     >>> from synthesis.simulate import bidirectional_moves
     >>> t = bidirectional_moves([0.0], [0.2], cycles=1, move_time=0.2, dwell=0.1)
@@ -336,14 +397,19 @@ def compare(A, trajectory: Trajectory, *, arm: NumericArm | Arm | None = None,
         raise InputError(f"--lose-drive: drive {lose_drive[0]} is not one of 1..{A.cols}")
     plant = _plant(arm, A.rows)
     sims = tuple(simulate(A, name, trajectory, arm=plant, parameters=parameters, samples=samples,
-                          lose_drive=lose_drive if name == "redundant" else None) for name in controllers)
-    return Comparison(A, parameters, trajectory, sims)
+                          lose_drive=lose_drive if name == "redundant" else None, meshes=meshes,
+                          mesh_parameters=mesh_parameters) for name in controllers)
+    return Comparison(A, parameters, trajectory, sims, None if meshes is None else mesh_parameters)
 
 
 def simulate_spec(spec, trajectory: Trajectory, *, controllers: tuple[str, ...] = ("conventional", "redundant"),
                   parameters: Parameters = Parameters(), samples: int = 1000,
-                  lose_drive: tuple[int, float] | None = None) -> Comparison:
+                  lose_drive: tuple[int, float] | None = None, backlash_model: str = "lumped",
+                  mesh_parameters: MeshParameters = MeshParameters()) -> Comparison:
     """:func:`compare` on a mechanism spec: its exact A (Eq. 16) and its arm (:func:`spec_arm`).
+
+    ``backlash_model`` is ``"lumped"`` (one dead zone per line, the default) or
+    ``"mesh"`` (every mesh of the spec's mechanism graph its own, :mod:`~synthesis.simulate.meshes`).
 
     >>> from synthesis.simulate import bidirectional_moves
     >>> from synthesis.spec import spec_from_text
@@ -354,6 +420,9 @@ def simulate_spec(spec, trajectory: Trajectory, *, controllers: tuple[str, ...] 
     >>> c.structure_matrix.tolist(), c.simulations[0].contact_losses
     ([[-2, -3]], (0, 0))
     """
+    if backlash_model not in ("lumped", "mesh"):
+        raise InputError(f"the backlash model is lumped or mesh, not {backlash_model!r}")
     A = spec.numeric_structure_matrix()
+    meshes = mesh_train(spec.mechanism, spec.teeth) if backlash_model == "mesh" else None
     return compare(A, trajectory, arm=spec_arm(spec), controllers=controllers, parameters=parameters,
-                   samples=samples, lose_drive=lose_drive)
+                   samples=samples, lose_drive=lose_drive, meshes=meshes, mesh_parameters=mesh_parameters)
