@@ -10,7 +10,12 @@ Options
 ``dwell``; default start 0, goal +0.5, −0.5, … rad, 2 cycles, 0.4 s moves,
 0.3 s dwells), ``--parameters JSON`` (any field of
 :class:`synthesis.simulate.Parameters`), ``--lose-drive J@T`` (the redundant
-drive J delivers nothing from T seconds on), ``--format text|json|png``,
+drive J delivers nothing from T seconds on), ``--backlash-model lumped|mesh``
+(default lumped; mesh: the redundant drives act through every mesh of the
+spec's mechanism graph, each with its own dead zone, and ``--parameters``
+also takes ``mesh_backlash``, ``mesh_stiffness``, ``mesh_damping``, each a
+number for every mesh or ``{"N5-N6": number, ...}`` per mesh, arm side, and
+``gear_inertia``; :mod:`synthesis.simulate.meshes`), ``--format text|json|png``,
 ``--out FILE``.  The arm is the spec's ``[arm]`` table, or the default arm
 of its n (1: the Fig. 1 follower, 2: a horizontal 2R arm).
 
@@ -44,6 +49,17 @@ Floats are rounded to 6 significant digits, exact numbers are strings::
       ],
       "repeatability_ratio": [per joint] | null     # conventional / redundant, with both
     }
+
+With ``--backlash-model mesh`` the keys ``"backlash_model": "mesh"`` and
+``"mesh_parameters": {"gear_inertia": kg m^2}`` are added at the top, a
+line's ``contact_losses`` counts its meshes' losses together (its
+``max_impact_velocity`` the largest of theirs, its ``torque_range`` its last
+mesh's), and each per-mesh simulation (the redundant one) gets::
+
+    "contact_losses_per_mesh": [{"mesh": "N1-N2", "line": 1, "bodies": ["M1.2", "M1.1"],
+                                 "backlash": rad, "stiffness": N m/rad, "damping": N m s/rad,  # arm side
+                                 "contact_losses": int, "max_impact_velocity": rad/s,
+                                 "torque_range": [min, max]}, ...]              # N m at the arm
 """
 
 from __future__ import annotations
@@ -52,11 +68,12 @@ import argparse
 
 from ..io import InputError, parse_json
 from ..render.figures import figure_bytes
-from ..simulate import Parameters, bidirectional_moves, plot_simulations, simulate_spec
+from ..simulate import MeshParameters, Parameters, bidirectional_moves, plot_simulations, simulate_spec
 from ..spec import load_spec
 from ._common import add_output, emit, to_json
 
 _TRAJECTORY_KEYS = ("start", "goal", "cycles", "move_time", "dwell")
+_MESH_KEYS = ("mesh_backlash", "mesh_stiffness", "mesh_damping", "gear_inertia")
 
 
 def register(commands) -> None:
@@ -76,6 +93,10 @@ def register(commands) -> None:
                    '"move_time": 0.4, "dwell": 0.3}\'')
     p.add_argument("--parameters", metavar="JSON",
                    help='model numbers at the arm side, e.g. \'{"backlash": 0.002, "preload": 1}\'')
+    p.add_argument("--backlash-model", choices=["lumped", "mesh"], default="lumped",
+                   help="one dead zone per line reflected to its motor (default), or one per mesh of the "
+                   "mechanism graph for the redundant drives; --parameters then also takes mesh_backlash, "
+                   "mesh_stiffness, mesh_damping (a number, or {\"N5-N6\": number, ...}) and gear_inertia")
     p.add_argument("--lose-drive", metavar="J@T",
                    help="the redundant drive J (1-based) delivers nothing from time T (s) on, e.g. 2@1.5")
     add_output(p, ["text", "json", "png"])
@@ -114,10 +135,19 @@ def trajectory_option(text, n):
     return bidirectional_moves(start, goal, cycles, **times)
 
 
-def parameters_option(text):
-    """The --parameters JSON as Parameters."""
+def parameters_option(text, mesh: bool = False):
+    """The --parameters JSON as Parameters and MeshParameters (the mesh keys only with ``mesh``)."""
     fields = tuple(Parameters.__dataclass_fields__)
-    return Parameters(**{k: _floats(v, f"parameter {k}")[0] for k, v in _object(text, "--parameters", fields).items()})
+    value = _object(text, "--parameters", fields + (_MESH_KEYS if mesh else ()))
+    meshes = {}
+    for key in _MESH_KEYS:
+        if key in value:
+            given = value.pop(key)
+            if isinstance(given, dict) and key != "gear_inertia":
+                meshes[key.removeprefix("mesh_")] = {m: _floats(x, f"parameter {key}.{m}")[0] for m, x in given.items()}
+            else:
+                meshes[key.removeprefix("mesh_")] = _floats(given, f"parameter {key}")[0]
+    return Parameters(**{k: _floats(v, f"parameter {k}")[0] for k, v in value.items()}), MeshParameters(**meshes)
 
 
 def lose_drive_option(text):
@@ -138,9 +168,11 @@ def run(args: argparse.Namespace) -> int:
     spec = load_spec(args.spec)
     trajectory = trajectory_option(args.trajectory, spec.pattern.dof)
     controllers = ("conventional", "redundant") if args.controller == "both" else (args.controller,)
+    parameters, meshes = parameters_option(args.parameters, args.backlash_model == "mesh")
     try:
-        result = simulate_spec(spec, trajectory, controllers=controllers, parameters=parameters_option(args.parameters),
-                               lose_drive=lose_drive_option(args.lose_drive))
+        result = simulate_spec(spec, trajectory, controllers=controllers, parameters=parameters,
+                               lose_drive=lose_drive_option(args.lose_drive), backlash_model=args.backlash_model,
+                               mesh_parameters=meshes)
     except RuntimeError as err:  # the integrator gave up: say so in one line
         raise InputError(f"{err}; try other --parameters") from None
     if args.format == "png":

@@ -10,7 +10,9 @@ principle in simulation, in floats: the exact A, A⁺ and μ come from
 Modules, in the order a run goes through them:
 
 :mod:`~synthesis.simulate.plant`
-    the arm (M q̈ + h = τ) and its lines with a lumped dead zone each;
+    the arm (M q̈ + h = τ) and its lines with a lumped dead zone each (the default);
+:mod:`~synthesis.simulate.meshes`
+    or every mesh of the mechanism graph with its own dead zone;
 :mod:`~synthesis.simulate.control`
     computed torque and its allocation to k ≥ n + 1 drives (Eq. 11), active line damping;
 :mod:`~synthesis.simulate.trajectory`
@@ -41,12 +43,14 @@ from .control import (
     redundant_controller,
 )
 from .integrate import Response, equilibrium, integrate
+from .meshes import MeshModel, MeshParameters, MeshTrain, mesh_energy, mesh_model, mesh_train
 from .plant import (
     Model,
     NumericArm,
     Parameters,
     constant_inertia,
     default_arm,
+    dead_zone_torque,
     energy,
     line_model,
     line_ratios,
@@ -58,7 +62,8 @@ from .trajectory import Trajectory, bidirectional_moves
 
 __all__ = [
     "Parameters", "NumericArm", "numeric_model", "constant_inertia", "default_arm", "Model", "line_model",
-    "line_ratios", "energy", "Controller", "motor_senses", "least_norm_allocation", "redundant_controller",
+    "line_ratios", "dead_zone_torque", "energy", "MeshParameters", "MeshTrain", "mesh_train", "MeshModel", "mesh_model",
+    "mesh_energy", "Controller", "motor_senses", "least_norm_allocation", "redundant_controller",
     "conventional_controller", "drive_law", "Trajectory", "bidirectional_moves", "Response", "equilibrium", "integrate",
     "Simulation", "simulate", "simulate_spec", "spec_arm", "Comparison", "compare", "plot_simulations",
 ]

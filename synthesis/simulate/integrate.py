@@ -2,8 +2,8 @@
 
 The state is y = (θ, θ̇, φ, φ̇): the joint angles and rates, then the motor
 angles and rates (the per-mesh model appends its intermediate gear bodies'
-angles and rates, :mod:`synthesis.simulate.meshes`).  scipy's ``solve_ivp`` (RK45, rtol 1e-7, atol 1e-10, steps
-of 1 ms at most) integrates
+angles and rates, :mod:`synthesis.simulate.meshes`).  scipy's ``solve_ivp`` (RK45, or BDF for the per-mesh
+model; rtol 1e-7, atol 1e-10, steps of 1 ms at most) integrates
 
     M(θ)θ̈ = A f − h(θ, θ̇),    J φ̈ = ξ − f,
 
@@ -86,12 +86,14 @@ def _events(model) -> list[Callable]:
 
 
 def integrate(model: Model | MeshModel, y0, t_end: float, drive: Callable | None = None, *, samples: int = 1000,
-              at=()) -> Response:
+              at=(), method: str | None = None) -> Response:
     """Integrate the model from y0 over [0, t_end] (module docstring).
 
     ``drive(t, y, M, h) -> ξ`` gives the motor torques from the time, the
     state and the arm's M(θ), h(θ, θ̇) there (None: undriven).  The samples are ``samples`` equally spaced
-    times and the times ``at``.
+    times and the times ``at``.  ``method`` is ``solve_ivp``'s, by default the model's ``integrator``:
+    RK45 for the lumped model, BDF for the per-mesh one, whose gear bodies make it stiff
+    (mesh damping over gear inertia is about 10⁵/s; RK45 needs 20× the evaluations there).
 
     Examples
     --------
@@ -114,7 +116,7 @@ def integrate(model: Model | MeshModel, y0, t_end: float, drive: Callable | None
 
     events = _events(model) if np.any(model.gaps > 0) else None
     times = np.union1d(np.linspace(0.0, t_end, samples), np.asarray(at, dtype=float))
-    sol = solve_ivp(rhs, (0.0, t_end), np.asarray(y0, dtype=float), method="RK45", t_eval=times,
+    sol = solve_ivp(rhs, (0.0, t_end), np.asarray(y0, dtype=float), method=method or model.integrator, t_eval=times,
                     events=events, rtol=1e-7, atol=1e-10, max_step=1e-3)
     if sol.status < 0:
         raise RuntimeError(f"the integration failed: {sol.message}")

@@ -75,6 +75,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 import sympy
@@ -254,6 +255,7 @@ class MeshModel:
     weights: np.ndarray
     motor_inertia: np.ndarray
     gear_inertia: np.ndarray
+    integrator: ClassVar[str] = "BDF"
 
     @cached_property
     def positions(self) -> np.ndarray:

@@ -45,6 +45,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 import sympy
@@ -192,6 +193,7 @@ class Model:
     stiffness: np.ndarray
     damping: np.ndarray
     inertia: np.ndarray
+    integrator: ClassVar[str] = "RK45"
 
     @cached_property
     def deflection_matrix(self) -> np.ndarray:
