@@ -74,15 +74,19 @@ def equilibrium(model, theta, xi) -> np.ndarray:
     return model.rest_state(theta, xi)
 
 
-def _events(model) -> list[Callable]:
+def _events(model) -> tuple[list[tuple[int, int]], list[Callable]]:
+    """The flanks (element, side) that can be left or struck, and their event functions.
+
+    An element without play (b_i = 0) is a plain spring: it has no flank to leave.
+    """
     P, half = model.deflection_matrix, model.gaps / 2
+    flanks = [(i, side) for i in range(len(half)) if half[i] > 0 for side in (1, -1)]
     events = []
-    for i in range(len(half)):
-        for side in (1, -1):
-            def g(t, y, i=i, side=side):
-                return P[i] @ y - side * half[i]
-            events.append(g)
-    return events
+    for i, side in flanks:
+        def g(t, y, i=i, side=side):
+            return P[i] @ y - side * half[i]
+        events.append(g)
+    return flanks, events
 
 
 def integrate(model: Model | MeshModel, y0, t_end: float, drive: Callable | None = None, *, samples: int = 1000,
@@ -114,25 +118,22 @@ def integrate(model: Model | MeshModel, y0, t_end: float, drive: Callable | None
         M, h = arm.mass_matrix(y[:n]), arm.bias(y[:n], y[n:2 * n])
         return model.derivative(y, drive(t, y, M, h), M, h)
 
-    events = _events(model) if np.any(model.gaps > 0) else None
+    flanks, events = _events(model)
     times = np.union1d(np.linspace(0.0, t_end, samples), np.asarray(at, dtype=float))
     sol = solve_ivp(rhs, (0.0, t_end), np.asarray(y0, dtype=float), method=method or model.integrator, t_eval=times,
-                    events=events, rtol=1e-7, atol=1e-10, max_step=1e-3)
+                    events=events or None, rtol=1e-7, atol=1e-10, max_step=1e-3)
     if sol.status < 0:
         raise RuntimeError(f"the integration failed: {sol.message}")
-    losses, regains, impacts = [], [], []
     V, scale = model.rate_matrix, model.arm_scale
-    for i in range(len(model.gaps)):
-        lost, gained = [], []
-        for side, e in ((1, 2 * i), (-1, 2 * i + 1)):
-            for t, y in zip(sol.t_events[e] if events else [], sol.y_events[e] if events else []):
-                rate = float(V[i] @ y)
-                if rate * side < 0:
-                    lost.append(float(t))
-                else:
-                    gained.append((float(t), abs(rate) * scale[i]))
-        gained.sort()
-        losses.append(tuple(sorted(lost)))
-        regains.append(tuple(t for t, _ in gained))
-        impacts.append(tuple(v for _, v in gained))
+    lost, gained = ([[] for _ in model.gaps] for _ in range(2))
+    for (i, side), times_e, states_e in zip(flanks, sol.t_events or [], sol.y_events or []):
+        for t, y in zip(times_e, states_e):
+            rate = float(V[i] @ y)
+            if rate * side < 0:
+                lost[i].append(float(t))
+            else:
+                gained[i].append((float(t), abs(rate) * scale[i]))
+    losses = [tuple(sorted(x)) for x in lost]
+    regains = [tuple(t for t, _ in sorted(x)) for x in gained]
+    impacts = [tuple(v for _, v in sorted(x)) for x in gained]
     return Response(sol.t, sol.y, tuple(losses), tuple(regains), tuple(impacts), int(sol.nfev))
