@@ -89,7 +89,7 @@ class Simulation:
         return isinstance(self.model, MeshModel)
 
     def _per_line(self, counts) -> tuple:
-        k = self.model.A.shape[1]
+        k, counts = self.model.A.shape[1], list(counts)
         return tuple(sum(c for c, j in zip(counts, self.model.element_lines) if j == line) for line in range(k))
 
     @property
