@@ -454,3 +454,155 @@ def test_the_spatial_arm_redundant_against_conventional(capsys):
     assert all(c > r for c, r in zip(conventional["repeatability"], redundant["repeatability"]))
     assert all(ratio > 1 for ratio in data["repeatability_ratio"])
     assert len(redundant["tip_repeatability"]) == 3
+
+
+# ---- per-mesh backlash (issue 13 item 3): synthesis.simulate.meshes ----
+
+from synthesis.simulate import MeshParameters, mesh_energy, mesh_model, mesh_train, simulate_spec  # noqa: E402
+
+# Fig. 1's train with two reductions per drive: gear bodies M1.1, M2.1 between motor and follower, A = [3, 3]
+TRAIN2_SPEC = """pattern = "g2-1"
+[[line]]
+drive = 1
+reductions = 2
+[[line]]
+drive = 2
+reductions = 2
+[teeth]
+N1 = 10
+N2 = 20
+N3 = 10
+N4 = 15
+N5 = 10
+N6 = 30
+N7 = 10
+N8 = 10
+"""
+EXPERIMENTAL = load_spec(EXAMPLES / "experimental-arm.toml")
+
+
+@pytest.mark.parametrize("name", ["experimental-arm", "spatial-arm", "one-dof"])
+def test_the_rigid_meshes_give_back_the_structure_matrix(name):
+    # −D_g⁻¹ D_θ (one matrix inverse) against the circuits solved one at a time (synthesis.kinematics)
+    spec = load_spec(EXAMPLES / f"{name}.toml")
+    train = mesh_train(spec.mechanism, spec.teeth)
+    assert train.structure_matrix() == spec.numeric_structure_matrix()
+    assert len(train.names) == len(spec.mechanism.meshes()) == len(train.gears)
+
+
+def _experimental_model(**meshes):
+    A, _ = motor_senses(EXPERIMENTAL.numeric_structure_matrix())
+    train = mesh_train(EXPERIMENTAL.mechanism, EXPERIMENTAL.teeth)
+    return mesh_model(train, A, numeric_model(EXPERIMENTAL.arm_model), meshes=MeshParameters(**meshes))
+
+
+def test_a_line_deflects_by_the_sum_of_its_mesh_deflections():
+    # Eq. (1) of synthesis.simulate.meshes on random states: φ_j − (Aᵀθ)_j = r_j Σ_m δ_m
+    model = _experimental_model()
+    n, k = model.A.shape
+    y = np.random.default_rng(1).normal(size=(len(model.deflection_matrix[0]), 20))
+    _, delta = model.contact_torques(y)
+    direct = y[2 * n:2 * n + k] - model.A.T @ y[:n]
+    lines = np.array(model.train.lines)
+    summed = np.stack([delta[lines == j].sum(0) for j in range(k)]) * model.ratio_floats()[:, None]
+    assert np.allclose(direct, summed, rtol=1e-12, atol=1e-12)
+    assert sorted(set(model.train.lines)) == [0, 1, 2] and list(np.bincount(lines)) == [4, 2, 3]
+
+
+def test_at_rest_the_meshes_of_a_line_lump_in_series():
+    # holding the arm against gravity: no acceleration anywhere, and each line deflected as the lumped
+    # model's line with b_j = Σ b_m and 1/K_j = Σ 1/K_m (the default split gives back Parameters())
+    model = _experimental_model()
+    control = redundant_controller(model.structure_matrix)
+    theta = np.array([0.3, 1.0])
+    xi = control.allocate(model.arm.bias(theta, np.zeros(2)))
+    y = model.rest_state(theta, xi)
+    # rad/s² on gear bodies of 1e-6 kg m² under 5 N m: round-off only
+    assert np.abs(model.derivative(y, xi, model.arm.mass_matrix(theta), model.arm.bias(theta, np.zeros(2)))).max() < 1e-6
+    lumped = line_model(model.structure_matrix, model.arm)
+    n, k = model.A.shape
+    assert np.allclose(y[2 * n:2 * n + k] - model.A.T @ theta,
+                       lumped.rest_state(theta, xi)[2 * n:2 * n + k] - lumped.A.T @ theta, rtol=1e-12)
+    assert np.allclose(model.stiffness, lumped.stiffness) and np.allclose(model.backlash, lumped.backlash)
+
+
+def test_energy_is_conserved_on_the_undamped_undriven_mesh_train():
+    # the experimental mechanism on the horizontal default 2R arm (no gravity), nine meshes, no damping
+    A, _ = motor_senses(EXPERIMENTAL.numeric_structure_matrix())
+    model = mesh_model(mesh_train(EXPERIMENTAL.mechanism, EXPERIMENTAL.teeth), A, numeric_model(default_arm(2)),
+                       Parameters(damping=0), MeshParameters(gear_inertia=1e-3))
+    y0 = np.zeros(len(model.deflection_matrix[0]))
+    y0[2:4] = [2.0, -3.0]  # the joints spin, every gear body at rest inside its dead zones
+    r = integrate(model, y0, 0.05, samples=101, method="RK45")  # BDF damps numerically: RK45 here
+    assert sum(len(g) >= 1 for g in r.regains) >= 6  # most meshes are struck
+    e = mesh_energy(model, r.states)
+    assert np.abs(e - e[0]).max() < 1e-4 * e[0]  # stated tolerance: relative drift below 1e-4
+
+
+@pytest.mark.slow
+def test_per_mesh_agrees_with_lumped_when_one_mesh_dominates():
+    # each line's output mesh has all the play (1 mrad) and the lumped stiffness, damping; its other meshes
+    # none and 100× the stiffness. Losing drive 1 of a k = n + 1 train unloads the lines many times.
+    spec = spec_from_text(TRAIN2_SPEC)
+    train = mesh_train(spec.mechanism, spec.teeth)
+    dominant = {train.names[max(i for i, j in enumerate(train.lines) if j == line)] for line in (0, 1)}
+    meshes = MeshParameters(backlash={m: 1e-3 if m in dominant else 0.0 for m in train.names},
+                            stiffness={m: 2000.0 if m in dominant else 2e5 for m in train.names},
+                            damping={m: 2.0 if m in dominant else 200.0 for m in train.names})
+    t = bidirectional_moves([0.0], [0.5], cycles=1)
+    lumped, mesh = (simulate_spec(spec, t, controllers=("redundant",), backlash_model=model, mesh_parameters=meshes,
+                                  lose_drive=(1, 0.5), samples=500).simulations[0] for model in ("lumped", "mesh"))
+    assert lumped.contact_losses == mesh.contact_losses and min(lumped.contact_losses) >= 5
+    assert mesh.mesh_contact_losses == (0, lumped.contact_losses[0], 0, lumped.contact_losses[1])
+    # stated tolerance: tracking error (largest and rms) within 2 %, repeatability within 5 %
+    for measure in (lambda s: np.abs(s.tracking_error).max(), lambda s: np.sqrt((s.tracking_error**2).mean())):
+        assert abs(measure(mesh) - measure(lumped)) < 0.02 * measure(lumped)
+    assert abs(mesh.repeatability[0] - lumped.repeatability[0]) < 0.05 * lumped.repeatability[0]
+
+
+@pytest.mark.slow
+def test_redundant_drives_keep_every_mesh_loaded_in_the_per_mesh_model():
+    # the experimental arm on the default moves (2 cycles, 5.6 s), default per-mesh parameters
+    t = bidirectional_moves([0.0, 0.5], [0.5, 1.0])
+    (s,) = simulate_spec(EXPERIMENTAL, t, controllers=("redundant",), backlash_model="mesh").simulations
+    assert s.mesh_contact_losses == (0,) * 9 and s.contact_losses == (0, 0, 0)
+    f, delta = s.model.contact_torques(s.response.states)
+    assert f.min() > 0.3  # every mesh torque stays positive at every sample (N m at the arm)
+    assert (delta > s.model.mesh_backlash[:, None] / 2).all()  # every mesh on its loaded flank
+
+
+@pytest.mark.slow
+def test_cli_per_mesh_json_grows_by_keys(capsys, train_spec):
+    status, out, err = run_cli(capsys, "simulate", train_spec, "--trajectory", SHORT, "--format", "json",
+                               "--backlash-model", "mesh", "--parameters", '{"mesh_backlash": {"N1-N2": 0.002}}')
+    assert status == 0 and err == ""
+    data = json.loads(out)
+    assert list(data)[:5] == ["structure_matrix", "parameters", "trajectory", "simulations", "repeatability_ratio"]
+    assert data["backlash_model"] == "mesh" and data["mesh_parameters"] == {"gear_inertia": 0.0001}
+    conventional, redundant = data["simulations"]
+    assert "contact_losses_per_mesh" not in conventional  # A = I has no graph: lumped
+    meshes = redundant["contact_losses_per_mesh"]
+    assert [(m["mesh"], m["line"], m["bodies"], m["backlash"]) for m in meshes] == [
+        ("N1-N2", 1, ["M1.1", "L1"], 0.002), ("N3-N4", 2, ["M2.1", "L1"], 0.001)]
+    assert [m["contact_losses"] for m in meshes] == [line["contact_losses"] for line in redundant["lines"]] == [0, 0]
+    status, text, _ = run_cli(capsys, "simulate", train_spec, "--trajectory", SHORT, "--backlash-model", "mesh",
+                              "--controller", "redundant")
+    assert "mesh N1-N2 (line 1, M1.1-L1): 0 contact losses" in text and "backlash in every mesh" in text
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--parameters", '{"mesh_backlash": 0.001}'], "unknown key 'mesh_backlash'"),
+    (["--backlash-model", "mesh", "--parameters", '{"mesh_backlash": {"N9-N10": 0.001}}'], "no mesh 'N9-N10'"),
+    (["--backlash-model", "mesh", "--parameters", '{"mesh_stiffness": -1}'], "finite numbers >= 0"),
+    (["--backlash-model", "mesh", "--parameters", '{"gear_inertia": 0}'], "massless"),
+])
+def test_cli_per_mesh_bad_input(capsys, train_spec, argv, message):
+    status, out, err = run_cli(capsys, "simulate", train_spec, *argv)
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1 and message in err, err
+
+
+def test_per_mesh_needs_a_mesh_in_every_line(capsys, tmp_path):
+    path = tmp_path / "direct.toml"
+    path.write_text('pattern = "g2s-2"\n[teeth]\nN1 = 64\nN2 = 16\n')  # drive 2 turns link 1 directly
+    status, out, err = run_cli(capsys, "simulate", str(path), "--backlash-model", "mesh")
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "line 2's motor turns L1 directly" in err, err

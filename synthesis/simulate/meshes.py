@@ -129,6 +129,12 @@ class MeshParameters:
         if self.gear_inertia == 0:
             raise InputError("parameter gear_inertia must be positive: a massless gear body has no dynamics")
 
+    def check(self, meshes: tuple[str, ...]) -> MeshParameters:
+        """Raise InputError when an override names no mesh of ``meshes``; return self."""
+        for name in ("backlash", "stiffness", "damping"):
+            self.values(name, meshes, np.zeros(len(meshes)))
+        return self
+
     def values(self, name: str, meshes: tuple[str, ...], default: np.ndarray) -> np.ndarray:
         """The values of one parameter, mesh by mesh, over the default."""
         value = getattr(self, name)

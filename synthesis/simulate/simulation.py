@@ -396,6 +396,8 @@ def compare(A, trajectory: Trajectory, *, arm: NumericArm | Arm | None = None,
     if lose_drive is not None and not 1 <= lose_drive[0] <= A.cols:
         raise InputError(f"--lose-drive: drive {lose_drive[0]} is not one of 1..{A.cols}")
     plant = _plant(arm, A.rows)
+    if meshes is not None:
+        mesh_parameters.check(meshes.names)  # before any simulation runs
     sims = tuple(simulate(A, name, trajectory, arm=plant, parameters=parameters, samples=samples,
                           lose_drive=lose_drive if name == "redundant" else None, meshes=meshes,
                           mesh_parameters=mesh_parameters) for name in controllers)
