@@ -16,6 +16,12 @@ Run ``python benchmarks/bench_simulate.py``.
    feedforward through the motor and line dynamics alone, and both (the
    default): contact losses, the least line torque and the largest tracking
    error.
+3. Per-mesh backlash (issue 13 item 3) on the experimental arm of
+   examples/experimental-arm.toml (Fig. 3, nine meshes, its [arm] table) over
+   the default moves (start [0, 0.5], goal [0.5, 1.0], 5.6 s simulated), the
+   redundant controller: the lumped model (RK45) against the per-mesh model
+   (BDF, and RK45 as the baseline of the same run): wall time, evaluations,
+   contact losses per mesh, least mesh torque, largest tracking error.
 """
 
 from __future__ import annotations
@@ -37,6 +43,7 @@ from synthesis.simulate import (
     motor_senses,
     redundant_controller,
     simulate,
+    simulate_spec,
     spec_arm,
 )
 from synthesis.spec import load_spec
@@ -122,6 +129,42 @@ def fast_move() -> None:
               f"{f.min():.3g} N m, max tracking error {np.abs(reference - r.states[:1]).max():.3g} rad")
 
 
+def per_mesh() -> None:
+    spec = load_spec(Path(__file__).parents[1] / "examples" / "experimental-arm.toml")
+    moves = bidirectional_moves([0.0, 0.5], [0.5, 1.0])
+    spec_arm(spec)  # the equations of motion lambdified once, outside the timings
+    runs = {}
+    for model in ("lumped", "mesh"):
+        begin = time.perf_counter()
+        (s,) = simulate_spec(spec, moves, controllers=("redundant",), backlash_model=model).simulations
+        runs[model] = s
+        f, _ = s.model.contact_torques(s.response.states)
+        print(f"experimental arm, redundant, {model} backlash: {time.perf_counter() - begin:.1f} s wall for "
+              f"{moves.duration:g} s simulated ({s.response.evaluations} evaluations); contact losses per line "
+              f"{s.contact_losses}, per mesh {s.mesh_contact_losses}; least contact torque {f.min():.3g} "
+              f"(N m at the {'arm' if s.per_mesh else 'motor'}); max tracking error "
+              f"{np.abs(s.tracking_error).max():.3g} rad")
+    # the integrator: BDF against RK45 on the per-mesh model, one cycle (2.8 s simulated), same run
+    model = runs["mesh"].model
+    control = redundant_controller(model.structure_matrix)
+    cycle = bidirectional_moves([0.0, 0.5], [0.5, 1.0], cycles=1)
+    y0 = equilibrium(model, [0.0, 0.5], control.allocate(model.arm.bias(np.array([0.0, 0.5]), np.zeros(2))))
+    seconds = {}
+    for method in ("BDF", "RK45"):
+        begin = time.perf_counter()
+        r = integrate(model, y0, cycle.duration, drive_law(model, control, cycle), samples=500, method=method)
+        seconds[method] = time.perf_counter() - begin
+        print(f"per mesh, one cycle, {method}: {seconds[method]:.1f} s wall, {r.evaluations} evaluations, "
+              f"contact losses per mesh {tuple(len(x) for x in r.losses)}")
+    print(f"per mesh: BDF is {seconds['RK45'] / seconds['BDF']:.1f}x faster than RK45")
+
+
 if __name__ == "__main__":
-    fast_move()
-    default_moves()
+    import sys
+
+    if "--per-mesh" in sys.argv:
+        per_mesh()
+    else:
+        fast_move()
+        default_moves()
+        per_mesh()

@@ -15,6 +15,7 @@ from synthesis.cli import main
 from synthesis.dynamics import Arm, Link
 from synthesis.io import InputError
 from synthesis.simulate import (
+    MeshParameters,
     Parameters,
     Trajectory,
     bidirectional_moves,
@@ -24,11 +25,15 @@ from synthesis.simulate import (
     integrate,
     least_norm_allocation,
     line_model,
+    mesh_energy,
+    mesh_model,
+    mesh_train,
     motor_senses,
     numeric_model,
     plot_simulations,
     redundant_controller,
     simulate,
+    simulate_spec,
 )
 from synthesis.spec import load_spec, spec_from_text
 from synthesis.statics import normalize_signs, solve_torques
@@ -457,8 +462,6 @@ def test_the_spatial_arm_redundant_against_conventional(capsys):
 
 
 # ---- per-mesh backlash (issue 13 item 3): synthesis.simulate.meshes ----
-
-from synthesis.simulate import MeshParameters, mesh_energy, mesh_model, mesh_train, simulate_spec  # noqa: E402
 
 # Fig. 1's train with two reductions per drive: gear bodies M1.1, M2.1 between motor and follower, A = [3, 3]
 TRAIN2_SPEC = """pattern = "g2-1"

@@ -244,6 +244,7 @@ class MeshModel:
     weights : numpy array W = diag(w) D (meshes × (n + meshes)), δ = W x
     motor_inertia : numpy array (k), J/r_j²
     gear_inertia : numpy array (meshes − k), I_X of the other gear bodies
+    integrator : str, BDF: the gear bodies make the model stiff (mesh damping over gear inertia ~ 10⁵/s)
     """
 
     arm: NumericArm

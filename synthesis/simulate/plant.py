@@ -25,8 +25,16 @@ the model is exact (two meshes on the follower, Eq. 2); for a longer line it
 lumps the line's meshes into one dead zone reflected to the motor.  With
 massless intermediate gear bodies, meshes m in series with play b_m and
 stiffness K_m (at wheel q_m, turned ρ_m times slower than the motor) lump
-into b_j = Σ ρ_m b_m and 1/K_j = Σ ρ_m²/K_m at the motor; a per-mesh model
-(each mesh of the mechanism graph its own dead zone) is not built yet.
+into b_j = Σ ρ_m b_m and 1/K_j = Σ ρ_m²/K_m at the motor.  The per-mesh
+model (:mod:`synthesis.simulate.meshes`, each mesh of the mechanism graph its
+own dead zone) states that relation at the arm side, b_j = Σ b_m and
+1/K_j = Σ 1/K_m, and tends to this model when one mesh dominates.
+
+Both models show the integrator the same face: the deflections of their
+contact elements (the lines here, the meshes there) are linear in the state,
+δ = P y and δ̇ = V y (:attr:`Model.deflection_matrix`, :attr:`Model.rate_matrix`),
+with dead zones :attr:`Model.gaps`; :meth:`Model.derivative` is ẏ and
+:meth:`Model.rest_state` the state held at rest.
 
 References
 ----------
@@ -36,6 +44,7 @@ Eq. 6–7 (Lagrange's equations of the equivalent open chain).
 See Also
 --------
 synthesis.dynamics : the arm's equations of motion (symbolic).
+synthesis.simulate.meshes : the per-mesh model.
 synthesis.simulate.control : the drive torques ξ.
 synthesis.simulate.integrate : the time integration of this plant.
 """
@@ -183,6 +192,7 @@ class Model:
     ratios : tuple of sympy numbers, r_j = max_i |A_ij|
     A : numpy array, A in floats
     backlash, stiffness, damping, inertia : numpy arrays of k line values (motor side)
+    integrator : str, the ``solve_ivp`` method used on it (RK45)
     """
 
     arm: NumericArm
