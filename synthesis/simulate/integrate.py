@@ -1,15 +1,17 @@
 """Time integration of the plant, with the contact losses and regains of every dead zone as events.
 
 The state is y = (θ, θ̇, φ, φ̇): the joint angles and rates, then the motor
-angles and rates.  scipy's ``solve_ivp`` (RK45, rtol 1e-7, atol 1e-10, steps
-of 1 ms at most) integrates
+angles and rates (the per-mesh model appends its intermediate gear bodies'
+angles and rates, :mod:`synthesis.simulate.meshes`).  scipy's ``solve_ivp`` (RK45, or BDF for the per-mesh
+model; rtol 1e-7, atol 1e-10, steps of 1 ms at most) integrates
 
     M(θ)θ̈ = A f − h(θ, θ̇),    J φ̈ = ξ − f,
 
-with the line torques f of :meth:`synthesis.simulate.plant.Model.line_torques`.
-An event fires where a deflection δ_j crosses a flank ±b_j/2: leaving the
-contact side is a loss, arriving is a regain, whose impact velocity
-|δ̇_j|/r_j (arm side) is recorded.
+with the line torques f of :meth:`synthesis.simulate.plant.Model.line_torques`
+(the model's own :meth:`derivative`).  An event fires where the deflection
+δ_i = P_i y of a contact element (a line, or a mesh in the per-mesh model)
+crosses a flank ±b_i/2: leaving the contact side is a loss, arriving is a
+regain, whose impact velocity (arm side) is recorded.
 
 References
 ----------
@@ -25,11 +27,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from .plant import Model
+
+if TYPE_CHECKING:
+    from .meshes import MeshModel
 
 __all__ = ["Response", "equilibrium", "integrate"]
 
@@ -41,9 +47,9 @@ class Response:
     Attributes
     ----------
     times : numpy array of sample times
-    states : numpy array (2n + 2k × samples): θ, θ̇, φ, φ̇
-    losses, regains : tuple (per line) of tuples of event times
-    impact_velocities : tuple (per line) of |δ̇_j|/r_j at each regain, rad/s at the arm
+    states : numpy array (2n + 2k (+ 2 gear bodies) × samples): θ, θ̇, φ, φ̇ (, g, ġ)
+    losses, regains : tuple (per contact element: line, or mesh) of tuples of event times
+    impact_velocities : tuple (per element) of the deflection rate at each regain, rad/s at the arm
     evaluations : int, right-hand-side evaluations
     """
 
@@ -55,39 +61,43 @@ class Response:
     evaluations: int = 0
 
 
-def equilibrium(model: Model, theta, xi) -> np.ndarray:
-    """The state at rest at θ with motor torques ξ held: each line deflected to carry ξ_j.
+def equilibrium(model, theta, xi) -> np.ndarray:
+    """The state at rest at θ with motor torques ξ held: each line (or mesh) deflected to carry its torque.
+
+    The model's own :meth:`rest_state` (lumped: :class:`~synthesis.simulate.plant.Model`, per mesh:
+    :class:`~synthesis.simulate.meshes.MeshModel`).
 
     >>> from synthesis.simulate.plant import constant_inertia, line_model
     >>> equilibrium(line_model([[-2, -3]], constant_inertia()), [0.0], np.array([1.0, 1.0])).round(6).tolist()
     [0.0, 0.0, 0.003, 0.006, 0.0, 0.0]
     """
-    half = model.backlash / 2
-    xi = np.asarray(xi, dtype=float)
-    delta = np.sign(xi) * half + xi / model.stiffness
-    n, k = model.A.shape
-    theta = np.asarray(theta, dtype=float)
-    return np.concatenate([theta, np.zeros(n), model.A.T @ theta + delta, np.zeros(k)])
+    return model.rest_state(theta, xi)
 
 
-def _events(model: Model) -> list[Callable]:
-    n, k = model.A.shape
+def _events(model) -> tuple[list[tuple[int, int]], list[Callable]]:
+    """The flanks (element, side) that can be left or struck, and their event functions.
+
+    An element without play (b_i = 0) is a plain spring: it has no flank to leave.
+    """
+    P, half = model.deflection_matrix, model.gaps / 2
+    flanks = [(i, side) for i in range(len(half)) if half[i] > 0 for side in (1, -1)]
     events = []
-    for j in range(k):
-        for side in (1, -1):
-            def g(t, y, j=j, side=side):
-                return y[2 * n + j] - model.A[:, j] @ y[:n] - side * model.backlash[j] / 2
-            events.append(g)
-    return events
+    for i, side in flanks:
+        def g(t, y, i=i, side=side):
+            return P[i] @ y - side * half[i]
+        events.append(g)
+    return flanks, events
 
 
-def integrate(model: Model, y0, t_end: float, drive: Callable | None = None, *, samples: int = 1000,
-              at=()) -> Response:
+def integrate(model: Model | MeshModel, y0, t_end: float, drive: Callable | None = None, *, samples: int = 1000,
+              at=(), method: str | None = None) -> Response:
     """Integrate the model from y0 over [0, t_end] (module docstring).
 
     ``drive(t, y, M, h) -> ξ`` gives the motor torques from the time, the
     state and the arm's M(θ), h(θ, θ̇) there (None: undriven).  The samples are ``samples`` equally spaced
-    times and the times ``at``.
+    times and the times ``at``.  ``method`` is ``solve_ivp``'s, by default the model's ``integrator``:
+    RK45 for the lumped model, BDF for the per-mesh one, whose gear bodies make it stiff
+    (mesh damping over gear inertia is about 10⁵/s; RK45 needs 20× the evaluations there).
 
     Examples
     --------
@@ -105,31 +115,25 @@ def integrate(model: Model, y0, t_end: float, drive: Callable | None = None, *, 
     arm = model.arm
 
     def rhs(t, y):
-        theta, omega, motor_rate = y[:n], y[n:2 * n], y[2 * n + k:]
-        f, _ = model.line_torques(y)
-        M, h = arm.mass_matrix(theta), arm.bias(theta, omega)
-        qdd = np.linalg.solve(M, model.A @ f - h)
-        return np.concatenate([omega, qdd, motor_rate, (drive(t, y, M, h) - f) / model.inertia])
+        M, h = arm.mass_matrix(y[:n]), arm.bias(y[:n], y[n:2 * n])
+        return model.derivative(y, drive(t, y, M, h), M, h)
 
-    events = _events(model) if np.any(model.backlash > 0) else None
+    flanks, events = _events(model)
     times = np.union1d(np.linspace(0.0, t_end, samples), np.asarray(at, dtype=float))
-    sol = solve_ivp(rhs, (0.0, t_end), np.asarray(y0, dtype=float), method="RK45", t_eval=times,
-                    events=events, rtol=1e-7, atol=1e-10, max_step=1e-3)
+    sol = solve_ivp(rhs, (0.0, t_end), np.asarray(y0, dtype=float), method=method or model.integrator, t_eval=times,
+                    events=events or None, rtol=1e-7, atol=1e-10, max_step=1e-3)
     if sol.status < 0:
         raise RuntimeError(f"the integration failed: {sol.message}")
-    losses, regains, impacts = [], [], []
-    r = model.ratio_floats()
-    for j in range(k):
-        lost, gained = [], []
-        for side, i in ((1, 2 * j), (-1, 2 * j + 1)):
-            for t, y in zip(sol.t_events[i] if events else [], sol.y_events[i] if events else []):
-                rate = float(y[2 * n + k + j] - model.A[:, j] @ y[n:2 * n])
-                if rate * side < 0:
-                    lost.append(float(t))
-                else:
-                    gained.append((float(t), abs(rate) / r[j]))
-        gained.sort()
-        losses.append(tuple(sorted(lost)))
-        regains.append(tuple(t for t, _ in gained))
-        impacts.append(tuple(v for _, v in gained))
+    V, scale = model.rate_matrix, model.arm_scale
+    lost, gained = ([[] for _ in model.gaps] for _ in range(2))
+    for (i, side), times_e, states_e in zip(flanks, sol.t_events or [], sol.y_events or []):
+        for t, y in zip(times_e, states_e):
+            rate = float(V[i] @ y)
+            if rate * side < 0:
+                lost[i].append(float(t))
+            else:
+                gained[i].append((float(t), abs(rate) * scale[i]))
+    losses = [tuple(sorted(x)) for x in lost]
+    regains = [tuple(t for t, _ in sorted(x)) for x in gained]
+    impacts = [tuple(v for _, v in sorted(x)) for x in gained]
     return Response(sol.t, sol.y, tuple(losses), tuple(regains), tuple(impacts), int(sol.nfev))

@@ -25,8 +25,16 @@ the model is exact (two meshes on the follower, Eq. 2); for a longer line it
 lumps the line's meshes into one dead zone reflected to the motor.  With
 massless intermediate gear bodies, meshes m in series with play b_m and
 stiffness K_m (at wheel q_m, turned ρ_m times slower than the motor) lump
-into b_j = Σ ρ_m b_m and 1/K_j = Σ ρ_m²/K_m at the motor; a per-mesh model
-(each mesh of the mechanism graph its own dead zone) is not built yet.
+into b_j = Σ ρ_m b_m and 1/K_j = Σ ρ_m²/K_m at the motor.  The per-mesh
+model (:mod:`synthesis.simulate.meshes`, each mesh of the mechanism graph its
+own dead zone) states that relation at the arm side, b_j = Σ b_m and
+1/K_j = Σ 1/K_m, and tends to this model when one mesh dominates.
+
+Both models show the integrator the same face: the deflections of their
+contact elements (the lines here, the meshes there) are linear in the state,
+δ = P y and δ̇ = V y (:attr:`Model.deflection_matrix`, :attr:`Model.rate_matrix`),
+with dead zones :attr:`Model.gaps`; :meth:`Model.derivative` is ẏ and
+:meth:`Model.rest_state` the state held at rest.
 
 References
 ----------
@@ -36,6 +44,7 @@ Eq. 6–7 (Lagrange's equations of the equivalent open chain).
 See Also
 --------
 synthesis.dynamics : the arm's equations of motion (symbolic).
+synthesis.simulate.meshes : the per-mesh model.
 synthesis.simulate.control : the drive torques ξ.
 synthesis.simulate.integrate : the time integration of this plant.
 """
@@ -44,6 +53,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
+from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 import sympy
@@ -53,7 +64,7 @@ from ..dynamics import Arm, Link
 from ..io import InputError
 
 __all__ = ["Parameters", "NumericArm", "numeric_model", "constant_inertia", "default_arm", "Model", "line_ratios",
-           "line_model", "energy"]
+           "line_model", "dead_zone_torque", "energy"]
 
 
 @dataclass(frozen=True)
@@ -181,6 +192,7 @@ class Model:
     ratios : tuple of sympy numbers, r_j = max_i |A_ij|
     A : numpy array, A in floats
     backlash, stiffness, damping, inertia : numpy arrays of k line values (motor side)
+    integrator : str, the ``solve_ivp`` method used on it (RK45)
     """
 
     arm: NumericArm
@@ -191,6 +203,34 @@ class Model:
     stiffness: np.ndarray
     damping: np.ndarray
     inertia: np.ndarray
+    integrator: ClassVar[str] = "RK45"
+
+    @cached_property
+    def deflection_matrix(self) -> np.ndarray:
+        """P with δ = P y: δ_j = φ_j − (Aᵀθ)_j, one row per contact element (here the k lines)."""
+        n, k = self.A.shape
+        return np.hstack([-self.A.T, np.zeros((k, n)), np.eye(k), np.zeros((k, k))])
+
+    @cached_property
+    def rate_matrix(self) -> np.ndarray:
+        """V with δ̇ = V y."""
+        n, k = self.A.shape
+        return np.hstack([np.zeros((k, n)), -self.A.T, np.zeros((k, k)), np.eye(k)])
+
+    @property
+    def gaps(self) -> np.ndarray:
+        """The dead-zone width of each contact element (motor side)."""
+        return self.backlash
+
+    @property
+    def arm_scale(self) -> np.ndarray:
+        """What turns an element's deflection rate into rad/s at the arm: 1/r_j."""
+        return 1.0 / self.ratio_floats()
+
+    @property
+    def element_lines(self) -> tuple[int, ...]:
+        """The 0-based line of each contact element: each line is one element."""
+        return tuple(range(self.A.shape[1]))
 
     def line_torques(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Line torques f (k, or k × samples) and deflections δ of states y, at the motors.
@@ -200,18 +240,50 @@ class Model:
         >>> f.round(6).tolist(), delta.tolist()
         ([1.0, 0.0], [0.003, 0.0])
         """
+        delta, rate = self.deflection_matrix @ y, self.rate_matrix @ y
+        return dead_zone_torque(delta, rate, self.backlash, self.stiffness, self.damping), delta
+
+    contact_torques = line_torques
+
+    def derivative(self, y: np.ndarray, xi: np.ndarray, M: np.ndarray, h: np.ndarray) -> np.ndarray:
+        """ẏ of M θ̈ = A f − h, J φ̈ = ξ − f (module docstring), given M(θ) and h(θ, θ̇) at y."""
         n, k = self.A.shape
-        delta = y[2 * n:2 * n + k] - self.A.T @ y[:n]
-        rate = y[2 * n + k:] - self.A.T @ y[n:2 * n]
-        half = (self.backlash / 2).reshape((k,) + (1,) * (y.ndim - 1))
-        spring = np.where(delta > half, delta - half, np.where(delta < -half, delta + half, 0.0))
-        contact = np.abs(delta) > half
-        K, C = (v.reshape(half.shape) for v in (self.stiffness, self.damping))
-        return K * spring + np.where(contact, C * rate, 0.0), delta
+        f, _ = self.line_torques(y)
+        qdd = np.linalg.solve(M, self.A @ f - h)
+        return np.concatenate([y[n:2 * n], qdd, y[2 * n + k:], (xi - f) / self.inertia])
+
+    def rest_state(self, theta, xi) -> np.ndarray:
+        """The state at rest at θ with motor torques ξ held: each line deflected to carry ξ_j.
+
+        >>> line_model([[-2, -3]], constant_inertia()).rest_state([0.0], np.array([1.0, 1.0])).round(6).tolist()
+        [0.0, 0.0, 0.003, 0.006, 0.0, 0.0]
+        """
+        xi = np.asarray(xi, dtype=float)
+        delta = np.sign(xi) * self.backlash / 2 + xi / self.stiffness
+        n, k = self.A.shape
+        theta = np.asarray(theta, dtype=float)
+        return np.concatenate([theta, np.zeros(n), self.A.T @ theta + delta, np.zeros(k)])
 
     def ratio_floats(self) -> np.ndarray:
         """r_j in floats."""
         return np.array([float(r) for r in self.ratios])
+
+
+def dead_zone_torque(delta: np.ndarray, rate: np.ndarray, backlash: np.ndarray, stiffness: np.ndarray,
+                     damping: np.ndarray) -> np.ndarray:
+    """The Kelvin–Voigt contact torque K(δ ∓ b/2) + C δ̇ outside the dead zone |δ| ≤ b/2, 0 inside.
+
+    ``delta`` and ``rate`` are (elements,) or (elements × samples); the
+    parameters one value per element.
+
+    >>> dead_zone_torque(np.array([0.002, 0.0005, -0.002]), np.zeros(3), np.full(3, 0.002), np.full(3, 1000.0),
+    ...                  np.zeros(3)).round(9).tolist()
+    [1.0, 0.0, -1.0]
+    """
+    shape = (len(backlash),) + (1,) * (np.ndim(delta) - 1)
+    half, K, C = (np.reshape(v, shape) for v in (np.asarray(backlash) / 2, stiffness, damping))
+    spring = np.where(delta > half, delta - half, np.where(delta < -half, delta + half, 0.0))
+    return K * spring + np.where(np.abs(delta) > half, C * rate, 0.0)
 
 
 def line_ratios(A: sympy.Matrix) -> tuple:
