@@ -75,7 +75,9 @@ def test_enumerate_latex_compiles(capsys, tmp_path):
     done = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", doc.name],
                           cwd=tmp_path, capture_output=True, text=True)
     assert done.returncode == 0, done.stdout[-2000:]
-    assert (tmp_path / "t.pdf").stat().st_size > 1000
+    text = subprocess.run(["pdftotext", "t.pdf", "-"], cwd=tmp_path, capture_output=True, text=True, check=True).stdout
+    # the paper's Table 2: 34 admissible 3-DOF patterns, eight of them in family g^2se
+    assert "(34 in all)" in text and "g 2 se-8" in text and "g 2 se-9" not in text
 
 
 def test_check(capsys):

@@ -67,7 +67,7 @@ def test_three_d_domain_is_drawn_with_polygon_facets():
     fig.canvas.draw()
     (collection,) = [c for c in fig.axes[0].collections if type(c).__name__ == "Poly3DCollection"]
     assert len(collection.get_paths()) == 8  # one polygon a facet; scipy's triangulation has 20 triangles
-    figure_bytes(fig, "png")
+    assert figure_bytes(fig, "png").startswith(b"\x89PNG\r\n\x1a\n")
 
 
 def test_actuator_figure_draws_d_p_and_keeps_mu_label_off_the_arrowhead():
@@ -90,7 +90,7 @@ def test_domain_plot_labels_use_natural_order():
     N9, N11 = sympy.symbols("N9 N11")
     fig = plot_domain([[40, -40, 0], [5, 0, -24]], [10, 12, 6], box=[100, 50])
     assert len(fig.axes[0].texts) == 6
-    figure_bytes(fig, "svg")
+    assert ET.fromstring(figure_bytes(fig, "svg")).tag == "{http://www.w3.org/2000/svg}svg"
     from synthesis.io import latex
 
     assert latex(N11 * N9) == "N_{9} N_{11}"

@@ -104,7 +104,10 @@ def test_latex_compiles(capsys, tmp_path):
     done = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", doc.name], cwd=tmp_path,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stdout[-2000:]
-    assert (tmp_path / "s.pdf").stat().st_size > 1000
+    text = subprocess.run(["pdftotext", "s.pdf", "-"], cwd=tmp_path, capture_output=True, text=True, check=True).stdout
+    # Eq. 16's null vector, the flip of drive 2 (Eq. 17), and the binding facets of the box sizing
+    assert "null space (rows) = 75 −75" in text and "Motor senses redefined (Eq. 17): 2." in text
+    assert text.count("upper facet") == 2 and text.count("lower facet") == 1
 
 
 def test_domain_closed_form_for_a_symbolic_matrix(capsys):

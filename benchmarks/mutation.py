@@ -1,0 +1,245 @@
+"""Mutation testing of the stage modules with mutmut 3.8.1 (issue 15).
+
+Run ``python benchmarks/mutation.py [MODULE ...] [--max-children 2]`` from
+the repository (default: every module in ``SELECTIONS``).  For each module
+the working tree (tracked and untracked, not ignored, files as they are now)
+is copied into a scratch directory, a ``[mutmut]`` section is written into
+its ``setup.cfg`` that mutates ``synthesis/<module>.py`` alone and runs the
+module's own test selection, and ``mutmut run`` is started there, so the
+repository never gets a ``mutants/`` folder.
+
+Per module it prints the mutants, killed, survived (by name), "no tests",
+timeouts and the kill rate
+
+    killed / (total − equivalent),
+
+where a "no tests" mutant counts as a survivor (no test reaches it) and an
+equivalent mutant — listed with its reason in
+``benchmarks/mutation_equivalent.txt`` (``name  reason`` a line, ``#``
+comments) — is left out of both counts.  The results go to
+``benchmarks/MUTATION.md`` (``--results``) with the diff of every
+surviving mutant (``mutmut show NAME``), so a reader sees what no test
+noticed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+EQUIVALENT = ROOT / "benchmarks" / "mutation_equivalent.txt"
+
+# The tests that exercise each module: its own file first, then the files of
+# the stages that call it with the paper's values.
+SELECTIONS: dict[str, list[str]] = {
+    "kinematics": ["tests/test_mechanism.py"],
+    "statics": ["tests/test_statics.py", "tests/test_analysis.py"],
+    "domain": ["tests/test_domain.py"],
+    "sizing": ["tests/test_sizing.py"],
+    "exact": ["tests/test_exact.py", "tests/test_statics.py", "tests/test_sizing.py", "tests/test_analysis.py"],
+    "analysis": ["tests/test_analysis.py", "tests/test_statics.py"],
+    # the k > n+1 hyperplane test takes 15 s of CPU a mutant; the k = n+1 cases cover the same code
+    "minors": ["tests/test_minors.py",
+               "--deselect", "tests/test_minors.py::test_k_above_n_plus_1_gives_the_hyperplanes_of_the_full_domain[3]"],
+    "failsafe": ["tests/test_statics_failsafe.py"],
+    "patterns": ["tests/test_patterns.py"],
+    "effector": ["tests/test_effector.py"],
+    "gears": ["tests/test_gears.py"],
+}
+DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
+
+KILLED = {"killed"}
+TIMEOUT = {"timeout"}
+NO_TESTS = {"no tests"}
+SURVIVED = {"survived", "suspicious", "skipped", "not checked"}
+
+
+@dataclass(frozen=True)
+class ModuleResult:
+    """The mutmut verdicts for one module, with the equivalent mutants left out."""
+
+    module: str
+    status: dict[str, str]
+    equivalent: dict[str, str]
+    seconds: float
+    diffs: dict[str, str]
+
+    def names(self, kinds: set[str]) -> list[str]:
+        return sorted(n for n, s in self.status.items() if s in kinds and n not in self.equivalent)
+
+    @property
+    def counted(self) -> int:
+        return len([n for n in self.status if n not in self.equivalent])
+
+    @property
+    def kill_rate(self) -> float:
+        killed = len(self.names(KILLED | TIMEOUT))
+        return killed / self.counted if self.counted else 1.0
+
+    def to_text(self) -> str:
+        lines = [
+            f"{self.module}: {len(self.status)} mutants, {len(self.names(KILLED))} killed, "
+            f"{len(self.names(TIMEOUT))} timeouts, {len(self.names(SURVIVED))} survived, "
+            f"{len(self.names(NO_TESTS))} no tests, {len(self.equivalent)} equivalent; "
+            f"kill rate {self.kill_rate:.1%} ({self.seconds:.0f} s)"
+        ]
+        for name in self.names(SURVIVED):
+            lines.append(f"    survived: {name}")
+        untested: dict[str, int] = {}
+        for name in self.names(NO_TESTS):
+            untested[function_of(name)] = untested.get(function_of(name), 0) + 1
+        lines += [f"    no tests: {f} ({c} mutants)" for f, c in sorted(untested.items())]
+        return "\n".join(lines)
+
+
+def load_equivalent(path: Path = EQUIVALENT) -> dict[str, str]:
+    """The equivalent mutants, ``{name: reason}``, from ``name  reason`` lines."""
+    if not path.exists():
+        return {}
+    out = {}
+    for line in path.read_text().splitlines():
+        line = line.strip()
+        if line and not line.startswith("#"):
+            name, _, reason = line.partition(" ")
+            out[name] = reason.strip()
+    return out
+
+
+def scratch_copy(dest: Path) -> None:
+    """Copy the working tree's files (tracked and untracked, not ignored) to ``dest``."""
+    files = subprocess.run(
+        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+        cwd=ROOT, check=True, capture_output=True,
+    ).stdout.decode().split("\0")
+    for name in filter(None, files):
+        src = ROOT / name
+        if src.is_file():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / name)
+
+
+def mutmut_config(module: str, tests: list[str]) -> str:
+    """The ``[mutmut]`` section of ``setup.cfg`` for one module and its tests."""
+    def block(items: list[str]) -> str:
+        return "".join(f"\n    {item}" for item in items)
+    return (
+        "[mutmut]\n"
+        "source_paths = synthesis/\n"
+        f"only_mutate = synthesis/{module}.py\n"
+        "pytest_add_cli_args =" + block(["-p", "no:cacheprovider", "-o", "addopts=", "-q", "-m", "not slow"]) + "\n"
+        "pytest_add_cli_args_test_selection =" + block(tests) + "\n"
+        "also_copy =" + block(["templates/", "examples/", "README.md", "catalogs/"]) + "\n"
+    )
+
+
+# What ``mutmut show NAME`` prints, for many names in one process (mutmut
+# reads its configuration from the working directory when it is imported).
+DIFFS = """
+import json, sys
+from mutmut.mutation.diff_apply import get_diff_for_mutant
+json.dump({name: get_diff_for_mutant(name, path=sys.argv[1]) for name in sys.argv[2:]}, sys.stdout)
+"""
+
+
+def mutant_diffs(work: Path, names: list[str]) -> dict[str, str]:
+    """The diff of each named mutant, ``{name: unified diff}``."""
+    if not names:
+        return {}
+    path = f"synthesis/{names[0].split('.')[1]}.py"
+    out = subprocess.run([sys.executable, "-c", DIFFS, path, *names], cwd=work,
+                         capture_output=True, text=True, check=True).stdout
+    return json.loads(out)
+
+
+def function_of(name: str) -> str:
+    """The mutated function of a mutant name, ``synthesis.m.x_f__mutmut_3`` → ``f``."""
+    return name.rsplit(".", 1)[1].removeprefix("x").removeprefix("_").rsplit("__mutmut_", 1)[0]
+
+
+def run_module(module: str, *, max_children: int, equivalent: dict[str, str]) -> ModuleResult:
+    """Mutate ``synthesis/<module>.py`` in a scratch copy and collect mutmut's verdicts."""
+    mutmut = [sys.executable, "-m", "mutmut"]
+    with tempfile.TemporaryDirectory(prefix=f"mutation-{module}-") as tmp:
+        work = Path(tmp)
+        scratch_copy(work)
+        with open(work / "setup.cfg", "a") as cfg:
+            cfg.write("\n" + mutmut_config(module, SELECTIONS[module]))
+        start = time.monotonic()
+        proc = subprocess.run(mutmut + ["run", "--max-children", str(max_children)],
+                              cwd=work, capture_output=True, text=True)
+        seconds = time.monotonic() - start
+        meta = work / "mutants" / "synthesis" / f"{module}.py.meta"
+        if not meta.exists():
+            sys.exit(f"mutation: mutmut failed on {module}:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+        listed = subprocess.run(mutmut + ["results", "--all", "true"], cwd=work,
+                                capture_output=True, text=True, check=True).stdout
+        status = dict(line.strip().split(": ", 1) for line in listed.splitlines() if ": " in line)
+        diffs = mutant_diffs(work, [n for n, s in status.items() if s not in KILLED | TIMEOUT])
+    eq = {n: r for n, r in equivalent.items() if n in status}
+    return ModuleResult(module, status, eq, seconds, diffs)
+
+
+def to_markdown(results: list[ModuleResult]) -> str:
+    """The results file: a table per module, the survivors' diffs, the equivalent mutants."""
+    counted = sum(r.counted for r in results)
+    killed = sum(len(r.names(KILLED | TIMEOUT)) for r in results)
+    lines = [
+        "# Mutation testing (mutmut 3.8.1)",
+        "",
+        "Written by `python benchmarks/mutation.py`. Kill rate = killed (timeouts included) / "
+        "(mutants − equivalent); \"no tests\" mutants count as survivors.",
+        "",
+        "| module | tests | mutants | killed | timeouts | survived | no tests | equivalent | kill rate | time |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in results:
+        lines.append(
+            f"| {r.module} | {' '.join(SELECTIONS[r.module])} | {len(r.status)} | {len(r.names(KILLED))} | "
+            f"{len(r.names(TIMEOUT))} | {len(r.names(SURVIVED))} | {len(r.names(NO_TESTS))} | "
+            f"{len(r.equivalent)} | {r.kill_rate:.1%} | {r.seconds:.0f} s |"
+        )
+    rate = killed / counted if counted else 1.0
+    lines += ["", f"Overall: {killed} of {counted} counted mutants killed, {rate:.1%}.", ""]
+    for r in results:
+        survivors = r.names(SURVIVED | NO_TESTS)
+        if survivors:
+            lines += [f"## Survivors in {r.module}", ""]
+            for name in survivors:
+                lines += [f"### {name} ({r.status[name]})", "", "```diff", r.diffs.get(name, ""), "```", ""]
+    eq = [(r.module, n, why) for r in results for n, why in sorted(r.equivalent.items())]
+    if eq:
+        lines += ["## Equivalent mutants (not counted)", ""]
+        lines += [f"- `{n}`: {why}" for _, n, why in eq]
+        lines.append("")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("modules", nargs="*", default=DEFAULT, choices=sorted(SELECTIONS), metavar="MODULE")
+    parser.add_argument("--max-children", type=int, default=2)
+    parser.add_argument("--results", type=Path, default=ROOT / "benchmarks" / "MUTATION.md")
+    args = parser.parse_args(argv)
+    equivalent = load_equivalent()
+    results = []
+    for module in args.modules:
+        result = run_module(module, max_children=args.max_children, equivalent=equivalent)
+        print(result.to_text(), flush=True)
+        results.append(result)
+    counted = sum(r.counted for r in results)
+    killed = sum(len(r.names(KILLED | TIMEOUT)) for r in results)
+    print(f"overall: {killed}/{counted} = {killed / max(counted, 1):.1%}")
+    args.results.write_text(to_markdown(results) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
