@@ -139,3 +139,112 @@ def test_symbolic_matrix_has_bounds_but_no_vertices():
 def test_latex_fragment():
     tex = torque_domain(EQ17).latex()
     assert r"\tau_{1} - 8 \tau_{2} \le 192 \hat{\xi}_{3}" in tex
+
+
+# ---- mutation-testing additions (issue 15): values derived by hand from Eq. 17's A and ξ̂ = (10, 12, 6) ----
+
+LIMITS = [10, 12, 6]
+
+
+def _corner_images(A, limits, low):
+    """Aξ at every corner ξ_j ∈ {low_j, ξ̂_j}: a brute force the domain's vertices must come from."""
+    A = sympy.Matrix(A)
+    return {tuple(A * sympy.Matrix(c)) for c in itertools.product(*zip(low, limits))}
+
+
+def test_eq_19_with_numbers_text_and_vertices():
+    D = torque_domain(EQ17, LIMITS)
+    # 1024/25·10 = 2048/5, 1024/25·12 = 12288/25, 128/25·10 = 256/5, 24·6 = 144, 192·6 = 1152
+    assert D.text() == ("-12288/25 <= tau1 <= 2048/5\n-144 <= tau2 <= 256/5\n-12288/25 <= tau1 - 8*tau2 <= 1152\n"
+                        "vertices (6):\n  (-12288/25, -144)\n  (0, -144)\n  (2048/5, -464/5)\n  (2048/5, 256/5)\n"
+                        "  (-2048/25, 256/5)\n  (-12288/25, 0)\n")
+    corners = _corner_images(EQ17, LIMITS, [0, 0, 0])
+    assert all(tuple(v) in corners for v in D.vertices) and len(corners) == 8
+    assert D.to_dict()["inequalities"][0] == {"normal": [1, 0], "lower": "-12288/25", "upper": "2048/5", "spanning": [3]}
+    assert D.to_dict()["vertices"][1] == [0, -144]
+    assert D.to_dict()["senses"] == "as given, sign-normalised: the null vector is positive (Eq. 17)"
+    assert D.latex() == ("% Available joint-torque domain; needs amsmath.\n\\begin{align*}\n"
+                         "  - \\frac{12288}{25} &\\le \\tau_{1} \\le \\frac{2048}{5} \\\\\n"
+                         "  -144 &\\le \\tau_{2} \\le \\frac{256}{5} \\\\\n"
+                         "  - \\frac{12288}{25} &\\le \\tau_{1} - 8 \\tau_{2} \\le 1152\n\\end{align*}\n")
+    assert D._repr_latex_() == "\n".join(D.latex().splitlines()[1:])
+
+
+def test_contains_on_and_off_the_boundary():
+    D = torque_domain(EQ17, LIMITS)
+    assert D.contains([0, 0]) and D.contains([R(2048, 5), R(256, 5)])  # a vertex is inside
+    assert not D.contains([R(2048, 5) + R(1, 100), 0])  # beyond τ1 ≤ 2048/5
+    assert D.contains([-400, 10])  # τ1 − 8τ2 = −480 ≥ −12288/25 = −491.52
+    assert not D.contains([0, 145]) and not D.contains([-480, 10])  # τ1 − 8τ2 = −560 < −491.52
+
+
+def test_both_senses_are_symmetric_half_widths():
+    # Σ|c·A_j| ξ̂_j: (1024/25)(10 + 12), (128/25)·10 + 24·6, (1024/25)·12 + 192·6
+    D = torque_domain(EQ17, LIMITS, both_senses=True)
+    assert [(q.lower, q.upper) for q in D.inequalities] == [
+        (R(-22528, 25), R(22528, 25)), (R(-976, 5), R(976, 5)), (R(-41088, 25), R(41088, 25))]
+    corners = _corner_images(EQ17, LIMITS, [-10, -12, -6])
+    assert len(D.vertices) == 6 and all(tuple(v) in corners for v in D.vertices)
+    assert D.senses == "both senses: -xi_hat <= xi <= xi_hat" and D.both_senses
+    assert D.latex().startswith("% Available joint-torque domain (drives in both senses); needs amsmath.\n")
+    from synthesis.analysis import analyze
+
+    assert torque_domain(analyze(EQ17), LIMITS, both_senses=True).inequalities == D.inequalities
+
+
+def test_senses_of_unnormalised_a_and_bad_limits_named():
+    eq16 = EQ17 * sympy.diag(1, -1, 1)
+    assert torque_domain(eq16).senses == ("as given; not sign-normalised: redefining drive 2 makes the null "
+                                          "vector positive (Eq. 17)")
+    with pytest.raises(InputError, match=r"limit 2 is negative \(-1\); drive limits must be at least 0"):
+        torque_domain(EQ17, [1, -1, 1])
+    with pytest.raises(InputError, match="the limits"):
+        torque_domain(EQ17, [1, 1])
+
+
+A23 = sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23"))
+
+
+def test_closed_form_text_latex_and_json_of_a_2x3_matrix():
+    # omitting drives (1, 2): c = (a23, −a13) ⊥ column 3; c·A_1 = |A_23|, c·A_2 = |A_13| (2×2 minors by hand)
+    c = closed_form(A23)
+    assert c.to_text() == (
+        "omitting drives (1, 2): -a13*tau2 + a23*tau1 between D2*xi1, D1*xi2\n"
+        "omitting drives (1, 3): -a12*tau2 + a22*tau1 between D3*xi1, -D1*xi3\n"
+        "omitting drives (2, 3): -a11*tau2 + a21*tau1 between -D3*xi2, -D2*xi3\n"
+        "where\n  D1 = a12*a23 - a13*a22\n  D2 = a11*a23 - a13*a21\n  D3 = a11*a22 - a12*a21\n")
+    tex = c.to_latex()
+    assert tex.startswith("% Closed form (Eq. 22-24)")
+    assert ("  & \\min\\left(\\left(\\Delta_{2}\\right)\\hat\\xi_{1},\\ \\left(\\Delta_{1}\\right)\\hat\\xi_{2}\\right)"
+            " \\le - a_{13} \\tau_{2} + a_{23} \\tau_{1} \\le \\max\\left(\\left(\\Delta_{2}\\right)\\hat\\xi_{1},\\ "
+            "\\left(\\Delta_{1}\\right)\\hat\\xi_{2}\\right) \\\\\n") in tex
+    assert tex.endswith("where\n\\begin{align*}\n  \\Delta_{1} &= a_{12} a_{23} - a_{13} a_{22} \\\\\n"
+                        "  \\Delta_{2} &= a_{11} a_{23} - a_{13} a_{21} \\\\\n"
+                        "  \\Delta_{3} &= a_{11} a_{22} - a_{12} a_{21}\n\\end{align*}\n")
+    d = c.to_dict()
+    assert d["definitions"] == {"D1": "a12*a23 - a13*a22", "D2": "a11*a23 - a13*a21", "D3": "a11*a22 - a12*a21"}
+    assert d["planes"][1] == {"omitted": [1, 3], "normal": ["a22", "-a12"],
+                              "coefficients": ["a11*a22 - a12*a21", "-a12*a23 + a13*a22"],
+                              "bounds": ["xi1*(a11*a22 - a12*a21)", "xi3*(-a12*a23 + a13*a22)"],
+                              "normal_named": ["a22", "-a12"], "coefficients_named": ["D3", "-D1"],
+                              "bounds_named": ["D3*xi1", "-D1*xi3"]}
+    assert len(c) == 3 and [p.omitted for p in c] == [(1, 2), (1, 3), (2, 3)] and c[2].omitted == (2, 3)
+    a11, a21 = sympy.symbols("a11 a21")
+    t1, t2 = sympy.symbols("t1 t2")
+    assert c[2].expression(torques=[t1, t2]) == a21 * t1 - a11 * t2
+    x = sympy.symbols("x1:4")
+    assert c[0].bounds(x) == (c[0].coefficients[0] * x[0], c[0].coefficients[1] * x[1])
+
+
+def test_closed_form_of_k_n_plus_2_sums_min_and_max():
+    b = sympy.Matrix(2, 4, sympy.symbols("a11 a12 a13 a14 a21 a22 a23 a24"))
+    c = closed_form(b)
+    assert len(c) == 4 and c[0].omitted == (1, 2, 3)  # C(4, 1) planes, each bounded by three drives
+    assert c[0].latex(named=True) == (
+        "\\min\\left(0, \\Delta_{14}\\right)\\hat\\xi_{1} + \\min\\left(0, \\Delta_{24}\\right)\\hat\\xi_{2} + "
+        "\\min\\left(0, \\Delta_{34}\\right)\\hat\\xi_{3} \\le - a_{14} \\tau_{2} + a_{24} \\tau_{1} \\le "
+        "\\max\\left(0, \\Delta_{14}\\right)\\hat\\xi_{1} + \\max\\left(0, \\Delta_{24}\\right)\\hat\\xi_{2} + "
+        "\\max\\left(0, \\Delta_{34}\\right)\\hat\\xi_{3}")
+    assert "\\min\\left(0, a_{11} a_{24} - a_{14} a_{21}\\right)\\hat\\xi_{1}" in c[0].latex()
+    with pytest.raises(InputError, match="needs k >= n \\+ 1 drives; this matrix has n = 2, k = 2"):
+        closed_form(sympy.Matrix(2, 2, sympy.symbols("a b c d")))
