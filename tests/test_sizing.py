@@ -98,3 +98,83 @@ def test_bad_sizing_input():
         size_actuators(EQ17, box_vertices([1, 1]), "least")
     with pytest.raises(InputError, match="needs 2 entries"):
         size_actuators(EQ17, [[1, 2, 3]])
+
+
+# ---- mutation-testing additions (issue 15): values derived by hand ----
+
+from synthesis.sizing import drive_bounds, facet_normal  # noqa: E402
+
+K4 = [[1, -1, 0, 0], [0, 1, -1, -1]]  # null space rows (1, 1, 1, 0), (1, 1, 0, 1)
+
+
+def test_eq_25_text_and_latex_of_the_box():
+    # ξ̂1 = 50/5.12, ξ̂2 = (8·50 + 100)/40.96, ξ̂3 = (100 + 8·50)/192, bound at the box corners (−100, 50), (100, −50)
+    s = size_actuators(EQ17, box_vertices([100, 50]))
+    assert s.to_text() == (
+        "objective: decoupled; every one of 4 required torques verified\n"
+        "xi1 >= 625/64  ~ 9.76562  [upper facet tau2 at sample 2 (-100, 50)]\n"
+        "xi2 >= 3125/256  ~ 12.207  [lower facet tau1 - 8*tau2 at sample 2 (-100, 50)]\n"
+        "xi3 >= 125/48  ~ 2.60417  [upper facet tau1 - 8*tau2 at sample 3 (100, -50)]\n")
+    assert s.to_latex() == (
+        "% Least actuator limits (objective: decoupled); needs amsmath.\n\\begin{align*}\n"
+        "  \\hat{\\xi}_{1} &\\ge \\frac{625}{64} && \\text{upper facet } \\tau_{2},\\ \\text{sample 2} \\\\\n"
+        "  \\hat{\\xi}_{2} &\\ge \\frac{3125}{256} && \\text{lower facet } \\tau_{1} - 8 \\tau_{2},\\ \\text{sample 2} \\\\\n"
+        "  \\hat{\\xi}_{3} &\\ge \\frac{125}{48} && \\text{upper facet } \\tau_{1} - 8 \\tau_{2},\\ \\text{sample 3}\n"
+        "\\end{align*}\n")
+    assert s.to_dict() == {
+        "actuator_limits": ["625/64", "3125/256", "125/48"],
+        "binding": [{"drive": 1, "normal": [0, 1], "side": "upper", "torque": ["-100", "50"], "sample": 2},
+                    {"drive": 2, "normal": [1, -8], "side": "lower", "torque": ["-100", "50"], "sample": 2},
+                    {"drive": 3, "normal": [1, -8], "side": "upper", "torque": ["100", "-50"], "sample": 3}],
+        "objective": "decoupled", "verified": True}
+
+
+def test_zero_torque_loads_no_drive():
+    s = size_actuators(EQ17, [[0, 0]])
+    assert s.actuator_limits == (0, 0, 0) and s.binding == (None, None, None)
+    assert s.to_text().splitlines()[1] == "xi1 >= 0  ~ 0  [no required torque loads it]"
+    assert s.to_dict()["binding"] == [None, None, None]
+
+
+@pytest.mark.parametrize("objective", ["total", "max"])
+def test_k_above_n_plus_1_by_hand(objective):
+    # τ = (1, 0): ξ = (1, 0, 0, 0); τ = (0, 1): ξ1 = ξ2 = 1, ξ3 = ξ4 = 0 — drives 3 and 4 are never needed
+    s = size_actuators(K4, [[1, 0], [0, 1]], objective)
+    assert s.actuator_limits == (1, 1, 0, 0) and s.objective == objective
+    assert [None if b is None else (b.drive, list(b.normal), b.side, b.sample) for b in s.binding] == [
+        (1, [1, 0], "upper", 1), (2, [0, 1], "upper", 2), None, None]
+    assert [list(x) for x in s.drive_torques] == [[1, 0, 0, 0], [1, 1, 0, 0]]
+    assert size_actuators(K4, [[0, 0]], objective).actuator_limits == (0, 0, 0, 0)
+
+
+def test_sizing_errors_name_the_problem():
+    a = sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23"))
+    with pytest.raises(InputError, match="sizing needs a numeric structure matrix; substitute the tooth numbers"):
+        size_actuators(a, [[1, 1]])
+    with pytest.raises(InputError, match="no required torques given"):
+        size_actuators(EQ17, [])
+    with pytest.raises(InputError, match="required torque 2"):
+        size_actuators(EQ17, [[1, 1], [1, 1, 1]])
+    with pytest.raises(InputError, match="null vector entry 2 is negative: redefine motor 2's sense first"):
+        size_actuators(EQ17 * sympy.diag(1, -1, 1), [[1, 1]])
+    with pytest.raises(InputError, match="no null vector is positive in these motor senses: redefine drive 2 "):
+        size_actuators(sympy.Matrix(K4) * sympy.diag(1, -1, 1, 1), [[1, 0]])
+    with pytest.raises(InputError, match="every null vector is zero on drive 3, 4, so no bias keeps its mesh loaded"):
+        size_actuators([[1, -1, 0, 0, 0], [0, 0, 1, 0, 0], [0, 0, 0, 1, 0]], [[1, 1, 1]])
+    with pytest.raises(InputError, match="the objective is 'total' or 'max', got 'least'"):
+        size_actuators(K4, [[1, 0]], "least")
+
+
+def test_facet_normals_and_drive_bounds_by_hand():
+    # with drives 1, 2 omitted the facet is spanned by column 3 = (0, −24): c = (−24, 0)
+    assert list(facet_normal(EQ17, (1, 2))) == [-24, 0]
+    # with drives 2, 3 omitted: the cofactors of column 1 = (1024/25, 128/25) are (a21, −a11)
+    assert list(facet_normal(EQ17, (2, 3))) == [R(128, 25), R(-1024, 25)]
+    bounds = drive_bounds(EQ17)
+    assert [(b.drive, b.other) for b in bounds] == [(1, 2), (1, 3), (2, 1), (2, 3), (3, 1), (3, 2)]
+    # drive 3 against drive 1 omitted: spanned by column 2 = (−1024/25, 0): c ∝ (0, 1), c·A_3 = −24
+    assert list(bounds[4].weights) == [0, R(-1, 24)]
+    with pytest.raises(InputError, match="needs k = n \\+ 1 drives; this matrix has n = 2, k = 4"):
+        drive_bounds(K4)
+    with pytest.raises(InputError, match="drives other than 2 and 1 do not span a hyperplane: the facet is degenerate"):
+        drive_bounds([[1, 1, 0], [1, 1, 0]])  # drive 1 first, drive 2 omitted with it: column 3 is zero
