@@ -122,3 +122,94 @@ def test_an_analysis_is_not_redone_downstream(monkeypatch):
     calls.clear()
     data = report_data(spec)
     assert len(calls) == 1 and data["flipped"] == [2]  # one analysis of the spec's A, handed on
+
+
+# ---- mutation-testing additions (issue 15): values derived by hand ----
+
+from synthesis.analysis import null_basis, sign_flips  # noqa: E402
+
+ISSUE17 = [[1, 1, 0, 0], [0, 0, 1, 1]]  # null space (−1, 1, 0, 0), (0, 0, −1, 1): flip 1 and 3 for (1, 1, 1, 1)
+TWO_DEAD = [[1, -1, 0, 0, 0], [0, 0, 1, 0, 0], [0, 0, 0, 1, 0]]
+
+
+def test_analysis_text_latex_and_json_of_eq_16():
+    a = analyze(EQ16)
+    assert a.to_text() == (
+        "structure matrix (2 x 3):\n  [1024/25, 1024/25, 0]\n  [128/25, 0, -24]\n"
+        "null space (one vector a row):\n  [75, -75, 16]\nunidirectionally controllable: yes\n"
+        "motor senses: as given; not sign-normalised: redefining drive 2 makes the null vector positive (Eq. 17)\n"
+        "normalised matrix:\n  [1024/25, -1024/25, 0]\n  [128/25, 0, -24]\n")
+    assert a.to_latex() == (
+        "\\begin{align*}\n  A &= \\begin{bmatrix}\\frac{1024}{25} & \\frac{1024}{25} & 0\\\\\\frac{128}{25} & 0 & -24"
+        "\\end{bmatrix}, & \\text{null space} &= \\begin{bmatrix}75\\\\-75\\\\16\\end{bmatrix} \\\\\n"
+        "  A' &= \\begin{bmatrix}\\frac{1024}{25} & - \\frac{1024}{25} & 0\\\\\\frac{128}{25} & 0 & -24\\end{bmatrix}, "
+        "& \\mu' &= \\begin{bmatrix}75\\\\75\\\\16\\end{bmatrix}\n\\end{align*}\n")
+    assert a.to_dict() == {
+        "shape": [2, 3], "structure_matrix": [["1024/25", "1024/25", "0"], ["128/25", "0", "-24"]],
+        "null_space": [["75", "-75", "16"]], "controllable": True, "dead_drives": [], "flipped_drives": [2],
+        "normalized_matrix": [["1024/25", "-1024/25", "0"], ["128/25", "0", "-24"]],
+        "normalized_null_vector": ["75", "75", "16"], "why_not": None,
+        "senses": "as given; not sign-normalised: redefining drive 2 makes the null vector positive (Eq. 17)"}
+    assert a.shape == (2, 3) and a.controllability.controllable and a.controllability.dead_drives == ()
+    assert not a.is_normalized and analyze(EQ17).is_normalized
+
+
+def test_eq_17_text_has_no_normalised_matrix_and_its_own_analysis():
+    a = analyze(EQ17)
+    assert a.sign_normalized() is a  # nothing to flip
+    assert a.to_text().endswith("motor senses: as given, sign-normalised: the null vector is positive (Eq. 17)\n")
+    assert "A'" not in a.to_latex() and a.to_dict()["flipped_drives"] == []
+    b = analyze(EQ16).sign_normalized()
+    assert b.flipped_drives == () and list(b.null_space) == [75, 75, 16] and b.structure_matrix == EQ17
+    assert list(b.normalized_null_vector) == [75, 75, 16] and b.is_normalized
+
+
+def test_k_n_plus_2_flips_two_drives_by_hand():
+    a = analyze(ISSUE17)
+    assert a.flipped_drives == (1, 3) and list(a.normalized_null_vector) == [1, 1, 1, 1]
+    assert a.normalized_matrix * sympy.Matrix([1, 1, 1, 1]) == sympy.zeros(2, 1)
+    assert a.null_vector is None and a.shape == (2, 4)
+    assert a.to_text().splitlines()[4:6] == ["  [-1, 1, 0, 0]", "  [0, 0, -1, 1]"]
+    assert ("redefining drive 1, 3 makes" in a.senses and
+            "& \\mu' &= \\begin{bmatrix}1\\\\1\\\\1\\\\1\\end{bmatrix}" in a.to_latex())
+    n = a.sign_normalized()
+    assert n.flipped_drives == () and n.null_space == sympy.Matrix([[1, 0], [1, 0], [0, 1], [0, 1]])
+
+
+def test_dead_drives_and_zero_entries_say_why():
+    a = analyze(TWO_DEAD)
+    why = "not unidirectionally controllable: every null vector is zero on drive 3, 4"
+    assert a.dead_drives == (3, 4) and a.why_not == why and a.normalized_matrix is None
+    assert a.controllability.controllable is False and a.controllability.dead_drives == (3, 4)
+    assert "unidirectionally controllable: no; every null vector is zero on drive 3, 4\n" in a.to_text()
+    assert a.to_dict()["normalized_null_vector"] is None and a.to_dict()["controllable"] is False
+    assert a.senses == "as given; no sign normalisation: " + why
+    with pytest.raises(InputError, match=why):
+        a.sign_normalized()
+    b = analyze([[1, 1, 0], [0, 0, 1]])  # μ = (1, −1, 0): drive 3 is zero
+    assert b.why_not == "null vector entry 3 is zero: drive 3 cannot be kept unidirectional" and b.dead_drives == (3,)
+    assert sign_flips([1, -2, -3]) == ((2, 3), None)
+
+
+def test_symbolic_senses_are_not_determined():
+    a = analyze(sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23")))
+    assert a.why_not.startswith("the sign of null vector entry 1 (") and a.why_not.endswith("give tooth numbers")
+    b = analyze(sympy.Matrix(2, 4, sympy.symbols("a11 a12 a13 a14 a21 a22 a23 a24")))
+    assert b.why_not == "the motor senses of a symbolic matrix with k = 4 > n + 1 are not determined; give tooth numbers"
+    p, q = sympy.symbols("p q", positive=True)
+    pinv = analyze(sympy.Matrix([[p, q]])).pseudo_inverse  # [p, q]ᵀ/(p² + q²)
+    assert sympy.simplify(pinv - sympy.Matrix([p, q]) / (p**2 + q**2)) == sympy.zeros(2, 1)
+
+
+def test_rank_below_n_is_refused():
+    with pytest.raises(InputError, match="rank below 2: its null space is more than a line"):
+        null_basis(sympy.ImmutableMatrix([[1, 1, 1], [2, 2, 2]]))
+    with pytest.raises(InputError, match="rank below 2: some joint torques cannot be produced"):
+        null_basis(sympy.ImmutableMatrix([[1, 1, 1, 1], [2, 2, 2, 2]]))
+    assert list(null_basis(sympy.ImmutableMatrix([[2, 4, 0], [0, 2, 2]]))) == [2, -1, 1]  # x = −2y, z = −y: primitive, first > 0
+
+
+def test_positive_null_vector_of_k_n_plus_2_from_the_linear_programme():
+    # (1, 2, 1, 1): 1·1 − 2 + 1 = 0 and 2 − 1 − 1 = 0; the LP's least Σ with x ≥ 1 is this vector
+    a = analyze([[1, -1, 1, 0], [0, 1, -1, -1]])
+    assert a.flipped_drives == () and list(a.normalized_null_vector) == [1, 2, 1, 1]
