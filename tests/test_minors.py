@@ -87,3 +87,60 @@ def test_equal_minors_share_a_name_and_zero_minors_vanish():
     values = [sympy.expand(v) for v in form.definitions.values()]
     assert len(values) == len(set(values)) and not any(-v in values for v in values)
     assert 0 in [x for p in form.planes for x in p.normal]
+
+
+# ---- mutation-testing additions (issue 15): names, LaTeX and shared minors by hand ----
+
+from synthesis.minors import name_latex  # noqa: E402
+
+
+def test_name_latex_of_every_kind_of_name():
+    S = sympy.Symbol
+    assert name_latex(S("rho2_3")) == r"\rho_{2,3}" and name_latex(S("rho12_1")) == r"\rho_{12,1}"
+    assert name_latex(S("D3")) == r"\Delta_{3}" and name_latex(S("D_1_12")) == r"\Delta_{1_12}"
+    assert name_latex(S("M1_23")) == r"\Delta^{(1)}_{23}"
+    assert name_latex(S("sigma4")) == r"\sigma_{4}" and name_latex(S("xi2")) == r"\hat{\xi}_{2}"
+    assert name_latex(S("N7")) == "N_{7}"
+
+
+def test_expand_names_repeats_and_refuses_a_cycle():
+    a, b, D1, D2 = sympy.symbols("a b D1 D2")
+    assert expand_names(D2 * a, {D2: D1 + a, D1: b}) == a * (a + b)  # two rounds
+    assert expand_names(3, {D1: b}) == 3
+    with pytest.raises(ValueError, match="cycle"):
+        expand_names(D1, {D1: D2, D2: D1})
+
+
+def test_content_and_monomial_are_pulled_out_of_a_named_minor():
+    a, b, c = sympy.symbols("a b c")
+    f = minor_form(sympy.Matrix([[1, 2 * a, 4 * a], [1, c, b]]))
+    # |A without column 1| = 2a·b − 4a·c = 2a(b − 2c); without 2: b − 4a; without 3: c − 2a
+    assert [str(v) for v in f.definitions.values()] == ["2*a*(b - 2*c)", "-4*a + b", "-2*a + c"]
+    assert sympy.expand(f.expand(f.maximal[0])) == 2 * a * b - 4 * a * c
+    mu = [f.expand(x) for x in f.null_vector()]  # μ_j = (−1)^(j+1)|A_j| : A μ = 0 by Cramer's rule
+    assert sympy.expand(sympy.Matrix([[1, 2 * a, 4 * a], [1, c, b]]) * sympy.Matrix(mu)) == sympy.zeros(2, 1)
+    assert f.null_vector()[1] == -sympy.Symbol("D2")
+
+
+def test_parallel_normals_give_one_plane_for_k_above_n_plus_1():
+    a, b, c, d, e, g = sympy.symbols("a b c d e g")
+    # columns 1 and 2 are parallel (A_2 = 2 A_1): the planes spanned by either are the same one
+    f = minor_form(sympy.Matrix([[a, 2 * a, b, c], [d, 2 * d, e, g]]))
+    assert [(p.spanning, p.omitted) for p in f.planes] == [((4,), (1, 2, 3)), ((3,), (1, 2, 4)), ((1, 2), (1, 3, 4))]
+    assert f.planes[0].normal == (g, -c) and f.maximal == ()
+    numeric = minor_form(sympy.Matrix([[1, 2, 0, 1], [1, 2, 1, 0]]))
+    # c = (0, −1) ⊥ column 4: c·A = (−1, −2, −1, 0) — integers, nothing to name
+    assert numeric.planes[0].coefficients == (-1, -2, -1) and numeric.definitions == {}
+    assert len(numeric.planes) == 3
+
+
+def test_labels_of_ten_or_more_drives_are_separated():
+    A = sympy.Matrix(1, 11, sympy.symbols("a1:12"))  # n = 1: one plane, c = (1), bounded by every drive
+    f = minor_form(A)
+    assert len(f.planes) == 1 and f.planes[0].normal == (1,) and f.planes[0].omitted == tuple(range(1, 12))
+    B = sympy.Matrix(2, 10, sympy.symbols("b1:21"))
+    g = minor_form(B)
+    # C(10, 1) = 10 planes, C(10, 2) = 45 distinct 2×2 minors; k ≥ 10 joins column numbers with "_"
+    assert len(g.planes) == 10 and len(g.definitions) == 45
+    assert [str(s) for s in g.definitions][:2] == ["D_1_10", "D_2_10"]
+    assert minor_form(sympy.Matrix(2, 4, sympy.symbols("c1:9"))).planes[0].coefficients[0] == sympy.Symbol("D_14")
