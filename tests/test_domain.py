@@ -248,3 +248,42 @@ def test_closed_form_of_k_n_plus_2_sums_min_and_max():
     assert "\\min\\left(0, a_{11} a_{24} - a_{14} a_{21}\\right)\\hat\\xi_{1}" in c[0].latex()
     with pytest.raises(InputError, match="needs k >= n \\+ 1 drives; this matrix has n = 2, k = 2"):
         closed_form(sympy.Matrix(2, 2, sympy.symbols("a b c d")))
+
+
+def test_hyperplanes_skip_zero_and_repeated_normals():
+    from synthesis.domain import hyperplanes
+
+    # columns 2 and 3 parallel: their normals repeat, and the plane of column 1 must still follow
+    assert [(list(c), s) for c, s in hyperplanes([[0, 1, 2], [1, 1, 2]])] == [([1, -1], (2, 3)), ([1, 0], (1,))]
+    # column 2 zero: its "normal" is zero and skipped, the plane of column 1 still follows
+    assert [(list(c), s) for c, s in hyperplanes([[1, 0, -1], [1, 0, 1]])] == [([1, 1], (2, 3)), ([1, -1], (1, 2))]
+    # a square A (k = n) is allowed here: the coordinate planes of the identity
+    assert [(list(c), s) for c, s in hyperplanes(sympy.eye(2))] == [([1, 0], (2,)), ([0, 1], (1,))]
+
+
+def test_square_both_senses_is_a_box_and_vertex_order_is_counterclockwise():
+    D = torque_domain(sympy.eye(2), [1, 2], both_senses=True)  # |τ1| ≤ 1, |τ2| ≤ 2
+    assert D.text() == ("-1 <= tau1 <= 1\n-2 <= tau2 <= 2\nvertices (4):\n"
+                        "  (-1, -2)\n  (1, -2)\n  (1, 2)\n  (-1, 2)\n")
+    both = torque_domain(EQ17, LIMITS, both_senses=True)
+    # the hexagon of Eq. 19 in both senses, from the lower-left corner counterclockwise (symmetric about 0)
+    assert [tuple(v) for v in both.vertices] == [
+        (R(-22528, 25), R(-976, 5)), (R(2048, 25), R(-976, 5)), (R(22528, 25), R(-464, 5)),
+        (R(22528, 25), R(976, 5)), (R(-2048, 25), R(976, 5)), (R(-22528, 25), R(464, 5))]
+
+
+def test_small_coefficients_scale_the_vertices():
+    # A/1000 has every c·A_j below 1; its domain is Eq. 17's scaled by 1/1000, vertex for vertex
+    big, small = torque_domain(EQ17, LIMITS), torque_domain(EQ17 / 1000, LIMITS)
+    assert [v / 1000 for v in big.vertices] == list(small.vertices)
+    assert [(q.lower * 1000, q.upper * 1000) for q in small.inequalities] == [(q.lower, q.upper) for q in big.inequalities]
+
+
+def test_symbolic_limits_and_symbolic_normals_in_the_outputs():
+    D = torque_domain(EQ17)
+    assert D.limits == sympy.symbols("xi1:4", positive=True) and len(D.limits) == 3
+    assert "  - \\frac{1024 \\hat{\\xi}_{2}}{25} &\\le \\tau_{1} \\le \\frac{1024 \\hat{\\xi}_{1}}{25} \\\\\n" in D.latex()
+    assert "192 \\hat{\\xi}_{3}\n\\end{align*}" in D.latex()
+    q = torque_domain(A23).to_dict()["inequalities"][0]
+    assert q["normal"] == ["a23", "-a13"] and q["spanning"] == [3]
+    assert q["upper"] == "xi1*Max(0, a11*a23 - a13*a21) + xi2*Max(0, a12*a23 - a13*a22)"
