@@ -287,3 +287,17 @@ def test_symbolic_limits_and_symbolic_normals_in_the_outputs():
     q = torque_domain(A23).to_dict()["inequalities"][0]
     assert q["normal"] == ["a23", "-a13"] and q["spanning"] == [3]
     assert q["upper"] == "xi1*Max(0, a11*a23 - a13*a21) + xi2*Max(0, a12*a23 - a13*a22)"
+
+
+def test_closed_form_latex_in_full_and_by_named_cofactors():
+    full = closed_form(A23)[0].latex()  # the 2×2 minors |A_23|, |A_13| written out (Eq. 23)
+    assert full == ("\\min\\left(\\left(a_{11} a_{23} - a_{13} a_{21}\\right)\\hat\\xi_{1},\\ \\left(a_{12} a_{23} - "
+                    "a_{13} a_{22}\\right)\\hat\\xi_{2}\\right) \\le - a_{13} \\tau_{2} + a_{23} \\tau_{1} \\le "
+                    "\\max\\left(\\left(a_{11} a_{23} - a_{13} a_{21}\\right)\\hat\\xi_{1},\\ \\left(a_{12} a_{23} - "
+                    "a_{13} a_{22}\\right)\\hat\\xi_{2}\\right)")
+    # n = 3: the normal's entries are 2×2 cofactors (Eq. 22), named M<r>_<ij> and written Δ^{(r)}_{ij}
+    b = sympy.Matrix(3, 4, sympy.symbols("b11:15 b21:25 b31:35"))
+    plane = closed_form(b)[0]
+    assert plane.named_normal == tuple(sympy.Symbol(s) * f for s, f in (("M1_12", 1), ("M2_12", -1), ("M3_12", 1)))
+    assert ("\\le \\Delta^{(1)}_{12} \\tau_{1} - \\Delta^{(2)}_{12} \\tau_{2} + \\Delta^{(3)}_{12} \\tau_{3} \\le"
+            in plane.latex(named=True))
