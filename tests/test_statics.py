@@ -317,6 +317,7 @@ def test_statics_report_text_of_eq_16():
     assert d["failsafe"][1] == {"drive": 2, "remaining_drives": [1, 3], "every_torque_reachable": True,
                                 "backlash_control": False}
     assert statics_report(EQ16).solution is None and "torque" not in statics_report(EQ16).to_dict()
+    assert [x.domain for x in r.lost_drives] == [None, None, None]  # the report leaves the domains out
 
 
 def test_statics_report_latex_of_eq_16():
