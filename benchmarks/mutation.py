@@ -16,10 +16,16 @@ timeouts and the kill rate
 where a "no tests" mutant counts as a survivor (no test reaches it) and an
 equivalent mutant — listed with its reason in
 ``benchmarks/mutation_equivalent.txt`` (``name  reason`` a line, ``#``
-comments) — is left out of both counts.  The results go to
-``benchmarks/MUTATION.md`` (``--results``) with the diff of every
-surviving mutant (``mutmut show NAME``), so a reader sees what no test
-noticed.
+comments) — is left out of both counts.  Each module's raw verdicts are
+merged into ``benchmarks/mutation_results.json`` (``--store``), and the
+report ``benchmarks/MUTATION.md`` (``--results``) is written from all the
+modules stored there, with the diff of every surviving mutant (what
+``mutmut show NAME`` prints), so a reader sees what no test noticed.
+``--report-only`` rewrites the report (after editing the equivalent list)
+without running mutmut.
+
+The runs take minutes a module on two cores: every surviving mutant runs
+every test that reaches its function.
 """
 
 from __future__ import annotations
@@ -39,16 +45,20 @@ EQUIVALENT = ROOT / "benchmarks" / "mutation_equivalent.txt"
 
 # The tests that exercise each module: its own file first, then the files of
 # the stages that call it with the paper's values.
+# The 3-DOF k > n+1 hyperplanes (15 s of CPU) and the 4-DOF substitution (6 s) run for every
+# surviving mutant; the smaller cases of the same tests cover the same code.
+SLOW_MINORS = [
+    "--deselect", "tests/test_minors.py::test_k_above_n_plus_1_gives_the_hyperplanes_of_the_full_domain[3]",
+    "--deselect", "tests/test_minors.py::test_named_minors_substitute_back_to_the_determinants_in_tooth_numbers[4]",
+]
 SELECTIONS: dict[str, list[str]] = {
-    "kinematics": ["tests/test_mechanism.py"],
+    "kinematics": ["tests/test_mechanism.py", "tests/test_minors.py", *SLOW_MINORS],
     "statics": ["tests/test_statics.py", "tests/test_analysis.py"],
     "domain": ["tests/test_domain.py"],
     "sizing": ["tests/test_sizing.py"],
     "exact": ["tests/test_exact.py", "tests/test_statics.py", "tests/test_sizing.py", "tests/test_analysis.py"],
     "analysis": ["tests/test_analysis.py", "tests/test_statics.py"],
-    # the k > n+1 hyperplane test takes 15 s of CPU a mutant; the k = n+1 cases cover the same code
-    "minors": ["tests/test_minors.py",
-               "--deselect", "tests/test_minors.py::test_k_above_n_plus_1_gives_the_hyperplanes_of_the_full_domain[3]"],
+    "minors": ["tests/test_minors.py", *SLOW_MINORS[:2]],
     "failsafe": ["tests/test_statics_failsafe.py"],
     "patterns": ["tests/test_patterns.py"],
     "effector": ["tests/test_effector.py"],
@@ -71,6 +81,15 @@ class ModuleResult:
     equivalent: dict[str, str]
     seconds: float
     diffs: dict[str, str]
+
+    def to_json(self) -> dict:
+        return {"status": self.status, "seconds": round(self.seconds, 1), "diffs": self.diffs,
+                "tests": SELECTIONS.get(self.module, [])}
+
+    @classmethod
+    def from_json(cls, module: str, data: dict, equivalent: dict[str, str]) -> ModuleResult:
+        eq = {n: r for n, r in equivalent.items() if n in data["status"]}
+        return cls(module, data["status"], eq, data["seconds"], data["diffs"])
 
     def names(self, kinds: set[str]) -> list[str]:
         return sorted(n for n, s in self.status.items() if s in kinds and n not in self.equivalent)
@@ -202,7 +221,7 @@ def to_markdown(results: list[ModuleResult]) -> str:
     ]
     for r in results:
         lines.append(
-            f"| {r.module} | {' '.join(SELECTIONS[r.module])} | {len(r.status)} | {len(r.names(KILLED))} | "
+            f"| {r.module} | {' '.join(t for t in SELECTIONS[r.module] if t.endswith('.py'))} | {len(r.status)} | {len(r.names(KILLED))} | "
             f"{len(r.names(TIMEOUT))} | {len(r.names(SURVIVED))} | {len(r.names(NO_TESTS))} | "
             f"{len(r.equivalent)} | {r.kill_rate:.1%} | {r.seconds:.0f} s |"
         )
@@ -224,16 +243,28 @@ def to_markdown(results: list[ModuleResult]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("modules", nargs="*", default=DEFAULT, choices=sorted(SELECTIONS), metavar="MODULE")
+    parser.add_argument("modules", nargs="*", metavar="MODULE",
+                        help=f"modules of synthesis/ to mutate (default: {' '.join(DEFAULT)})")
     parser.add_argument("--max-children", type=int, default=2)
     parser.add_argument("--results", type=Path, default=ROOT / "benchmarks" / "MUTATION.md")
+    parser.add_argument("--store", type=Path, default=ROOT / "benchmarks" / "mutation_results.json",
+                        help="the raw verdicts of every module run so far (merged; the report covers them all)")
+    parser.add_argument("--report-only", action="store_true",
+                        help="run nothing: rewrite the report from the stored verdicts and the equivalent list")
     args = parser.parse_args(argv)
+    unknown = sorted(set(args.modules) - set(SELECTIONS))
+    if unknown:
+        parser.error(f"no test selection for {', '.join(unknown)}; choose from {', '.join(SELECTIONS)}")
     equivalent = load_equivalent()
-    results = []
-    for module in args.modules:
+    store = json.loads(args.store.read_text()) if args.store.exists() else {}
+    for module in [] if args.report_only else args.modules or DEFAULT:
         result = run_module(module, max_children=args.max_children, equivalent=equivalent)
         print(result.to_text(), flush=True)
-        results.append(result)
+        store[module] = result.to_json()
+        args.store.write_text(json.dumps(store, indent=1, sort_keys=True, ensure_ascii=False) + "\n")
+    results = [ModuleResult.from_json(m, store[m], equivalent) for m in SELECTIONS if m in store]
+    if args.report_only:
+        print("\n".join(r.to_text() for r in results))
     counted = sum(r.counted for r in results)
     killed = sum(len(r.names(KILLED | TIMEOUT)) for r in results)
     print(f"overall: {killed}/{counted} = {killed / max(counted, 1):.1%}")
