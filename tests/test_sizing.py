@@ -178,3 +178,13 @@ def test_facet_normals_and_drive_bounds_by_hand():
         drive_bounds(K4)
     with pytest.raises(InputError, match="drives other than 2 and 1 do not span a hyperplane: the facet is degenerate"):
         drive_bounds([[1, 1, 0], [1, 1, 0]])  # drive 1 first, drive 2 omitted with it: column 3 is zero
+
+
+def test_an_irrational_entry_is_sized_exactly():
+    # A = [[√2, −√2, 0], [1, 0, −1]], μ = (1, 1, 1); τ = (1, 1) loads drive 1 on τ2 ≤ ξ̂1 and drive 2 on
+    # −√2 ξ̂2 ≤ τ1 − √2 τ2 = 1 − √2, so ξ̂2 = (√2 − 1)/√2; τ1 − √2 τ2 < 0 leaves drive 3 unloaded
+    r2 = sympy.sqrt(2)
+    s = size_actuators([[r2, -r2, 0], [1, 0, -1]], [[1, 1]])
+    assert s.actuator_limits == (1, 1 - r2 / 2, 0)
+    assert s.to_dict()["binding"][1] == {"drive": 2, "normal": ["sqrt(2)/2", -1], "side": "lower",
+                                         "torque": ["1", "1"], "sample": 1}
