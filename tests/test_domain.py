@@ -301,3 +301,15 @@ def test_closed_form_latex_in_full_and_by_named_cofactors():
     assert plane.named_normal == tuple(sympy.Symbol(s) * f for s, f in (("M1_12", 1), ("M2_12", -1), ("M3_12", 1)))
     assert ("\\le \\Delta^{(1)}_{12} \\tau_{1} - \\Delta^{(2)}_{12} \\tau_{2} + \\Delta^{(3)}_{12} \\tau_{3} \\le"
             in plane.latex(named=True))
+
+
+def test_three_d_vertices_are_the_hull_vertices_of_the_corners():
+    # a 3 × 4 zonotope in general position has 2·(C(3,0) + C(3,1) + C(3,2)) = 14 vertices (Zaslavsky);
+    # the 16 corner images Aξ, ξ ∈ {0, ξ̂}⁴, have exactly those as their convex hull's vertices
+    A = sympy.Matrix([[2, -1, 0, 1], [1, 1, -1, 0], [0, 1, 1, -1]])
+    limits = [1, 2, 1, 3]
+    D = torque_domain(A, limits)
+    points = np.array([[float(x) for x in p] for p in _corner_images(A, limits, [0, 0, 0, 0])])
+    hull = {tuple(np.round(points[i], 9)) for i in ConvexHull(points).vertices}
+    assert len(D.vertices) == 14 == len(hull)
+    assert {tuple(round(float(x), 9) for x in v) for v in D.vertices} == hull
