@@ -188,3 +188,13 @@ def test_an_irrational_entry_is_sized_exactly():
     assert s.actuator_limits == (1, 1 - r2 / 2, 0)
     assert s.to_dict()["binding"][1] == {"drive": 2, "normal": ["sqrt(2)/2", -1], "side": "lower",
                                          "torque": ["1", "1"], "sample": 1}
+
+
+def test_a_3_dof_chain_box_by_hand():
+    # τ1 = ξ1 − ξ2, τ2 = ξ2 − ξ3, τ3 = ξ3 − ξ4: τ1 + τ2 + τ3 = ξ1 − ξ4 ≤ ξ̂1 needs 3 at τ = (1, 1, 1),
+    # τ2 + τ3 = ξ2 − ξ4 ≤ ξ̂2 needs 2, and by the mirror image ξ̂3 = 2, ξ̂4 = 3
+    s = size_actuators([[1, -1, 0, 0], [0, 1, -1, 0], [0, 0, 1, -1]], box_vertices([1, 1, 1]))
+    assert s.actuator_limits == (3, 2, 2, 3)
+    tex = s.to_latex()
+    assert "\\hat{\\xi}_{1} &\\ge 3 && \\text{upper facet } \\tau_{1} + \\tau_{2} + \\tau_{3},\\ \\text{sample 8} \\\\" in tex
+    assert "\\hat{\\xi}_{4} &\\ge 3 && \\text{lower facet } \\tau_{1} + \\tau_{2} + \\tau_{3},\\ \\text{sample 1}\n" in tex
