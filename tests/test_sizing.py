@@ -198,3 +198,33 @@ def test_a_3_dof_chain_box_by_hand():
     tex = s.to_latex()
     assert "\\hat{\\xi}_{1} &\\ge 3 && \\text{upper facet } \\tau_{1} + \\tau_{2} + \\tau_{3},\\ \\text{sample 8} \\\\" in tex
     assert "\\hat{\\xi}_{4} &\\ge 3 && \\text{lower facet } \\tau_{1} + \\tau_{2} + \\tau_{3},\\ \\text{sample 1}\n" in tex
+
+
+def test_one_joint_three_drives_least_total_against_least_largest():
+    # τ = ξ1 + 2ξ2 − ξ3 must reach 1/2: least total puts it all on the stronger drive, ξ̂2 = 1/4;
+    # least largest shares it, ξ̂1 = ξ̂2 = 1/6 (ξ̂1 + 2ξ̂2 = 1/2 with ξ̂1 = ξ̂2)
+    A = [[1, 2, -1]]
+    total = size_actuators(A, [[R(1, 2)]], "total")
+    assert total.actuator_limits == (0, R(1, 4), 0) and total.binding[0] is None and total.binding[2] is None
+    assert size_actuators(A, [[R(1, 2)]], "max").actuator_limits == (R(1, 6), R(1, 6), 0)
+    # τ = −1/2 as well: only drive 3 pushes the lower side
+    both = size_actuators(A, [[R(1, 2)], [R(-1, 2)]], "total")
+    assert both.actuator_limits == (0, R(1, 4), R(1, 2))
+    assert [b and b.to_dict() for b in both.binding] == [
+        None, {"drive": 2, "normal": [1], "side": "upper", "torque": ["1/2"], "sample": 1},
+        {"drive": 3, "normal": [1], "side": "lower", "torque": ["-1/2"], "sample": 2}]
+
+
+def test_small_entries_keep_the_binding_sides():
+    # A/1000: every limit ×1000, the same facets and sides (c·A_j is below 1 here)
+    s = size_actuators(EQ17 / 1000, box_vertices([100, 50]))
+    assert s.actuator_limits == (R(625000, 64), R(3125000, 256), R(125000, 48))
+    assert [b.side for b in s.binding] == ["upper", "lower", "upper"]
+
+
+def test_a_symbolic_facet_that_is_degenerate_only_after_simplifying():
+    a, b = sympy.symbols("a b", positive=True)
+    # column 1 = (a + b)·column 2, written expanded: with column 2 the only spanning one, c = (b, −a) and
+    # c·A_1 = b(a² + ab) − a(ab + b²) = 0, which only simplifying shows
+    with pytest.raises(InputError, match="drives other than 3 and 1 do not span a hyperplane"):
+        drive_bounds([[a**2 + a * b, a, 1], [a * b + b**2, b, 0]])
