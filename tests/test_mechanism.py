@@ -344,3 +344,45 @@ def test_dot_renders_to_svg(name):
 
 def test_joint_angles():
     assert joint_angles(3) == [t1, t2, t3]
+
+
+# ---- mutation-testing additions (issue 15): circuit equations and stage ratios by hand ----
+
+from synthesis.kinematics import StageRatio, circuit_equations, stage_ratios, structure_matrix_ratios  # noqa: E402
+
+
+def test_circuit_equations_of_a_line_over_three_axes():
+    # mesh 1 (carrier L1): N2·ω(G1.2/L1) + N1·ω(G1.1/L1) = 0, ω(G1.1/L1) = r_G1.1 − θ1, ω(G1.2/L1) = r_G1.2;
+    # mesh 2 (carrier L2): N4·ω(L3/L2) + N3·ω(G1.2/L2) = 0, ω(L3/L2) = θ3, ω(G1.2/L2) = r_G1.2 − θ2
+    r1, r2 = sympy.symbols("r_G1.1 r_G1.2")
+    eqs = circuit_equations(transmission_line((1, 3)))
+    assert [sympy.expand(e) for e in eqs] == [
+        sympy.expand(N("N2") * r2 + N("N1") * (r1 - t1)), sympy.expand(N("N4") * t3 + N("N3") * (r2 - t2))]
+
+
+def test_a_simple_idler_flips_the_sign_and_is_not_a_stage():
+    m = add_idler(transmission_line((1, 3)), 1, 2, "simple")
+    # stage 2 runs N3 → idler N4 → N5: ratio N5/N3, the sign of the θ3 entry flips (two meshes instead of one)
+    assert stage_ratios(m)[1] == StageRatio(1, 2, "N3", "N5", ("N4",))
+    assert structure_matrix(m) == sympy.Matrix([1, -N("N2") / N("N1"), -N("N2") * N("N5") / (N("N1") * N("N3"))])
+    rho11, rho12 = sympy.symbols("rho1_1 rho1_2", positive=True)
+    assert structure_matrix_ratios(m) == sympy.Matrix([1, -rho11, -rho11 * rho12])
+    assert stage_ratios(m)[1].teeth == N("N5") / N("N3") and stage_ratios(m)[1].latex == r"\rho_{1,2}"
+    assert stage_ratios(m)[1].symbol == rho12 and rho12.is_positive
+
+
+def test_a_compound_idler_is_a_stage_of_its_own():
+    m = add_idler(basic_mechanism(pattern_from_name("g2s-2")), 1, 1, "compound")
+    # −N2/N1 becomes +(N2/N1)(N4/N3): one more external mesh and the idler's two wheels as a second stage
+    assert [(r.line, r.stage, r.driving, r.driven) for r in stage_ratios(m)] == [(1, 1, "N1", "N2"), (1, 2, "N3", "N4")]
+    assert structure_matrix(m) == sympy.Matrix([[1, 1, 0], [N("N2") * N("N4") / (N("N1") * N("N3")), 0, 1]])
+    rho11, rho12 = sympy.symbols("rho1_1 rho1_2", positive=True)
+    assert structure_matrix_ratios(m, structure_matrix(m)) == sympy.Matrix([[1, 1, 0], [rho11 * rho12, 0, 1]])
+
+
+def test_missing_teeth_are_listed_in_natural_order():
+    A = sympy.Matrix([[N("N10") / N("N2"), 1, N("N3")]])
+    with pytest.raises(InputError, match="tooth numbers missing for N2, N3, N10$"):
+        substitute_teeth(A, {})
+    assert substitute_teeth(A, {"N10": 5, "N2": 10, "N3": 7}) == sympy.Matrix([[R(1, 2), 1, 7]])
+    assert tooth_symbol("N7") is tooth_symbol("N7") and tooth_symbol("N7").is_positive
