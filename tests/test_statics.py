@@ -234,7 +234,7 @@ def test_solve_torques_refuses_unnormalised_senses():
     (lambda: statics_report(EQ16, [1, 2, 3]), "--torque"),
 ])
 def test_bad_lengths_name_the_argument(call, name):
-    with pytest.raises(InputError, match=name):
+    with pytest.raises(InputError, match=f"^{name} needs [0-9]+ entries, got [0-9]+$"):
         call()
 
 
@@ -247,7 +247,7 @@ def test_dead_drives_are_all_named():
 
 def test_statics_report_refuses_a_symbolic_bias():
     a = sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23"))
-    with pytest.raises(InputError, match="the bias needs a numeric structure matrix; substitute the tooth numbers"):
+    with pytest.raises(InputError, match="^the bias needs a numeric structure matrix; substitute the tooth numbers"):
         statics_report(a, [1, 1])
 
 
@@ -348,3 +348,34 @@ def test_statics_report_text_without_senses_and_not_controllable():
     assert "unidirectionally controllable: no; every null vector is zero on drive 3, 4\n" in report.to_text()
     assert "Not unidirectionally controllable: every null vector is zero on drive 3, 4." in report.to_latex()
     assert report.to_dict()["controllable"] is False and report.to_dict()["dead_drives"] == [3, 4]
+
+
+def test_default_preload_is_zero():
+    # ξ3 = 0 binds: 128/25 ξ1 = 50 and ξ2 = ξ1 − 100·25/1024 give (625/64, 1875/256, 0)
+    b = least_bias(EQ17, [100, 50])
+    p = sympy.Matrix(EQ17).pinv() * sympy.Matrix([100, 50])
+    assert list(p + b.least * sympy.Matrix([75, 75, 16])) == [R(625, 64), R(1875, 256), 0] and b.binding == 3
+    assert statics_report(EQ16, [100, 50]).to_dict()["drive_torques"] == ["625/64", "1875/256", "0"]
+    with pytest.raises(InputError, match="^a single null vector needs k = n \\+ 1 drives; this matrix has n = 2, k = 4$"):
+        null_vector(K4)
+
+
+def test_texts_with_two_flips_none_and_a_lost_rank():
+    two = statics_report(EQ17 * sympy.diag(1, -1, -1), [100, 50]).to_text()  # μ = (75, −75, −16): flip 2 and 3
+    assert "motor senses redefined (Eq. 17): 2, 3; normalised null vector [75, 75, 16]\n" in two
+    assert "motor senses redefined (Eq. 17): none; normalised null vector [75, 75, 16]\n" in statics_report(EQ17).to_text()
+    assert normalize_signs(EQ16, mu=[-75, 75, -16]).to_text().startswith("normalised (drives flipped: 1, 3):\n")
+    # μ = (1, 1, 0): without drive 3 the columns (1, 0), (−1, 0) span a line only
+    lost = statics_report([[1, -1, 0], [0, 0, 1]]).to_text()
+    assert lost.endswith("  drive 3 lost: rank drops: some torques lost; backlash control lost\n")
+    assert "(bias 6/5, 6/5)" in solve_torques(K4, [1, 0], preload=1).to_text()
+    from synthesis.statics import Normalized
+
+    assert Normalized(EQ17, sympy.Matrix([75, 75, 16]), ()).to_dict()["given_null_vector"] is None
+
+
+def test_statics_report_latex_opens_with_a_and_its_null_space():
+    tex = statics_report(EQ16).to_latex()
+    assert ("  A &= \\left[\\begin{matrix}\\frac{1024}{25} & \\frac{1024}{25} & 0\\\\\\frac{128}{25} & 0 & -24"
+            "\\end{matrix}\\right], & \\text{null space (rows)} &= \\left[\\begin{matrix}75 & -75 & 16"
+            "\\end{matrix}\\right]\n") in tex
