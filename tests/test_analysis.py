@@ -202,9 +202,9 @@ def test_symbolic_senses_are_not_determined():
 
 
 def test_rank_below_n_is_refused():
-    with pytest.raises(InputError, match="rank below 2: its null space is more than a line"):
+    with pytest.raises(InputError, match="^the structure matrix has rank below 2: its null space is more than a line"):
         null_basis(sympy.ImmutableMatrix([[1, 1, 1], [2, 2, 2]]))
-    with pytest.raises(InputError, match="rank below 2: some joint torques cannot be produced"):
+    with pytest.raises(InputError, match="^the structure matrix has rank below 2: some joint torques cannot be produced"):
         null_basis(sympy.ImmutableMatrix([[1, 1, 1, 1], [2, 2, 2, 2]]))
     assert list(null_basis(sympy.ImmutableMatrix([[2, 4, 0], [0, 2, 2]]))) == [2, -1, 1]  # x = −2y, z = −y: primitive, first > 0
 

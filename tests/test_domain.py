@@ -196,9 +196,9 @@ def test_senses_of_unnormalised_a_and_bad_limits_named():
     eq16 = EQ17 * sympy.diag(1, -1, 1)
     assert torque_domain(eq16).senses == ("as given; not sign-normalised: redefining drive 2 makes the null "
                                           "vector positive (Eq. 17)")
-    with pytest.raises(InputError, match=r"limit 2 is negative \(-1\); drive limits must be at least 0"):
+    with pytest.raises(InputError, match=r"^limit 2 is negative \(-1\); drive limits must be at least 0"):
         torque_domain(EQ17, [1, -1, 1])
-    with pytest.raises(InputError, match="the limits"):
+    with pytest.raises(InputError, match="^the limits"):
         torque_domain(EQ17, [1, 1])
 
 
@@ -246,7 +246,7 @@ def test_closed_form_of_k_n_plus_2_sums_min_and_max():
         "\\max\\left(0, \\Delta_{14}\\right)\\hat\\xi_{1} + \\max\\left(0, \\Delta_{24}\\right)\\hat\\xi_{2} + "
         "\\max\\left(0, \\Delta_{34}\\right)\\hat\\xi_{3}")
     assert "\\min\\left(0, a_{11} a_{24} - a_{14} a_{21}\\right)\\hat\\xi_{1}" in c[0].latex()
-    with pytest.raises(InputError, match="needs k >= n \\+ 1 drives; this matrix has n = 2, k = 2"):
+    with pytest.raises(InputError, match="^the closed form of Eq. 23 needs k >= n \\+ 1 drives; this matrix has n = 2, k = 2$"):
         closed_form(sympy.Matrix(2, 2, sympy.symbols("a b c d")))
 
 

@@ -138,7 +138,7 @@ def test_exact_linprog_small_cases_by_hand():
     # maximise x (cost −1) under x ≤ 5/3: the upper bound is active
     assert list(exact_linprog([-1], bounds=[(0, R(5, 3))])) == [R(5, 3)]
     assert exact_linprog([1, 1], eq=([[1, 1]], [-1])) is None  # x, y ≥ 0 cannot sum to −1
-    with pytest.raises(InputError, match="the linear programme failed"):
+    with pytest.raises(InputError, match="^the linear programme failed"):
         exact_linprog([-1, 0], ub=([[0, 1]], [1]))  # x unbounded above
 
 
@@ -153,17 +153,17 @@ def test_degenerate_optimum_is_still_exact():
 
 def test_columns_broadcasts_and_matrices_name_the_problem():
     assert list(column([[1], [R(1, 2)]], 2, "x")) == [1, R(1, 2)] and column([1, 2], 2, "x").shape == (2, 1)
-    with pytest.raises(InputError, match="the torque needs 2 entries, got 3"):
+    with pytest.raises(InputError, match="^the torque needs 2 entries, got 3"):
         column([1, 2, 3], 2, "the torque")
     assert list(broadcast(0.5, 3, "p")) == [R(1, 2)] * 3 and list(broadcast((1, 2), 2, "p")) == [1, 2]
-    with pytest.raises(InputError, match="the preload needs 3 entries, got 2"):
+    with pytest.raises(InputError, match="^the preload needs 3 entries, got 2"):
         broadcast([1, 2], 3, "the preload")
-    with pytest.raises(InputError, match="a structure matrix with 2 joints needs at least 3 drives \\(columns\\), got 2"):
+    with pytest.raises(InputError, match="^a structure matrix with 2 joints needs at least 3 drives \\(columns\\), got 2"):
         as_matrix([[1, 0], [0, 1]])
     assert as_matrix([[1, 0], [0, 1]], square=True).shape == (2, 2)
-    with pytest.raises(InputError, match="at least 3 drives"):
+    with pytest.raises(InputError, match="^a structure matrix with 2 joints needs at least 3 drives \\(columns\\), got 1$"):
         as_matrix([[1], [1]], square=True)
-    with pytest.raises(InputError, match="the structure matrix has rank below 2"):
+    with pytest.raises(InputError, match="^the structure matrix has rank below 2"):
         as_matrix([[1, 1, 1], [2, 2, 2]])
 
 

@@ -382,7 +382,7 @@ def test_a_compound_idler_is_a_stage_of_its_own():
 
 def test_missing_teeth_are_listed_in_natural_order():
     A = sympy.Matrix([[N("N10") / N("N2"), 1, N("N3")]])
-    with pytest.raises(InputError, match="tooth numbers missing for N2, N3, N10$"):
+    with pytest.raises(InputError, match="^tooth numbers missing for N2, N3, N10$"):
         substitute_teeth(A, {})
     assert substitute_teeth(A, {"N10": 5, "N2": 10, "N3": 7}) == sympy.Matrix([[R(1, 2), 1, 7]])
     assert tooth_symbol("N7") is tooth_symbol("N7") and tooth_symbol("N7").is_positive

@@ -107,7 +107,7 @@ def test_expand_names_repeats_and_refuses_a_cycle():
     a, b, D1, D2 = sympy.symbols("a b D1 D2")
     assert expand_names(D2 * a, {D2: D1 + a, D1: b}) == a * (a + b)  # two rounds
     assert expand_names(3, {D1: b}) == 3
-    with pytest.raises(ValueError, match="cycle"):
+    with pytest.raises(ValueError, match="^the definitions refer to each other in a cycle$"):
         expand_names(D1, {D1: D2, D2: D1})
 
 

@@ -149,19 +149,19 @@ def test_k_above_n_plus_1_by_hand(objective):
 
 def test_sizing_errors_name_the_problem():
     a = sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23"))
-    with pytest.raises(InputError, match="sizing needs a numeric structure matrix; substitute the tooth numbers"):
+    with pytest.raises(InputError, match="^sizing needs a numeric structure matrix; substitute the tooth numbers"):
         size_actuators(a, [[1, 1]])
-    with pytest.raises(InputError, match="no required torques given"):
+    with pytest.raises(InputError, match="^no required torques given"):
         size_actuators(EQ17, [])
-    with pytest.raises(InputError, match="required torque 2"):
+    with pytest.raises(InputError, match="^required torque 2"):
         size_actuators(EQ17, [[1, 1], [1, 1, 1]])
-    with pytest.raises(InputError, match="null vector entry 2 is negative: redefine motor 2's sense first"):
+    with pytest.raises(InputError, match="^null vector entry 2 is negative: redefine motor 2's sense first"):
         size_actuators(EQ17 * sympy.diag(1, -1, 1), [[1, 1]])
-    with pytest.raises(InputError, match="no null vector is positive in these motor senses: redefine drive 2 "):
+    with pytest.raises(InputError, match="^no null vector is positive in these motor senses: redefine drive 2 "):
         size_actuators(sympy.Matrix(K4) * sympy.diag(1, -1, 1, 1), [[1, 0]])
-    with pytest.raises(InputError, match="every null vector is zero on drive 3, 4, so no bias keeps its mesh loaded"):
+    with pytest.raises(InputError, match="^not unidirectionally controllable: every null vector is zero on drive 3, 4, so no bias keeps its mesh loaded"):
         size_actuators([[1, -1, 0, 0, 0], [0, 0, 1, 0, 0], [0, 0, 0, 1, 0]], [[1, 1, 1]])
-    with pytest.raises(InputError, match="the objective is 'total' or 'max', got 'least'"):
+    with pytest.raises(InputError, match="^the objective is 'total' or 'max', got 'least'"):
         size_actuators(K4, [[1, 0]], "least")
 
 
@@ -174,9 +174,9 @@ def test_facet_normals_and_drive_bounds_by_hand():
     assert [(b.drive, b.other) for b in bounds] == [(1, 2), (1, 3), (2, 1), (2, 3), (3, 1), (3, 2)]
     # drive 3 against drive 1 omitted: spanned by column 2 = (−1024/25, 0): c ∝ (0, 1), c·A_3 = −24
     assert list(bounds[4].weights) == [0, R(-1, 24)]
-    with pytest.raises(InputError, match="needs k = n \\+ 1 drives; this matrix has n = 2, k = 4"):
+    with pytest.raises(InputError, match="^decoupled sizing \\(Eq. 25\\) needs k = n \\+ 1 drives; this matrix has n = 2, k = 4$"):
         drive_bounds(K4)
-    with pytest.raises(InputError, match="drives other than 2 and 1 do not span a hyperplane: the facet is degenerate"):
+    with pytest.raises(InputError, match="^drives other than 2 and 1 do not span a hyperplane: the facet is degenerate"):
         drive_bounds([[1, 1, 0], [1, 1, 0]])  # drive 1 first, drive 2 omitted with it: column 3 is zero
 
 
@@ -226,5 +226,5 @@ def test_a_symbolic_facet_that_is_degenerate_only_after_simplifying():
     a, b = sympy.symbols("a b", positive=True)
     # column 1 = (a + b)·column 2, written expanded: with column 2 the only spanning one, c = (b, −a) and
     # c·A_1 = b(a² + ab) − a(ab + b²) = 0, which only simplifying shows
-    with pytest.raises(InputError, match="drives other than 3 and 1 do not span a hyperplane"):
+    with pytest.raises(InputError, match="^drives other than 3 and 1 do not span a hyperplane"):
         drive_bounds([[a**2 + a * b, a, 1], [a * b + b**2, b, 0]])

@@ -217,7 +217,7 @@ def test_k_above_n_plus_1_bias_coordinates_and_limits():
 
 
 def test_solve_torques_refuses_unnormalised_senses():
-    with pytest.raises(InputError, match="null vector entry 2 is -75, not positive"):
+    with pytest.raises(InputError, match="^null vector entry 2 is -75, not positive"):
         solve_torques(EQ16, [100, 50])
 
 
@@ -239,9 +239,9 @@ def test_bad_lengths_name_the_argument(call, name):
 
 
 def test_dead_drives_are_all_named():
-    with pytest.raises(InputError, match="zero on drive 3, 4, so no bias keeps its mesh loaded"):
+    with pytest.raises(InputError, match="^not unidirectionally controllable: every null vector is zero on drive 3, 4, so no bias keeps its mesh loaded$"):
         solve_torques(TWO_DEAD, [1, 1, 1])
-    with pytest.raises(InputError, match="drive 3 cannot be biased"):
+    with pytest.raises(InputError, match="^not unidirectionally controllable: drive 3 cannot be biased$"):
         statics_report(TWO_DEAD, [1, 1, 1])
 
 
@@ -256,7 +256,7 @@ def test_normalize_signs_with_a_given_null_vector():
     assert out.structure_matrix == sympy.Matrix([[R(-1024, 25), R(1024, 25), 0], [R(-128, 25), 0, 24]])
     assert list(out.null_vector) == [75, 75, 16] and out.flipped_drives == (1, 3)
     assert list(out.given_null_vector) == [-75, 75, -16]
-    with pytest.raises(InputError, match="null vector entry 2 is zero: drive 2 cannot be kept unidirectional"):
+    with pytest.raises(InputError, match="^null vector entry 2 is zero: drive 2 cannot be kept unidirectional"):
         normalize_signs(EQ16, mu=[75, 0, 16])
 
 
