@@ -228,3 +228,13 @@ def test_a_symbolic_facet_that_is_degenerate_only_after_simplifying():
     # c·A_1 = b(a² + ab) − a(ab + b²) = 0, which only simplifying shows
     with pytest.raises(InputError, match="^drives other than 3 and 1 do not span a hyperplane"):
         drive_bounds([[a**2 + a * b, a, 1], [a * b + b**2, b, 0]])
+
+
+def test_null_vector_entries_below_one_are_still_positive():
+    # r = √2/4: μ = (r, r, 1/8), every entry positive but below 1; τ = (1, 1) with ξ3 = 0 needs
+    # ξ2 = 1/r = 2√2 and ξ1 = ξ2 + 1/r = 4√2
+    r = sympy.sqrt(2) / 4
+    assert size_actuators([[r, -r, 0], [0, r, -1]], [[1, 1]]).actuator_limits == (4 * sympy.sqrt(2), 2 * sympy.sqrt(2), 0)
+    with pytest.raises(InputError, match="^no null vector is positive in these motor senses: redefine drive 1, 3 "
+                                         "\\(negate those columns\\) first \\(Eq. 17\\)$"):
+        size_actuators([[1, 1, 0, 0], [0, 0, 1, 1]], [[1, 1]])
