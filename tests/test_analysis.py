@@ -162,6 +162,7 @@ def test_eq_17_text_has_no_normalised_matrix_and_its_own_analysis():
     b = analyze(EQ16).sign_normalized()
     assert b.flipped_drives == () and list(b.null_space) == [75, 75, 16] and b.structure_matrix == EQ17
     assert list(b.normalized_null_vector) == [75, 75, 16] and b.is_normalized
+    assert b.dead_drives == () and b.normalized_matrix == EQ17 and b.why_not is None
 
 
 def test_k_n_plus_2_flips_two_drives_by_hand():
