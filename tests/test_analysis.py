@@ -189,6 +189,7 @@ def test_dead_drives_and_zero_entries_say_why():
         a.sign_normalized()
     b = analyze([[1, 1, 0], [0, 0, 1]])  # μ = (1, −1, 0): drive 3 is zero
     assert b.why_not == "null vector entry 3 is zero: drive 3 cannot be kept unidirectional" and b.dead_drives == (3,)
+    assert b.normalized_null_vector is None and b.normalized_matrix is None
     assert sign_flips([1, -2, -3]) == ((2, 3), None)
 
 
