@@ -81,15 +81,16 @@ class ModuleResult:
     equivalent: dict[str, str]
     seconds: float
     diffs: dict[str, str]
+    commit: str = ""
 
     def to_json(self) -> dict:
         return {"status": self.status, "seconds": round(self.seconds, 1), "diffs": self.diffs,
-                "tests": SELECTIONS.get(self.module, [])}
+                "tests": SELECTIONS.get(self.module, []), "commit": self.commit}
 
     @classmethod
     def from_json(cls, module: str, data: dict, equivalent: dict[str, str]) -> ModuleResult:
         eq = {n: r for n, r in equivalent.items() if n in data["status"]}
-        return cls(module, data["status"], eq, data["seconds"], data["diffs"])
+        return cls(module, data["status"], eq, data["seconds"], data["diffs"], data.get("commit", ""))
 
     def names(self, kinds: set[str]) -> list[str]:
         return sorted(n for n, s in self.status.items() if s in kinds and n not in self.equivalent)
@@ -186,6 +187,8 @@ def function_of(name: str) -> str:
 def run_module(module: str, *, max_children: int, equivalent: dict[str, str]) -> ModuleResult:
     """Mutate ``synthesis/<module>.py`` in a scratch copy and collect mutmut's verdicts."""
     mutmut = [sys.executable, "-m", "mutmut"]
+    # the commit the scratch copy starts from (plus any uncommitted edits)
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     with tempfile.TemporaryDirectory(prefix=f"mutation-{module}-") as tmp:
         work = Path(tmp)
         scratch_copy(work)
@@ -203,7 +206,7 @@ def run_module(module: str, *, max_children: int, equivalent: dict[str, str]) ->
         status = dict(line.strip().split(": ", 1) for line in listed.splitlines() if ": " in line)
         diffs = mutant_diffs(work, [n for n, s in status.items() if s not in KILLED | TIMEOUT])
     eq = {n: r for n, r in equivalent.items() if n in status}
-    return ModuleResult(module, status, eq, seconds, diffs)
+    return ModuleResult(module, status, eq, seconds, diffs, commit)
 
 
 def to_markdown(results: list[ModuleResult]) -> str:
@@ -216,14 +219,14 @@ def to_markdown(results: list[ModuleResult]) -> str:
         "Written by `python benchmarks/mutation.py`. Kill rate = killed (timeouts included) / "
         "(mutants − equivalent); \"no tests\" mutants count as survivors.",
         "",
-        "| module | tests | mutants | killed | timeouts | survived | no tests | equivalent | kill rate | time |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| module | tests | mutants | killed | timeouts | survived | no tests | equivalent | kill rate | time | tree |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in results:
         lines.append(
             f"| {r.module} | {' '.join(t for t in SELECTIONS[r.module] if t.endswith('.py'))} | {len(r.status)} | {len(r.names(KILLED))} | "
             f"{len(r.names(TIMEOUT))} | {len(r.names(SURVIVED))} | {len(r.names(NO_TESTS))} | "
-            f"{len(r.equivalent)} | {r.kill_rate:.1%} | {r.seconds:.0f} s |"
+            f"{len(r.equivalent)} | {r.kill_rate:.1%} | {r.seconds:.0f} s | {r.commit or 'n/a'} |"
         )
     rate = killed / counted if counted else 1.0
     lines += ["", f"Overall: {killed} of {counted} counted mutants killed, {rate:.1%}.", ""]
