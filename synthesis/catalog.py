@@ -40,7 +40,7 @@ from .diagrams import to_dot
 from .domain import limit_symbols
 from .io import InputError, NaturalLatexPrinter, atomic_directory, exact_rows, exact_str, latex
 from .kinematics import stage_ratios, structure_matrix, structure_matrix_ratios
-from .minors import MinorForm, expand_names, minor_form, name_latex
+from .minors import MinorForm, minor_form, name_latex
 from .patterns import Pattern, admissible_patterns, family_latex
 from .sketch import sketch_svg
 from .failsafe import failsafe
@@ -56,14 +56,37 @@ __all__ = ["catalog_entry", "build_catalog", "catalog_schema", "least_coupled",
 #: same bytes on every run.
 
 
-def _sign(x: sympy.Expr) -> str:
-    if x.is_positive:
-        return "+"
-    if x.is_negative:
-        return "-"
-    if x.is_zero:
-        return "0"
-    return "?"
+def _polynomial_sign(x: sympy.Expr) -> int | None:
+    """+1 or −1 when every term of a polynomial in positive symbols has that sign, else None."""
+    if not all(s.is_positive for s in x.free_symbols):
+        return None
+    signs = {sympy.sign(c) for c in sympy.Add.make_args(sympy.expand(x)) for c in [c.as_coeff_Mul()[0]]}
+    return signs.pop() if len(signs) == 1 else None
+
+
+def _sign(x: sympy.Expr, signs: dict | None = None) -> str:
+    """The sign of a product of numbers, positive symbols and named minors of known sign
+    (``signs``: name → ±1 or None), as ``+``, ``-``, ``0`` or ``?`` (unknown).
+
+    >>> a, b = sympy.symbols("a b", positive=True)
+    >>> D1 = sympy.Symbol("D1")
+    >>> _sign(-2 * a * D1, {D1: -1}), _sign(a - b)
+    ('+', '?')
+    """
+    signs = signs or {}
+    product = 1
+    for f in sympy.Mul.make_args(x):
+        if f.is_number:
+            if f == 0:
+                return "0"
+            product *= 1 if f > 0 else -1
+            continue
+        base, e = f.as_base_exp()
+        g = signs.get(base) if base in signs else (1 if base.is_positive else _polynomial_sign(base))
+        if g is None:
+            return "?"
+        product *= g ** int(e)
+    return "+" if product > 0 else "-"
 
 
 def _latex(x: sympy.Expr) -> str:
@@ -123,13 +146,13 @@ def _inequality(normal, lower, upper, **extra) -> dict:
     }
 
 
-def _senses(mu: list) -> list[sympy.Expr]:
+def _senses(signs: list[str]) -> list[sympy.Expr]:
     """The motor senses that make μ > 0 (Eq. 17): −1 where μ_j < 0, +1 where
     μ_j > 0, and the symbol σ_j = sign(μ_j) where the sign depends on the
     tooth numbers."""
     return [
-        sympy.Integer(-1) if m.is_negative else sympy.Integer(1) if m.is_positive else sympy.Symbol(f"sigma{j}")
-        for j, m in enumerate(mu, start=1)
+        sympy.Integer(-1) if s == "-" else sympy.Integer(1) if s == "+" else sympy.Symbol(f"sigma{j}")
+        for j, s in enumerate(signs, start=1)
     ]
 
 
@@ -152,20 +175,17 @@ def _facet_bound(terms: list, pick: str) -> sympy.Expr:
     return out
 
 
-def _first_sign(normal: tuple, definitions: dict) -> int:
-    """−1 when the first non-zero normal entry, in tooth numbers, reads negative (the
-    sign rule of :func:`synthesis.domain.hyperplanes`), else 1."""
+def _first_sign(normal: tuple, form: MinorForm, signs: dict) -> int:
+    """−1 when the first non-zero normal entry is negative, or, its sign unknown, reads
+    negative in ratios (the sign rule of :func:`synthesis.domain.hyperplanes`), else 1."""
     first = next(x for x in normal if x != 0)
-    if first.is_number:
-        return -1 if first.is_negative else 1
-    full = expand_names(first, definitions)
-    if full.is_positive is not None:
-        return 1 if full.is_positive else -1
-    full = sympy.factor_terms(sympy.cancel(full))
-    return -1 if full.could_extract_minus_sign() else 1
+    sign = _sign(first, signs)
+    if sign != "?":
+        return -1 if sign == "-" else 1
+    return -1 if form.expand(first).could_extract_minus_sign() else 1
 
 
-def _boundary(form: MinorForm, definitions: dict, k: int, sigma: list | None) -> list[dict]:
+def _boundary(form: MinorForm, signs: dict, k: int, sigma: list | None) -> list[dict]:
     """The symbolic boundary of the available joint-torque domain, by named minors.
 
     For k = n+1, Eq. 23 with the motor senses of Eq. 17 (μ > 0): on the
@@ -176,11 +196,11 @@ def _boundary(form: MinorForm, definitions: dict, k: int, sigma: list | None) ->
     the senses of the basic mechanism.
     """
     xi = limit_symbols(k)
-    sign = lambda x: _sign(form.expand(x))  # noqa: E731 - the sign of a named minor, from its ratios
+    sign = lambda x: _sign(x, signs)  # noqa: E731 - the sign of a product of named minors
     out = []
     for plane in form.planes:
         if sigma is None:
-            flip = _first_sign(plane.normal, definitions)
+            flip = _first_sign(plane.normal, form, signs)
             terms = [(flip * d, sign(flip * d), xi[j - 1]) for d, j in zip(plane.coefficients, plane.omitted)]
             out.append(_inequality([flip * c for c in plane.normal], _facet_bound(terms, "-"),
                                    _facet_bound(terms, "+"), spanning=list(plane.spanning)))
@@ -191,11 +211,21 @@ def _boundary(form: MinorForm, definitions: dict, k: int, sigma: list | None) ->
     return out
 
 
-def _failsafe(A: sympy.Matrix) -> dict:
-    """Sec. 7 for a basic mechanism (:func:`synthesis.failsafe.failsafe`):
-    what losing each drive leaves, as the catalog states it."""
-    lost = failsafe(A, domains=False)
-    survives = [x.backlash_control for x in lost]
+def _failsafe(A: sympy.Matrix, form: MinorForm) -> dict:
+    """Sec. 7 for a basic mechanism: what losing each drive leaves, as the catalog states it.
+
+    For k = n + 1 the remaining n columns without drive j keep rank n exactly
+    when the maximal minor |A_j| is not zero (R2), and k − 1 = n drives leave
+    no null vector, so no backlash control; for k > n + 1
+    :func:`synthesis.failsafe.failsafe` decides.
+    """
+    if form.maximal:
+        reachable = all(d != 0 for d in form.maximal)
+        survives = [False] * len(form.maximal)
+    else:
+        lost = failsafe(A, domains=False)
+        survives = [x.backlash_control for x in lost]
+        reachable = all(x.every_torque_reachable for x in lost)  # R2: the remaining n columns keep rank n
     if not any(survives):
         note = ("Losing any one drive leaves every joint torque reachable with the other drives "
                 "used in both senses, but backlash control is lost")
@@ -203,7 +233,6 @@ def _failsafe(A: sympy.Matrix) -> dict:
         kept = ", ".join(str(j + 1) for j, s in enumerate(survives) if s)
         note = (f"Losing any one drive leaves every joint torque reachable; backlash control "
                 f"survives the loss of drive(s) {kept}")
-    reachable = all(x.every_torque_reachable for x in lost)  # R2: the remaining n columns keep rank n
     return {"every_torque_reachable": reachable, "backlash_control_survives": survives, "note": note}
 
 
@@ -237,6 +266,8 @@ def catalog_entry(pattern: Pattern) -> dict:
     form = minor_form(R)
     n, k = A.shape
     definitions = {r.symbol: r.teeth for r in ratios} | form.definitions
+    signs = {name: {"+": 1, "-": -1}.get(_sign(x)) for name, x in form.definitions.items()}
+    where = [(name_latex(x), where_lines(v)) for x, v in definitions.items()]
     data = pattern.to_dict()
     data["index"] = pattern.index
     data["structure_matrix"] = exact_rows(A)
@@ -245,27 +276,27 @@ def catalog_entry(pattern: Pattern) -> dict:
     data["structure_matrix_ratios_latex"] = latex(
         R, mat_str="bmatrix", mat_delim="", symbol_names={r.symbol: r.latex for r in ratios})
     data["definitions"] = {str(x): exact_str(v) for x, v in definitions.items()}
-    data["definitions_latex"] = {str(x): [name_latex(x), _latex(v)] for x, v in definitions.items()}
+    data["definitions_latex"] = {str(x): [name, " ".join(lines)] for x, (name, lines) in zip(definitions, where)}
     data["gear_wheels"] = len({w for d in mechanism.meshes() for w in (d["wheel_p"], d["wheel_q"])})
     data["motors_on_moving_links"] = sum(1 for mount, _ in mechanism.actuators if mount != "L0")
     sigma = None
     if k == n + 1:
         mu = list(form.null_vector())
-        first = _first_sign(mu, definitions)  # the sign rule of statics.null_vector
+        first = _first_sign(mu, form, signs)  # the sign rule of statics.null_vector
         mu = [first * m for m in mu]
-        signs = [_sign(form.expand(m)) for m in mu]
-        sigma = _senses([form.expand(m) for m in mu])
+        mu_signs = [_sign(m, signs) for m in mu]
+        sigma = _senses(mu_signs)
         data.update(
             null_vector=[exact_str(m) for m in mu],
-            null_vector_signs=signs,
+            null_vector_signs=mu_signs,
             senses=[exact_str(sympy.sign(m)) if x.is_Symbol else exact_str(x) for m, x in zip(mu, sigma)],
             senses_latex=[latex(x) for x in sigma],
         )
     else:
         data.update(null_space_dimension=null_space(R).cols, null_vector=None, null_vector_signs=None,
                     senses=None, senses_latex=None)
-    data["boundary"] = _boundary(form, definitions, k, sigma)
-    data["failsafe"] = _failsafe(R)
+    data["boundary"] = _boundary(form, signs, k, sigma)
+    data["failsafe"] = _failsafe(R, form)
     data["files"] = {
         "dot": f"graphs/{pattern.name}.dot",
         "graph": f"graphs/{pattern.name}.svg",
@@ -273,6 +304,7 @@ def catalog_entry(pattern: Pattern) -> dict:
     }
     return {
         "data": data,
+        "where": where,
         "dot": to_dot(mechanism, name=pattern.name),
         "sketch": sketch_svg(mechanism, title=f"{pattern.name}  {_columns(pattern)}"),
     }
@@ -362,8 +394,9 @@ def build_catalog(
         (tmp / "graphs").mkdir()
         if sketches:
             (tmp / "sketches").mkdir()
-        entries = []
+        entries, where = [], {}
         for entry in _entries(patterns, options, jobs):
+            where[entry["data"]["name"]] = entry["where"]
             name = entry["data"]["name"]
             (tmp / "graphs" / f"{name}.dot").write_text(entry["dot"])
             (tmp / "graphs" / f"{name}.svg").write_bytes(entry["graph_svg"])
@@ -386,21 +419,11 @@ def build_catalog(
                    "family_latex": {e["family"]: family_latex(e["actuators_per_axis"]) for e in entries},
                    "pdf_graphs": options.pdf,
                    "least": {f: [e["name"] for e in entries if e["family"] == f and e["least_coupled"]] for f in families},
-                   "where": {e["name"]: _where(e) for e in entries}}
+                   "where": where}
         (tmp / "index.md").write_text(render("catalog.md", templates, **context))
         (tmp / "catalog.tex").write_text(render("catalog.tex", templates, **context))
         if options.pdf:
             compile_latex(tmp / "catalog.tex", runs=1)
-    return out
-
-
-def _where(entry: dict) -> list[tuple[str, list[str]]]:
-    """The "where" block of an entry: each name's LaTeX and its definition in lines."""
-    symbols = {name: sympy.Symbol(name, positive=name.startswith(("N", "rho"))) for name in entry["definitions"]}
-    out = []
-    for name, text in entry["definitions"].items():
-        expr = sympy.sympify(text, locals=symbols)
-        out.append((entry["definitions_latex"][name][0], where_lines(expr)))
     return out
 
 

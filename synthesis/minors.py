@@ -13,10 +13,12 @@ with |A_j| the maximal minor without column j, and μ_j ∝ (−1)^(j+1) |A_j|
 
 Naming rules (the choices where DESIGN.md is silent):
 
-* a minor that is a number or a signed monomial (a product of powers of
-  symbols) is written out: sparse patterns keep their short form, and a
-  numeric A (the experimental arm, Eq. 19) gets no names at all;
-* any other minor gets a name when first met: ``D<j>`` for |A_j| and
+* a minor that is a number or a signed monomial of degree at most
+  :data:`MONOMIAL_DEGREE` (a product of at most two ratios) is written out:
+  sparse patterns keep their short form, and a numeric A (the experimental
+  arm, Eq. 19) gets no names at all;
+* any other minor (a sum, or a longer product of ratios, which recurs along
+  a serial gear train) gets a name when first met: ``D<j>`` for |A_j| and
   ``M<r>_<ij>`` for |A^r_ij| when k = n + 1; ``D_<T>`` and ``M<r>_<S>`` by
   the kept columns T, S when k > n + 1 (indices joined, by ``_`` when k ≥ 10);
 * equal minors share the first name, a minor equal to minus a named one is
@@ -47,7 +49,20 @@ from sympy.polys.matrices import DomainMatrix
 
 from .io import latex
 
-__all__ = ["NamedPlane", "MinorForm", "minor_form", "expand_names", "name_latex"]
+__all__ = ["MONOMIAL_DEGREE", "NamedPlane", "MinorForm", "minor_form", "expand_names", "name_latex"]
+
+#: The longest product of symbols a minor is written out as (longer ones get a name).
+MONOMIAL_DEGREE = 2
+
+
+def _degree(monomial: sympy.Expr) -> int:
+    """The number of symbol factors of a signed monomial, with multiplicity.
+
+    >>> a, b = sympy.symbols("a b")
+    >>> _degree(-3 * a**2 * b)
+    3
+    """
+    return sum(abs(int(e)) for b, e in (f.as_base_exp() for f in sympy.Mul.make_args(monomial)) if not b.is_number)
 
 
 def _index(columns, k: int) -> str:
@@ -67,7 +82,7 @@ class _Namer:
         if not value:
             return sympy.Integer(0)
         expr = self.ring.to_sympy(value)
-        if not isinstance(expr, sympy.Add):
+        if not isinstance(expr, sympy.Add) and _degree(expr) <= MONOMIAL_DEGREE:
             return expr
         for sign in (1, -1):
             if sign * value in self.names:
@@ -82,6 +97,8 @@ class _Namer:
         if not hasattr(value, "monoms"):
             return sympy.factor_terms(expr)
         terms = value.terms()
+        if len(terms) == 1:
+            return expr
         monomial = tuple(min(m[i] for m, _ in terms) for i in range(value.ring.ngens))
         rest = value.ring.from_dict({tuple(e - g for e, g in zip(m, monomial)): c for m, c in terms})
         content, rest = rest.primitive()
