@@ -89,12 +89,29 @@ def _sign(x: sympy.Expr, signs: dict | None = None) -> str:
     return "+" if product > 0 else "-"
 
 
+def _catalog_name(s: sympy.Symbol) -> str:
+    """A symbol's LaTeX in the catalog: a name (:func:`name_latex`), ``\\hat\\xi_j`` or ``\\tau_j``."""
+    text = str(s)
+    if text.startswith(("xi", "tau")):
+        index = text.lstrip("xitau_")
+        return ("\\hat\\xi" if text.startswith("xi") else "\\tau") + (f"_{index}" if len(index) == 1 else f"_{{{index}}}")
+    return name_latex(s)
+
+
 def _latex(x: sympy.Expr) -> str:
-    return latex(x, symbol_names={s: name_latex(s) for s in x.free_symbols})
+    r"""LaTeX of a catalog expression; a Min or Max as ``\min(a, b)``.
+
+    >>> _latex(sympy.Min(*sympy.symbols("D1 xi2"), evaluate=False))
+    '\\min(\\Delta_1, \\hat\\xi_2)'
+    """
+    if isinstance(x, (sympy.Min, sympy.Max)):
+        name = "\\min" if isinstance(x, sympy.Min) else "\\max"
+        return name + "(" + ", ".join(_latex(a) for a in x.args) + ")"
+    return latex(x, symbol_names={s: _catalog_name(s) for s in x.free_symbols})
 
 
 #: Visible characters of a displayed line of catalog.tex (10 pt, A4, 2 cm margins).
-LINE_WIDTH = 80
+LINE_WIDTH = 56
 
 
 def _visible(tex: str) -> int:
@@ -276,7 +293,7 @@ def catalog_entry(pattern: Pattern) -> dict:
     data["structure_matrix_ratios_latex"] = latex(
         R, mat_str="bmatrix", mat_delim="", symbol_names={r.symbol: r.latex for r in ratios})
     data["definitions"] = {str(x): exact_str(v) for x, v in definitions.items()}
-    data["definitions_latex"] = {str(x): [name, " ".join(lines)] for x, (name, lines) in zip(definitions, where)}
+    data["definitions_latex"] = {str(x): name for x, (name, _) in zip(definitions, where)}
     data["gear_wheels"] = len({w for d in mechanism.meshes() for w in (d["wheel_p"], d["wheel_q"])})
     data["motors_on_moving_links"] = sum(1 for mount, _ in mechanism.actuators if mount != "L0")
     sigma = None
@@ -414,7 +431,7 @@ def build_catalog(
         for e in entries:
             e["least_coupled"] = e["name"] in least
         catalog = {"dof": n, "drives": k, "count": len(entries), "families": families, "entries": entries}
-        (tmp / "catalog.json").write_text(json.dumps(catalog, indent=1, ensure_ascii=False) + "\n")
+        (tmp / "catalog.json").write_text(_catalog_json(catalog))
         context = {"dof": n, "drives": k, "entries": entries, "families": families,
                    "family_latex": {e["family"]: family_latex(e["actuators_per_axis"]) for e in entries},
                    "pdf_graphs": options.pdf,
@@ -425,6 +442,13 @@ def build_catalog(
         if options.pdf:
             compile_latex(tmp / "catalog.tex", runs=1)
     return out
+
+
+def _catalog_json(catalog: dict) -> str:
+    """The catalog as compact JSON with one entry a line (a diff shows the entries that changed)."""
+    dump = lambda x: json.dumps(x, ensure_ascii=False, separators=(",", ":"))  # noqa: E731
+    head = dump({k: v for k, v in catalog.items() if k != "entries"})[:-1]
+    return head + ',"entries":[\n' + ",\n".join(dump(e) for e in catalog["entries"]) + "\n]}\n"
 
 
 def least_coupled(entries: list[dict]) -> set[str]:

@@ -173,23 +173,27 @@ def expand_names(expr, definitions: dict) -> sympy.Expr:
     raise ValueError("the definitions refer to each other in a cycle")
 
 
-def name_latex(name: sympy.Symbol) -> str:
-    r"""The LaTeX of a name: ``\rho_{j,s}``, ``\Delta_{j}``, ``\Delta^{(r)}_{ij}``, ``\sigma_{j}``, ``\hat{\xi}_{j}``.
+def _braced(index: str) -> str:
+    return index if len(index) == 1 else f"{{{index}}}"
 
-    >>> name_latex(sympy.Symbol("M2_13")), name_latex(sympy.Symbol("rho1_2"))
-    ('\\Delta^{(2)}_{13}', '\\rho_{1,2}')
+
+def name_latex(name: sympy.Symbol) -> str:
+    r"""The LaTeX of a name: ``\rho_{j,s}``, ``\Delta_j``, ``\Delta^{(r)}_{ij}``, ``\sigma_j``, ``\hat{\xi}_{j}``.
+
+    >>> name_latex(sympy.Symbol("M2_13")), name_latex(sympy.Symbol("rho1_2")), name_latex(sympy.Symbol("D4"))
+    ('\\Delta^{(2)}_{13}', '\\rho_{1,2}', '\\Delta_4')
     """
     text = str(name)
     if text.startswith("rho"):
         j, s = text[3:].split("_", 1)
         return rf"\rho_{{{j},{s}}}"
     if text.startswith("D"):
-        return rf"\Delta_{{{text[1:].lstrip('_')}}}"
+        return rf"\Delta_{_braced(text[1:].lstrip('_'))}"
     if text.startswith("M"):
         r, cols = text[1:].split("_", 1)
-        return rf"\Delta^{{({r})}}_{{{cols}}}"
+        return rf"\Delta^{{({r})}}_{_braced(cols)}"
     if text.startswith("sigma"):
-        return rf"\sigma_{{{text[5:]}}}"
+        return rf"\sigma_{_braced(text[5:])}"
     if text.startswith("xi"):
         return rf"\hat{{\xi}}_{{{text[2:]}}}"
     return latex(name)
