@@ -1,6 +1,7 @@
 """The available joint-torque domain: Eq. 19, facets against a convex hull, the closed form."""
 
 import itertools
+import json
 import random
 
 import numpy as np
@@ -139,3 +140,25 @@ def test_symbolic_matrix_has_bounds_but_no_vertices():
 def test_latex_fragment():
     tex = torque_domain(EQ17).latex()
     assert r"\tau_{1} - 8 \tau_{2} \le 192 \hat{\xi}_{3}" in tex
+
+
+def test_the_domain_command_prints_the_named_form_with_its_where_block(capsys):
+    from synthesis.cli import main
+
+    matrix = '[["a11","a12","a13"],["a21","a22","a23"]]'
+    assert main(["domain", "--matrix", matrix, "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    a = sympy.Matrix(2, 3, sympy.symbols("a11 a12 a13 a21 a22 a23"))
+    names = {s: sympy.Symbol(s) for s in data["closed_form_definitions"]}
+    definitions = {names[s]: sympy.sympify(v) for s, v in data["closed_form_definitions"].items()}
+    assert definitions == {names["D1"]: a[:, [1, 2]].det(), names["D2"]: a[:, [0, 2]].det(),
+                           names["D3"]: a[:, [0, 1]].det()}
+    for plane in data["closed_form"]:  # the named coefficients substitute back to the full ones, exactly
+        for named, full in zip(plane["coefficients_named"], plane["coefficients"]):
+            assert sympy.expand(sympy.sympify(named, locals=names).xreplace(definitions) - sympy.sympify(full)) == 0
+    assert main(["domain", "--matrix", matrix]) == 0
+    text = capsys.readouterr().out
+    assert "omitting drives (1, 2): -a13*tau2 + a23*tau1 between D2*xi1, D1*xi2" in text
+    assert "where\n  D1 = a12*a23 - a13*a22\n" in text
+    assert main(["domain", "--matrix", matrix, "--format", "latex"]) == 0
+    assert r"\Delta_1 &= a_{12} a_{23} - a_{13} a_{22}" in capsys.readouterr().out

@@ -5,17 +5,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import sympy
 
 from ..analysis import Analysis, analyze
-from ..domain import closed_form, facet_expression, torque_domain
+from ..domain import closed_form, torque_domain
 from ..io import InputError, parse_json, parse_matrix, parse_number
 from ..render.figures import figure_bytes, plot_actuator_box, plot_domain
 from ..requirements import box_vertices, read_samples, vertex_torques
 from ..sizing import size_actuators
 from ..spec import MechanismSpec, load_spec
 from ..statics import statics_report
-from ..render.templates import render
 from ._common import add_output, emit, to_json
 from ._dynamics import add_end_effector_arguments, run_end_effector
 
@@ -145,17 +143,16 @@ def run_domain(args: argparse.Namespace) -> int:
         emit(figure_bytes(plot_domain(A, limits, box), args.format), args.out)
         return 0
     domain = torque_domain(analysis, limits)
-    planes = closed_form(A) if A.free_symbols and k == n + 1 and limits is None else ()
+    form = closed_form(A) if A.free_symbols and k == n + 1 and limits is None else None
     if args.format == "json":
-        data = domain.to_dict() | ({"closed_form": [p.to_dict() for p in planes]} if planes else {})
+        named = form.to_dict() if form else {}
+        data = domain.to_dict() | ({"closed_form": named["planes"], "closed_form_definitions": named["definitions"]}
+                                   if form else {})
         emit(to_json(data), args.out)
     elif args.format == "latex":
-        closed = render("closed_form.tex", rows=[p.latex() for p in planes]) if planes else ""
-        emit(domain.latex() + closed, args.out)
+        emit(domain.latex() + (form.to_latex() if form else ""), args.out)
     else:
-        lines = [f"omitting drives {p.omitted}: {sympy.sstr(facet_expression(p.normal))} between "
-                 f"{sympy.sstr(p.bounds()[0])} and {sympy.sstr(p.bounds()[1])}" for p in planes]
-        emit(domain.text() + ("closed form (Eq. 23):\n" + "\n".join(lines) + "\n" if planes else ""), args.out)
+        emit(domain.text() + ("closed form (Eq. 23), by named minors:\n" + form.to_text() if form else ""), args.out)
     return 0
 
 
