@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from fractions import Fraction
 from dataclasses import dataclass
 
 import sympy
@@ -89,6 +90,8 @@ def hyperplanes(A) -> list[tuple[sympy.ImmutableMatrix, tuple[int, ...]]]:
     """
     A = as_matrix(A, square=True)
     n, k = A.shape
+    if not A.free_symbols:
+        return [(sympy.ImmutableMatrix(c), spanning) for c, spanning, _ in _integer_planes(A)]
     seen, out = set(), []
     subsets = sorted(itertools.combinations(range(k), n - 1), key=lambda S: [j for j in range(k) if j not in S])
     for S in subsets:
@@ -103,6 +106,65 @@ def hyperplanes(A) -> list[tuple[sympy.ImmutableMatrix, tuple[int, ...]]]:
         along = [sympy.expand(sum(c[r] * A[r, j] for r in range(n))) for j in range(k)]
         out.append((sympy.ImmutableMatrix(c), tuple(j + 1 for j in range(k) if along[j] == 0)))
     return out
+
+
+def _integer_planes(A) -> list[tuple[list[int], tuple[int, ...], list[int]]]:
+    """The hyperplanes of :func:`hyperplanes` for a rational A, in Python integers.
+
+    Each is (c, spanning, d) with c primitive, first non-zero entry positive,
+    and d_j = c·A_j scaled by the positive common denominator L of A (so
+    c·(L A_j) = d_j).  The cofactors of every column set S are minors of L A,
+    shared between the sets by memoised Laplace expansion along the first row.
+    """
+    n, k = A.shape
+    L = math.lcm(*(int(sympy.Rational(x).q) for x in A))
+    M = [[int(x * L) for x in A.row(r)] for r in range(n)]
+    cache: dict = {}
+
+    def det(rs: tuple, cs: tuple) -> int:
+        if not rs:
+            return 1
+        key = (rs, cs)
+        if key not in cache:
+            cache[key] = sum((-1) ** t * M[rs[0]][c] * det(rs[1:], cs[:t] + cs[t + 1:])
+                             for t, c in enumerate(cs) if M[rs[0]][c])
+        return cache[key]
+
+    rows = tuple(range(n))
+    seen, out = set(), []
+    for S in sorted(itertools.combinations(range(k), n - 1), key=lambda S: [j for j in range(k) if j not in S]):
+        c = [(-1) ** r * det(rows[:r] + rows[r + 1:], S) for r in range(n)]
+        if not any(c):
+            continue
+        g = math.gcd(*c)
+        sign = 1 if next(x for x in c if x) > 0 else -1
+        c = [sign * x // g for x in c]
+        if tuple(c) in seen:
+            continue
+        seen.add(tuple(c))
+        d = [sum(c[r] * M[r][j] for r in range(n)) for j in range(k)]
+        out.append((c, tuple(j + 1 for j in range(k) if d[j] == 0), d))
+    return out
+
+
+def _full_rank(rows: list[list[int]], n: int) -> bool:
+    """Whether integer rows have rank n: modulo a large prime first (a rank n there is a
+    rank n over the rationals), exactly over the rationals only when that fails."""
+    p = (1 << 61) - 1
+    m = [[x % p for x in row] for row in rows]
+    rank = 0
+    for col in range(n):
+        pivot = next((i for i in range(rank, len(m)) if m[i][col]), None)
+        if pivot is None:
+            continue
+        m[rank], m[pivot] = m[pivot], m[rank]
+        inverse = pow(m[rank][col], -1, p)
+        for i in range(rank + 1, len(m)):
+            if m[i][col]:
+                f = m[i][col] * inverse % p
+                m[i] = [(a - f * b) % p for a, b in zip(m[i], m[rank])]
+        rank += 1
+    return rank == n or domain_matrix(sympy.Matrix(rows)).rank() == n
 
 
 @dataclass(frozen=True)
@@ -265,18 +327,38 @@ def torque_domain(A, limits=None, *, both_senses: bool = False) -> TorqueDomain:
     for j, x in enumerate(xi, start=1):
         if x.is_negative:
             raise InputError(f"limit {j} is negative ({x}); drive limits must be at least 0")
+    if not A.free_symbols:
+        return _numeric_domain(A, xi, both_senses, senses)
     planes = hyperplanes(A)
     inequalities = []
     for c, spanning in planes:
         d = [sympy.expand((c.T * A[:, j])[0]) for j in range(k)]
-        if both_senses:
-            half = sum(abs(d[j]) * xi[j] for j in range(k))
-            lower, upper = -half, half
-        else:
-            lower = sum(sympy.Min(0, d[j]) * xi[j] for j in range(k))
-            upper = sum(sympy.Max(0, d[j]) * xi[j] for j in range(k))
-        inequalities.append(Inequality(c, lower, upper, spanning))
-    vertices = () if A.free_symbols else _vertices(A, xi, planes, both_senses)
+        inequalities.append(Inequality(c, *_bounds(d, xi, both_senses), spanning))
+    return TorqueDomain(A, xi, tuple(inequalities), (), both_senses, senses)
+
+
+def _bounds(d: list, xi: tuple, both_senses: bool) -> tuple[sympy.Expr, sympy.Expr]:
+    """Σ min(0, d_j) ξ̂_j and Σ max(0, d_j) ξ̂_j (or ∓Σ |d_j| ξ̂_j in both senses)."""
+    if both_senses:
+        half = sum(abs(x) * y for x, y in zip(d, xi))
+        return -half, half
+    return sum(sympy.Min(0, x) * y for x, y in zip(d, xi)), sum(sympy.Max(0, x) * y for x, y in zip(d, xi))
+
+
+def _numeric_domain(A, xi: tuple, both_senses: bool, senses: str) -> TorqueDomain:
+    """The domain of a rational A: the facets and vertices in Python integers and fractions."""
+    n, k = A.shape
+    L = math.lcm(*(int(sympy.Rational(x).q) for x in A))
+    planes = _integer_planes(A)
+    numeric = all(x.is_Rational for x in xi)
+    limits = [Fraction(int(x.p), int(x.q)) for x in xi] if numeric else list(xi)
+    inequalities = []
+    for c, spanning, d in planes:
+        low = sum(((-abs(x) if both_senses else min(0, x)) * y for x, y in zip(d, limits)), Fraction(0) if numeric else 0)
+        high = sum(((abs(x) if both_senses else max(0, x)) * y for x, y in zip(d, limits)), Fraction(0) if numeric else 0)
+        lower, upper = (sympy.Rational(v.numerator, v.denominator * L) if numeric else sympy.expand(v / L) for v in (low, high))
+        inequalities.append(Inequality(sympy.ImmutableMatrix(c), lower, upper, spanning))
+    vertices = _vertices(A, xi, planes, both_senses)
     return TorqueDomain(A, xi, tuple(inequalities), vertices, both_senses, senses)
 
 
@@ -285,11 +367,10 @@ def _vertices(A, xi, planes, both_senses):
     n, k = A.shape
     # drive j's bit in a corner is 1 when ξ_j = ξ̂_j; a facet side is tight at a corner
     # exactly when the corner takes every drive that pushes along that side and none against it
-    masks = []
-    for c, _ in planes:
-        d = [(c.T * A[:, j])[0] for j in range(k)]
-        masks.append((sum(1 << j for j in range(k) if d[j] > 0), sum(1 << j for j in range(k) if d[j] < 0)))
-    normals = domain_matrix(sympy.Matrix.hstack(*[c for c, _ in planes]).T)
+    masks = [(sum(1 << j for j in range(k) if d[j] > 0), sum(1 << j for j in range(k) if d[j] < 0)) for _, _, d in planes]
+    numeric = all(x.is_Rational for x in xi)
+    columns = [[Fraction(int(A[r, j].p), int(A[r, j].q)) for r in range(n)] for j in range(k)]
+    limits = [Fraction(int(x.p), int(x.q)) for x in xi] if numeric else list(xi)
     out = []
     for bits in itertools.product((0, 1), repeat=k):
         corner = sum(1 << j for j in range(k) if bits[j])
@@ -298,11 +379,12 @@ def _vertices(A, xi, planes, both_senses):
             for p, (pos, neg) in enumerate(masks)
             if (pos & ~corner == 0 and neg & corner == 0) or (neg & ~corner == 0 and pos & corner == 0)
         ]
-        if len(tight) < n or normals.extract(tight, list(range(n))).rank() < n:
+        if len(tight) < n or not _full_rank([planes[p][0] for p in tight], n):
             continue
-        low = [-x if both_senses else 0 for x in xi]
-        corner = sympy.Matrix([xi[j] if bits[j] else low[j] for j in range(k)])
-        out.append((bits, sympy.ImmutableMatrix((A * corner).applyfunc(sympy.expand))))
+        point = [sum((columns[j][r] * (limits[j] if bits[j] else (-limits[j] if both_senses else 0)) for j in range(k)),
+                     Fraction(0) if numeric else 0) for r in range(n)]
+        vertex = [sympy.Rational(v.numerator, v.denominator) if numeric else sympy.expand(v) for v in point]
+        out.append((bits, sympy.ImmutableMatrix(vertex)))
     if n == 2:
         probe = [sympy.Matrix(A * sympy.Matrix([1 if b else (-1 if both_senses else 0) for b in bits])) for bits, _ in out]
         centre = sum(probe, sympy.zeros(2, 1)) / len(probe)
