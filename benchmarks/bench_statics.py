@@ -7,7 +7,12 @@ Run ``python benchmarks/bench_statics.py [--repeat 3]``.  It times
 * the numeric domain (facets and vertices) and the sizing (the exact linear
   programme) for a random rational 6 x 9 matrix with a positive null vector,
   required torques the 64 corners of a box;
-* the decoupled sizing (Eq. 25) for a random 6 x 7 matrix and the same box,
+* the decoupled sizing (Eq. 25) for a random 6 x 7 matrix and the same box;
+* exact at float speed (issue 16): ``synthesis domain`` on a random integer 6 x 9
+  matrix with numeric limits (126 hyperplanes) run as a process, end to end, against
+  a Python process computing the same polytope in floats with pycapacity's
+  ``joint_torques_polytope`` (``pip install .[bench]``; skipped without it), in the
+  same run, with their ratio (wall and CPU: the machine may be shared),
 
 and prints the best time of each.
 """
@@ -15,8 +20,14 @@ and prints the best time of each.
 from __future__ import annotations
 
 import argparse
+import importlib.util
+import json
+import os
 import random
+import resource
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -39,10 +50,58 @@ def measure(label, fn, repeat):
     return value
 
 
+PYCAPACITY = """
+import json, sys
+import numpy as np
+from pycapacity.human import joint_torques_polytope
+A, limits = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+p = joint_torques_polytope(np.array(A, dtype=float), np.zeros(len(limits)), np.array(limits, dtype=float))
+print(len(p.H) // 2, p.vertices.shape[1])
+"""
+
+
+def process(argv: list[str], repeat: int) -> tuple[float, float, str]:
+    """The best wall and CPU seconds of a process (run from a scratch folder), and its output."""
+    best = (float("inf"), float("inf"), "")
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(repeat):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            start = time.perf_counter()
+            out = subprocess.run(argv, cwd=tmp, capture_output=True, text=True, check=True, env=dict(os.environ)).stdout
+            wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+            best = (min(best[0], wall), min(best[1], cpu), out)
+    return best
+
+
+def exact_at_float_speed(repeat: int) -> None:
+    """``synthesis domain`` (exact) against pycapacity (floats) on the same 6 x 9 polytope."""
+    rng = random.Random(2026)
+    A = [[rng.randint(-9, 9) for _ in range(9)] for _ in range(6)]
+    limits = [10] * 9
+    wall, cpu, out = process([sys.executable, "-m", "synthesis", "domain", "--matrix", json.dumps(A),
+                              "--limits", json.dumps(limits), "--format", "json"], repeat)
+    data = json.loads(out)
+    print(f"{'synthesis domain, integer 6 x 9, numeric limits (process)':<58} {wall:8.3f} s  ({cpu:.3f} s CPU)")
+    print(f"  {len(data['inequalities'])} hyperplanes, {len(data['vertices'])} vertices, exact")
+    if importlib.util.find_spec("pycapacity") is None:
+        print("  pycapacity is not installed (pip install .[bench]): no comparison")
+        return
+    pwall, pcpu, pout = process([sys.executable, "-c", PYCAPACITY, json.dumps(A), json.dumps(limits)], repeat)
+    print(f"{'pycapacity joint_torques_polytope, floats (process)':<58} {pwall:8.3f} s  ({pcpu:.3f} s CPU)")
+    print(f"  {pout.split()[0]} hyperplanes, {pout.split()[1]} vertices")
+    print(f"  ratio synthesis / pycapacity: {wall / pwall:.2f} wall, {cpu / pcpu:.2f} CPU (1 or less: no slower)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--only-process", action="store_true", help="only the process comparison with pycapacity")
     args = parser.parse_args()
+    exact_at_float_speed(args.repeat)
+    if args.only_process:
+        return
     rng = random.Random(2026)
 
     a = sympy.Matrix(5, 6, lambda i, j: sympy.Symbol(f"a{i + 1}{j + 1}"))
