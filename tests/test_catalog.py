@@ -190,3 +190,29 @@ def test_notebook_representations():
     assert svg.startswith("<svg") and "A3" in svg
     tex = torque_domain([[40, -40, 0], [5, 0, -24]])._repr_latex_()
     assert tex.startswith(r"\begin{align*}") and r"\hat{\xi}_{1}" in tex and "%" not in tex
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("dof", [3, 4])
+def test_no_line_of_the_committed_catalogs_is_too_wide(tmp_path, dof):
+    # read pdflatex's own log: no overfull box (nothing is scaled down, so none may overflow)
+    from synthesis.render.latex import overfull_boxes
+
+    folder = ROOT / "catalogs" / f"{dof}dof"
+    tex = tmp_path / "catalog.tex"
+    tex.write_text((folder / "catalog.tex").read_text().replace("{graphs/", "{" + str(folder / "graphs") + "/"))
+    compile_latex(tex, runs=1, keep_log=True)
+    assert overfull_boxes((tmp_path / "catalog.log").read_text(errors="replace")) == []
+
+
+@pytest.mark.slow
+def test_committed_4dof_catalog_is_up_to_date(tmp_path):
+    fresh = build_catalog(4, tmp_path / "4dof", jobs=2)
+    assert digest(fresh) == digest(ROOT / "catalogs" / "4dof"), "catalogs/4dof is stale: run bash scripts/main.sh"
+
+
+def test_4dof_boundary_lines_are_short_and_the_json_compact():
+    data = json.loads((ROOT / "catalogs" / "4dof" / "catalog.json").read_text())
+    lines = [len(b["expression"]) + len(b["lower"]) + len(b["upper"]) for e in data["entries"] for b in e["boundary"]]
+    assert len(lines) == 4420 and max(lines) <= 160
+    assert all(e["definitions_latex"].keys() == e["definitions"].keys() for e in data["entries"])

@@ -87,3 +87,15 @@ def test_equal_minors_share_a_name_and_zero_minors_vanish():
     values = [sympy.expand(v) for v in form.definitions.values()]
     assert len(values) == len(set(values)) and not any(-v in values for v in values)
     assert 0 in [x for p in form.planes for x in p.normal]
+
+
+def test_long_products_of_ratios_get_a_name_and_short_ones_stay_written_out():
+    r = sympy.symbols("r1:5", positive=True)
+    A = sympy.Matrix([[1, 1, 0], [r[0] * r[1] * r[2], 0, r[3]]])
+    form = minor_form(A)
+    # |A_2| = r4 (written out); |A_3| = -r1 r2 r3 (three factors: named, the definition is the product)
+    assert form.maximal[1] == r[3]
+    named = form.maximal[2]
+    assert named.free_symbols <= set(form.definitions) and form.expand(named) == -r[0] * r[1] * r[2]
+    for d, j in zip(form.maximal, range(3)):  # and each substitutes back to sympy's determinant
+        assert sympy.expand(form.expand(d) - A[:, [c for c in range(3) if c != j]].det()) == 0
