@@ -144,3 +144,15 @@ def test_labels_of_ten_or_more_drives_are_separated():
     assert len(g.planes) == 10 and len(g.definitions) == 45
     assert [str(s) for s in g.definitions][:2] == ["D_1_10", "D_2_10"]
     assert minor_form(sympy.Matrix(2, 4, sympy.symbols("c1:9"))).planes[0].coefficients[0] == sympy.Symbol("D_14")
+
+
+def test_long_products_of_ratios_get_a_name_and_short_ones_stay_written_out():
+    r = sympy.symbols("r1:5", positive=True)
+    A = sympy.Matrix([[1, 1, 0], [r[0] * r[1] * r[2], 0, r[3]]])
+    form = minor_form(A)
+    # |A_2| = r4 (written out); |A_3| = -r1 r2 r3 (three factors: named, the definition is the product)
+    assert form.maximal[1] == r[3]
+    named = form.maximal[2]
+    assert named.free_symbols <= set(form.definitions) and form.expand(named) == -r[0] * r[1] * r[2]
+    for d, j in zip(form.maximal, range(3)):  # and each substitutes back to sympy's determinant
+        assert sympy.expand(form.expand(d) - A[:, [c for c in range(3) if c != j]].det()) == 0
