@@ -217,12 +217,12 @@ def test_closed_form_text_latex_and_json_of_a_2x3_matrix():
         "where\n  D1 = a12*a23 - a13*a22\n  D2 = a11*a23 - a13*a21\n  D3 = a11*a22 - a12*a21\n")
     tex = c.to_latex()
     assert tex.startswith("% Closed form (Eq. 22-24)")
-    assert ("  & \\min\\left(\\left(\\Delta_{2}\\right)\\hat\\xi_{1},\\ \\left(\\Delta_{1}\\right)\\hat\\xi_{2}\\right)"
-            " \\le - a_{13} \\tau_{2} + a_{23} \\tau_{1} \\le \\max\\left(\\left(\\Delta_{2}\\right)\\hat\\xi_{1},\\ "
-            "\\left(\\Delta_{1}\\right)\\hat\\xi_{2}\\right) \\\\\n") in tex
-    assert tex.endswith("where\n\\begin{align*}\n  \\Delta_{1} &= a_{12} a_{23} - a_{13} a_{22} \\\\\n"
-                        "  \\Delta_{2} &= a_{11} a_{23} - a_{13} a_{21} \\\\\n"
-                        "  \\Delta_{3} &= a_{11} a_{22} - a_{12} a_{21}\n\\end{align*}\n")
+    assert ("  & \\min\\left(\\left(\\Delta_2\\right)\\hat\\xi_{1},\\ \\left(\\Delta_1\\right)\\hat\\xi_{2}\\right)"
+            " \\le - a_{13} \\tau_{2} + a_{23} \\tau_{1} \\le \\max\\left(\\left(\\Delta_2\\right)\\hat\\xi_{1},\\ "
+            "\\left(\\Delta_1\\right)\\hat\\xi_{2}\\right) \\\\\n") in tex
+    assert tex.endswith("where\n\\begin{align*}\n  \\Delta_1 &= a_{12} a_{23} - a_{13} a_{22} \\\\\n"
+                        "  \\Delta_2 &= a_{11} a_{23} - a_{13} a_{21} \\\\\n"
+                        "  \\Delta_3 &= a_{11} a_{22} - a_{12} a_{21}\n\\end{align*}\n")
     d = c.to_dict()
     assert d["definitions"] == {"D1": "a12*a23 - a13*a22", "D2": "a11*a23 - a13*a21", "D3": "a11*a22 - a12*a21"}
     assert d["planes"][1] == {"omitted": [1, 3], "normal": ["a22", "-a12"],

@@ -97,9 +97,9 @@ from synthesis.minors import name_latex  # noqa: E402
 def test_name_latex_of_every_kind_of_name():
     S = sympy.Symbol
     assert name_latex(S("rho2_3")) == r"\rho_{2,3}" and name_latex(S("rho12_1")) == r"\rho_{12,1}"
-    assert name_latex(S("D3")) == r"\Delta_{3}" and name_latex(S("D_1_12")) == r"\Delta_{1_12}"
+    assert name_latex(S("D3")) == r"\Delta_3" and name_latex(S("D_1_12")) == r"\Delta_{1_12}"
     assert name_latex(S("M1_23")) == r"\Delta^{(1)}_{23}"
-    assert name_latex(S("sigma4")) == r"\sigma_{4}" and name_latex(S("xi2")) == r"\hat{\xi}_{2}"
+    assert name_latex(S("sigma4")) == r"\sigma_4" and name_latex(S("xi2")) == r"\hat{\xi}_{2}"
     assert name_latex(S("N7")) == "N_{7}"
 
 
