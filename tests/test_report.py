@@ -103,12 +103,7 @@ def test_fresh_report_has_no_overfull_box(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("folder", [
-    "2dof", "3dof",
-    pytest.param("reports/experimental-arm", marks=pytest.mark.xfail(
-        strict=True, reason="the committed report predates the derivation.tex layout (overfull 148-185 pt); "
-        "regenerated at integration (bash scripts/main.sh), then remove this mark")),
-])
+@pytest.mark.parametrize("folder", ["2dof", "3dof", "reports/experimental-arm"])
 def test_committed_documents_have_no_overfull_box(tmp_path, folder):
     from synthesis.render.latex import compile_latex, overfull_boxes
 
