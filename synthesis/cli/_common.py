@@ -15,9 +15,9 @@ import json
 import sys
 import time
 
-from ..io import atomic_open, atomic_write
+from ..io import atomic_open, atomic_write, check_output_folder, set_aside
 
-__all__ = ["add_output", "output", "emit", "to_json", "Progress", "progress"]
+__all__ = ["add_output", "output", "emit", "to_json", "Progress", "progress", "claim_folder"]
 
 
 def add_output(parser, formats: list[str]) -> None:
@@ -90,3 +90,16 @@ def progress(items, label: str, total: int | None = None):
         for item in items:
             bar.step()
             yield item
+
+
+def claim_folder(out, force: bool):
+    """For ``--out DIR``: refuse now (before the work) a folder the tool did not write, unless ``force``.
+
+    Returns the context to write the folder in: with ``force``,
+    :func:`synthesis.io.set_aside` (the old content is put back if the run
+    fails), otherwise nothing to do.
+    """
+    if not force:
+        check_output_folder(out)
+        return contextlib.nullcontext()
+    return set_aside(out)

@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import argparse
-from contextlib import nullcontext
 
 from ..catalog import build_catalog
-from ..io import check_output_folder, set_aside
 from ..patterns import count_patterns
-from ._common import Progress
+from ._common import Progress, claim_folder
 
 
 def register(commands) -> None:
@@ -33,10 +31,9 @@ def register(commands) -> None:
 
 
 def run_catalog(args: argparse.Namespace) -> int:
-    if not args.force:
-        check_output_folder(args.out)  # before the work, not after it
+    folder = claim_folder(args.out, args.force)
     total = sum(count_patterns(args.dof, args.drives).values())
-    with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar, set_aside(args.out) if args.force else nullcontext():
+    with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar, folder:
         build_catalog(args.dof, args.out, drives=args.drives, jobs=args.jobs, templates=args.templates,
                       pdf=args.pdf, sketches=args.sketches,
                       on_entry=lambda _: bar.step())

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-from contextlib import nullcontext
 
 from ..design import design, read_requirement, write_design_folder
-from ..io import InputError, check_output_folder, set_aside
-from ._common import Progress, emit, to_json
+from ..io import InputError
+from ._common import Progress, claim_folder, emit, to_json
 
 
 def register(commands) -> None:
@@ -41,12 +40,11 @@ def run_design(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
     requirement = read_requirement(args.requirement)
-    if args.out and not args.force:
-        check_output_folder(args.out)  # before the work, not after it
+    folder = claim_folder(args.out, args.force) if args.out else None
     with Progress("patterns") as bar:
         result = design(requirement, objective=args.objective, jobs=args.jobs, progress=bar.step)
     if args.out:
-        with set_aside(args.out) if args.force else nullcontext():
+        with folder:
             write_design_folder(result, args.out, top=args.top)
         print(f"{args.out}: {len(result.designs)} designs, {len(result.rejected)} patterns rejected")
     else:

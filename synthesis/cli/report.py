@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from contextlib import nullcontext
 
-from ..io import check_output_folder, set_aside
 from ..report import build_report
+from ._common import claim_folder
 
 
 def register(commands) -> None:
@@ -30,9 +29,7 @@ def register(commands) -> None:
 
 
 def run_report(args: argparse.Namespace) -> int:
-    if not args.force:
-        check_output_folder(args.out)  # before the work, not after it
-    with set_aside(args.out) if args.force else nullcontext():
+    with claim_folder(args.out, args.force):
         out = build_report(args.spec, args.out, templates=args.templates, pdf=args.pdf)
     print(f"{out}: report.md, report.tex" + (", report.pdf" if (out / "report.pdf").exists() else ""))
     return 0
