@@ -113,3 +113,14 @@ def test_committed_documents_have_no_overfull_box(tmp_path, folder):
     log = tex.with_suffix(".log").read_text(errors="replace")
     assert f"Output written on {tex.stem}.pdf" in log
     assert overfull_boxes(log) == []
+
+
+@pytest.mark.slow
+def test_committed_report_is_up_to_date(tmp_path):
+    """The committed experimental-arm report is what `bash scripts/main.sh` writes now, byte for byte."""
+    fresh = build_report(EXAMPLE, tmp_path / "r")
+    committed = ROOT / "catalogs" / "reports" / "experimental-arm"
+    names = sorted(p.relative_to(fresh).as_posix() for p in fresh.rglob("*") if p.is_file())
+    assert names == sorted(p.relative_to(committed).as_posix() for p in committed.rglob("*") if p.is_file())
+    stale = [n for n in names if (fresh / n).read_bytes() != (committed / n).read_bytes()]
+    assert stale == [], f"regenerate with bash scripts/main.sh: {stale}"
