@@ -61,7 +61,7 @@ SELECTIONS: dict[str, list[str]] = {
     "minors": ["tests/test_minors.py", *SLOW_MINORS[:2]],
     "failsafe": ["tests/test_statics_failsafe.py"],
     "patterns": ["tests/test_patterns.py"],
-    "effector": ["tests/test_effector.py"],
+    "effector": ["tests/test_effector.py", "tests/test_cli_dynamics.py"],
     "gears": ["tests/test_gears.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
