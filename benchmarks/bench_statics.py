@@ -1,6 +1,6 @@
 """Benchmark: statics, torque domains and sizing (issue 4).
 
-Run ``python benchmarks/bench_statics.py [--repeat 3]``.  It times
+Run ``python benchmarks/bench_statics.py [--repeat 3] [--only-process] [--baseline REV]``.  It times
 
 * the symbolic closed form of Eq. 22-24 for a generic 5 x 6 matrix (entries
   a11 .. a56), and the symbolic-limit domain of a rational 5 x 6 matrix;
@@ -12,9 +12,11 @@ Run ``python benchmarks/bench_statics.py [--repeat 3]``.  It times
   matrix with numeric limits (126 hyperplanes) run as a process, end to end, against
   a Python process computing the same polytope in floats with pycapacity's
   ``joint_torques_polytope`` (``pip install .[bench]``; skipped without it), in the
-  same run, with their ratio (wall and CPU: the machine may be shared),
+  same run, with their ratio (wall and CPU: the machine may be shared); with
+  ``--baseline REV`` also the same command with the code at git revision REV (for
+  example ``main``), whether its output is byte for byte the same, and the ratio,
 
-and prints the best time of each.
+and prints the best time of each, with the load average at the start.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ import sympy
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
+from bench_catalog import checkout  # noqa: E402
 from random_matrices import biased_matrix  # noqa: E402
 from synthesis.domain import closed_form, torque_domain  # noqa: E402
 from synthesis.sizing import box_vertices, size_actuators  # noqa: E402
@@ -60,14 +63,18 @@ print(len(p.H) // 2, p.vertices.shape[1])
 """
 
 
-def process(argv: list[str], repeat: int) -> tuple[float, float, str]:
-    """The best wall and CPU seconds of a process (run from a scratch folder), and its output."""
+def process(argv: list[str], repeat: int, code: Path | None = None) -> tuple[float, float, str]:
+    """The best wall and CPU seconds of a process (run from a scratch folder), and its output.
+
+    With ``code`` the package is imported from that folder (``PYTHONPATH``).
+    """
     best = (float("inf"), float("inf"), "")
+    env = dict(os.environ) | ({"PYTHONPATH": str(code)} if code else {})
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(repeat):
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
-            out = subprocess.run(argv, cwd=tmp, capture_output=True, text=True, check=True, env=dict(os.environ)).stdout
+            out = subprocess.run(argv, cwd=tmp, capture_output=True, text=True, check=True, env=env).stdout
             wall = time.perf_counter() - start
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
             cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
@@ -75,16 +82,24 @@ def process(argv: list[str], repeat: int) -> tuple[float, float, str]:
     return best
 
 
-def exact_at_float_speed(repeat: int) -> None:
+def exact_at_float_speed(repeat: int, baseline: str | None = None) -> None:
     """``synthesis domain`` (exact) against pycapacity (floats) on the same 6 x 9 polytope."""
     rng = random.Random(2026)
     A = [[rng.randint(-9, 9) for _ in range(9)] for _ in range(6)]
     limits = [10] * 9
-    wall, cpu, out = process([sys.executable, "-m", "synthesis", "domain", "--matrix", json.dumps(A),
-                              "--limits", json.dumps(limits), "--format", "json"], repeat)
+    command = [sys.executable, "-m", "synthesis", "domain", "--matrix", json.dumps(A),
+               "--limits", json.dumps(limits), "--format", "json"]
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min)")
+    wall, cpu, out = process(command, repeat)
     data = json.loads(out)
     print(f"{'synthesis domain, integer 6 x 9, numeric limits (process)':<58} {wall:8.3f} s  ({cpu:.3f} s CPU)")
     print(f"  {len(data['inequalities'])} hyperplanes, {len(data['vertices'])} vertices, exact")
+    if baseline:
+        with tempfile.TemporaryDirectory() as tmp:
+            bwall, bcpu, bout = process(command, repeat, code=checkout(baseline, Path(tmp)))
+        print(f"{'the same at ' + baseline + ' (process)':<58} {bwall:8.3f} s  ({bcpu:.3f} s CPU)")
+        print(f"  output {'byte for byte the same' if bout == out else 'DIFFERS'}; "
+              f"speed-up {bwall / wall:.2f}x wall, {bcpu / cpu:.2f}x CPU")
     if importlib.util.find_spec("pycapacity") is None:
         print("  pycapacity is not installed (pip install .[bench]): no comparison")
         return
@@ -98,8 +113,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--only-process", action="store_true", help="only the process comparison with pycapacity")
+    parser.add_argument("--baseline", metavar="REV", help="also run the process with the code at this git revision")
     args = parser.parse_args()
-    exact_at_float_speed(args.repeat)
+    exact_at_float_speed(args.repeat, args.baseline)
     if args.only_process:
         return
     rng = random.Random(2026)

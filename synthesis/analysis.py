@@ -45,7 +45,8 @@ from functools import cached_property
 
 import sympy
 
-from .exact import MatrixLike, as_matrix, domain_matrix, exact_linprog, is_zero, primitive_vector, signed_minors
+from .exact import (MatrixLike, as_matrix, domain_matrix, exact_linprog, has_positive_null_vector, is_zero,
+                    primitive_vector, signed_minors)
 from .io import InputError, exact_rows, exact_str, latex
 
 __all__ = ["Controllability", "Analysis", "analyze", "null_basis", "sign_flips"]
@@ -123,22 +124,34 @@ def _dead(N: sympy.ImmutableMatrix) -> tuple[int, ...]:
 
 
 def _positive_null_vector(A: sympy.ImmutableMatrix, N: sympy.ImmutableMatrix) -> tuple[tuple[int, ...], sympy.ImmutableMatrix | None, str | None]:
-    """k ≥ n + 2: the flipped drives and the positive null vector of the module's rule."""
+    """k ≥ n + 2: the flipped drives and the positive null vector of the module's rule.
+
+    When the senses as given admit a positive null vector (decided exactly,
+    without scipy), the vector is left None here: it is the least-sum one of
+    an exact linear programme, which :attr:`Analysis.normalized_null_vector`
+    solves on first use.
+    """
     n, k = A.shape
     dead = _dead(N)
     if dead:
         return (), None, f"not unidirectionally controllable: every null vector is zero on drive {', '.join(map(str, dead))}"
     if A.free_symbols:
         return (), None, f"the motor senses of a symbolic matrix with k = {k} > n + 1 are not determined; give tooth numbers"
-    x = exact_linprog([1] * k, eq=(A, sympy.zeros(n, 1)), bounds=[(1, None)] * k)
-    if x is not None:
-        return (), sympy.ImmutableMatrix(primitive_vector(x)), None
+    if has_positive_null_vector(A):
+        return (), None, None
     for t in itertools.count(1):
         v = N * sympy.Matrix([t**i for i in range(N.cols)])
         if all(x != 0 for x in v):
             flipped = tuple(j + 1 for j in range(k) if v[j] < 0)
             return flipped, sympy.ImmutableMatrix(primitive_vector([abs(x) for x in v])), None
     raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _least_positive_null_vector(A: sympy.ImmutableMatrix) -> sympy.ImmutableMatrix:
+    """The least-sum null vector of A with every entry ≥ 1 (an exact linear programme), made primitive."""
+    n, k = A.shape
+    x = exact_linprog([1] * k, eq=(A, sympy.zeros(n, 1)), bounds=[(1, None)] * k)
+    return sympy.ImmutableMatrix(primitive_vector(x))
 
 
 @dataclass(frozen=True)
@@ -159,11 +172,13 @@ class Analysis:
         senses as given are already normalised, or when ``why_not``).
     normalized_matrix : sympy.ImmutableMatrix or None
         A with the flipped columns negated (Eq. 17); None when ``why_not``.
-    normalized_null_vector : sympy.ImmutableMatrix or None
-        The null vector of ``normalized_matrix``, every entry positive.
     why_not : str or None
         Why no sign normalisation exists (a zero or undetermined μ entry,
         a dead drive, a symbolic A with k > n + 1); None when it exists.
+    positive : sympy.ImmutableMatrix or None
+        ``normalized_null_vector`` when it was found with the senses (μ, or
+        the first null vector free of zeros); None when it is still to be
+        solved for (k > n + 1 with no drive flipped) or there is none.
 
     Examples
     --------
@@ -183,8 +198,8 @@ class Analysis:
     dead_drives: tuple[int, ...]
     flipped_drives: tuple[int, ...]
     normalized_matrix: sympy.ImmutableMatrix | None
-    normalized_null_vector: sympy.ImmutableMatrix | None
     why_not: str | None = field(default=None)
+    positive: sympy.ImmutableMatrix | None = field(default=None, compare=False, repr=False)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -222,6 +237,17 @@ class Analysis:
         return f"as given; not sign-normalised: redefining drive {drives} makes the null vector positive (Eq. 17)"
 
     @cached_property
+    def normalized_null_vector(self) -> sympy.ImmutableMatrix | None:
+        """The null vector of ``normalized_matrix``, every entry positive; None when ``why_not``.
+
+        For k > n + 1 with the senses as given it is the least-sum null vector
+        with every entry ≥ 1 (an exact linear programme, solved on first use).
+        """
+        if self.why_not is not None:
+            return None
+        return self.positive if self.positive is not None else _least_positive_null_vector(self.structure_matrix)
+
+    @cached_property
     def pseudo_inverse(self) -> sympy.ImmutableMatrix:
         """A⁺ = Aᵀ(AAᵀ)⁻¹ of A as given (Eq. 11), computed on first use."""
         A = self.structure_matrix
@@ -242,7 +268,7 @@ class Analysis:
         k = self.shape[1]
         signs = sympy.diag(*[-1 if j in self.flipped_drives else 1 for j in range(1, k + 1)])
         N = sympy.ImmutableMatrix(signs * self.null_space)
-        return Analysis(self.normalized_matrix, N, self.dead_drives, (), self.normalized_matrix, self.normalized_null_vector)
+        return Analysis(self.normalized_matrix, N, self.dead_drives, (), self.normalized_matrix, None, self.normalized_null_vector)
 
     def to_dict(self) -> dict:
         """Plain JSON values: exact strings, the null space one vector a row."""
@@ -316,4 +342,4 @@ def analyze(A: Analysis | MatrixLike) -> Analysis:
     normalized = None
     if why_not is None:
         normalized = sympy.ImmutableMatrix(A * sympy.diag(*[-1 if j in flipped else 1 for j in range(1, k + 1)]))
-    return Analysis(A, N, _dead(N), flipped, normalized, positive, why_not)
+    return Analysis(A, N, _dead(N), flipped, normalized, why_not, positive)

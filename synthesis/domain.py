@@ -369,8 +369,14 @@ def _vertices(A, xi, planes, both_senses):
     # exactly when the corner takes every drive that pushes along that side and none against it
     masks = [(sum(1 << j for j in range(k) if d[j] > 0), sum(1 << j for j in range(k) if d[j] < 0)) for _, _, d in planes]
     numeric = all(x.is_Rational for x in xi)
-    columns = [[Fraction(int(A[r, j].p), int(A[r, j].q)) for r in range(n)] for j in range(k)]
-    limits = [Fraction(int(x.p), int(x.q)) for x in xi] if numeric else list(xi)
+    if numeric:  # Python integers: corner = (L A)(Q ξ) / (L Q), L and Q the denominators of A and ξ̂
+        L, Q = math.lcm(*(int(x.q) for x in A)), math.lcm(*(int(x.q) for x in xi))
+        M = [[int(A[r, j] * L) for j in range(k)] for r in range(n)]
+        high = [int(x * Q) for x in xi]
+        low = [-x if both_senses else 0 for x in high]
+    else:
+        columns = [[A[r, j] for r in range(n)] for j in range(k)]
+        limits = list(xi)
     out = []
     for bits in itertools.product((0, 1), repeat=k):
         corner = sum(1 << j for j in range(k) if bits[j])
@@ -381,9 +387,12 @@ def _vertices(A, xi, planes, both_senses):
         ]
         if len(tight) < n or not _full_rank([planes[p][0] for p in tight], n):
             continue
-        point = [sum((columns[j][r] * (limits[j] if bits[j] else (-limits[j] if both_senses else 0)) for j in range(k)),
-                     Fraction(0) if numeric else 0) for r in range(n)]
-        vertex = [sympy.Rational(v.numerator, v.denominator) if numeric else sympy.expand(v) for v in point]
+        if numeric:
+            corner_xi = [h if b else lo for b, h, lo in zip(bits, high, low)]
+            vertex = [sympy.Rational(sum(m * x for m, x in zip(row, corner_xi)), L * Q) for row in M]
+        else:
+            vertex = [sympy.expand(sum(columns[j][r] * (limits[j] if bits[j] else (-limits[j] if both_senses else 0))
+                                       for j in range(k))) for r in range(n)]
         out.append((bits, sympy.ImmutableMatrix(vertex)))
     if n == 2:
         probe = [sympy.Matrix(A * sympy.Matrix([1 if b else (-1 if both_senses else 0) for b in bits])) for bits, _ in out]

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from fractions import Fraction
 
 import sympy
 from sympy.polys.matrices import DomainMatrix
@@ -46,6 +47,7 @@ __all__ = [
     "primitive_vector",
     "signed_minors",
     "cofactor_normal",
+    "has_positive_null_vector",
     "exact_linprog",
 ]
 
@@ -218,6 +220,44 @@ def cofactor_normal(A_S: MatrixLike) -> list:
     if n == 1:
         return [sympy.Integer(1)]
     return [(-1) ** r * det(A_S[[q for q in range(n) if q != r], :]) for r in range(n)]
+
+
+def has_positive_null_vector(A: MatrixLike) -> bool:
+    """Whether a rational A has a null vector with every entry positive, decided exactly.
+
+    Such a vector exists when A x = 0, x ≥ 1 is feasible (scale any positive
+    one); with x = 1 + y that is A y = −A·1, y ≥ 0, which phase 1 of the
+    simplex method decides in fractions (Bland's rule, so it ends).  No
+    floats and no scipy: :func:`exact_linprog` is needed only for the
+    least-sum such vector itself.
+
+    >>> has_positive_null_vector([[1, -1, 0, 0], [0, 0, 1, -1]])
+    True
+    >>> has_positive_null_vector([[1, 1, 0, 0], [0, 0, 1, 1]])
+    False
+    """
+    A = sympy.Matrix(A)
+    n, k = A.shape
+    rows = [[Fraction(int(x.p), int(x.q)) for x in (sympy.Rational(y) for y in A.row(i))] for i in range(n)]
+    tableau = []  # [A_i | e_i | b_i] with b_i = -(A·1)_i made ≥ 0; the artificial variables k .. k+n-1 start basic
+    for i, row in enumerate(rows):
+        sign = -1 if sum(row) > 0 else 1
+        tableau.append([sign * x for x in row] + [Fraction(int(r == i)) for r in range(n)] + [-sign * sum(row)])
+    basis = list(range(k, k + n))
+    while True:
+        # phase 1 minimises the sum of the artificials: reduced cost of column j is c_j − Σ_{basic artificials} T_ij
+        reduced = [int(j >= k) - sum(t[j] for t, b in zip(tableau, basis) if b >= k) for j in range(k + n)]
+        enter = next((j for j, r in enumerate(reduced) if r < 0), None)
+        if enter is None:
+            return all(t[-1] == 0 for t, b in zip(tableau, basis) if b >= k)
+        _, _, r = min((t[-1] / t[enter], basis[i], i) for i, t in enumerate(tableau) if t[enter] > 0)
+        pivot = tableau[r][enter]
+        tableau[r] = [x / pivot for x in tableau[r]]
+        for i, t in enumerate(tableau):
+            if i != r and t[enter]:
+                f = t[enter]
+                tableau[i] = [x - f * y for x, y in zip(t, tableau[r])]
+        basis[r] = enter
 
 
 def exact_linprog(cost: Sequence, *, ub: tuple | None = None, eq: tuple | None = None,

@@ -26,13 +26,13 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+from typing import TYPE_CHECKING
 
-from ..arm import Arm
-from ..effector import rate_drives
 from ..io import InputError, parse_json, parse_number
-from ..spec import load_spec
-from ..workspace import plot_workspace
 from ._common import Progress, emit, to_json
+
+if TYPE_CHECKING:
+    from ..arm import Arm
 
 __all__ = ["add_end_effector_arguments", "run_end_effector"]
 
@@ -65,6 +65,11 @@ def run_end_effector(args: argparse.Namespace, A, arm: Arm) -> int:
     only) to ``args.out`` or stdout; ``--plot`` (with ``--over-workspace``)
     writes the plot.  Returns 0; bad input raises :class:`InputError`.
     """
+    # the dynamics (sympy.physics, numpy) load only when a size run rates the end effector
+    from ..effector import rate_drives
+    from ..spec import load_spec
+    from ..workspace import plot_workspace
+
     if args.accel is None or args.vel is None:
         raise InputError("end-effector sizing needs both --accel A_S and --vel V_S")
     if args.plot and args.over_workspace is None:

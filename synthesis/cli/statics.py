@@ -4,17 +4,19 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-
+from typing import TYPE_CHECKING
 
 from ..analysis import Analysis, analyze
 from ..domain import closed_form, torque_domain
 from ..io import InputError, parse_json, parse_matrix, parse_number
 from ..requirements import box_vertices, read_samples, vertex_torques
 from ..sizing import size_actuators
-from ..spec import MechanismSpec, load_spec
 from ..statics import statics_report
 from ._common import add_output, emit, to_json
 from ._dynamics import add_end_effector_arguments, run_end_effector
+
+if TYPE_CHECKING:
+    from ..spec import MechanismSpec
 
 
 def register(commands) -> None:
@@ -72,6 +74,8 @@ def read_matrix(args) -> Analysis:
     """The analysis of ``--matrix`` (JSON) or ``--spec`` (the one place it is read)."""
     if args.matrix is not None:
         return analyze(parse_matrix(args.matrix, "--matrix"))
+    from ..spec import load_spec  # the mechanism graph (networkx) loads only for a spec
+
     return spec_analysis(load_spec(args.spec), args)
 
 
@@ -200,6 +204,8 @@ def required_torques(args, n: int, spec: MechanismSpec | None = None) -> list:
 
 
 def run_size(args: argparse.Namespace) -> int:
+    from ..spec import load_spec  # the mechanism graph (networkx) loads only for a spec
+
     spec = load_spec(args.spec) if args.spec is not None else None
     analysis = analyze(parse_matrix(args.matrix, "--matrix")) if spec is None else spec_analysis(spec, args)
     if any(v is not None for v in (args.pose, args.accel, args.vel, args.over_workspace)):

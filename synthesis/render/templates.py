@@ -21,8 +21,10 @@ from __future__ import annotations
 
 import os
 from importlib import resources
+from typing import TYPE_CHECKING
 
-import jinja2
+if TYPE_CHECKING:
+    import jinja2
 
 __all__ = ["environment", "tex_escape", "render"]
 
@@ -57,6 +59,8 @@ def environment(templates: str | os.PathLike | None = None) -> jinja2.Environmen
     templates : path, optional
         A folder whose templates override the shipped ones of the same name.
     """
+    import jinja2  # loaded on the first render, not by every stage that can render
+
     loaders = []
     if templates is not None:
         loaders.append(jinja2.FileSystemLoader(os.fspath(templates)))
