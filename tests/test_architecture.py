@@ -238,3 +238,33 @@ def test_the_facade_names_resolve_lazily_to_their_stage():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.splitlines() == ["[]", "[] True"]
+
+
+def test_synthesis_domain_starts_without_the_heavy_libraries():
+    # issue 16 (exact at float speed): `synthesis domain --help` and a numeric run, k > n + 1 (whose
+    # positive null vector is decided exactly, without scipy's linprog), load no scipy, networkx or
+    # matplotlib; run in a fresh interpreter as the console script does, sys.modules read at exit
+    import json
+    import subprocess
+    import sys
+
+    code = (
+        "import runpy, sys\n"
+        "sys.argv = ['synthesis', *sys.argv[1:]]\n"
+        "try:\n"
+        "    runpy.run_module('synthesis', run_name='__main__')\n"
+        "except SystemExit as stop:\n"
+        "    assert not stop.code, stop.code\n"
+        "print(sorted({m.partition('.')[0] for m in sys.modules} & {'scipy', 'networkx', 'matplotlib'}))\n"
+    )
+    A = [[1, 0, 0, -1, 0], [0, 2, 0, -1, 1], [0, 0, 1, -1, -1]]  # (3, 1, 4, 3, 1) is a null vector
+    runs = {
+        "help": ["domain", "--help"],
+        "json": ["domain", "--matrix", json.dumps(A), "--limits", "[10, 10, 10, 10, 10]", "--format", "json"],
+        "text": ["domain", "--matrix", json.dumps(A), "--limits", "[1, 2, 3, 4, 5]"],
+    }
+    for what, argv in runs.items():
+        out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, check=True).stdout
+        assert out.splitlines()[-1] == "[]", what
+    assert '"senses": "as given, sign-normalised' in subprocess.run(
+        [sys.executable, "-m", "synthesis", *runs["json"]], capture_output=True, text=True, check=True).stdout

@@ -178,3 +178,27 @@ def test_small_kernel_rules_by_hand():
     assert cofactor_normal(sympy.Matrix(1, 0, [])) == [1]  # n = 1: any c spans the (empty) hyperplane
     assert signed_minors([[a, b]]) == [b, -a]  # a·b + b·(−a) = 0
     assert rank([[1, 2], [2, 4]]) == 1 and det([[2, 0], [0, R(1, 2)]]) == 1
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(1, 4).flatmap(lambda n: st.integers(n + 1, n + 3).flatmap(lambda k: st.lists(
+    st.lists(st.sampled_from([0, 0, 1, -1, 2, -3, 5, R(-7, 2)]), min_size=k, max_size=k), min_size=n, max_size=n))))
+def test_a_positive_null_vector_is_decided_as_the_linear_programme_finds(rows):
+    # the exact phase 1 against HiGHS (exact_linprog, whose answer is checked exactly): A x = 0, x ≥ 1
+    from synthesis.exact import has_positive_null_vector
+
+    k = len(rows[0])
+    x = exact_linprog([1] * k, eq=(rows, [0] * len(rows)), bounds=[(1, None)] * k)
+    assert has_positive_null_vector(rows) == (x is not None)
+    if x is not None:
+        assert all(v >= 1 for v in x) and sympy.Matrix(rows) * x == sympy.zeros(len(rows), 1)
+
+
+def test_positive_null_vectors_by_hand():
+    from synthesis.exact import has_positive_null_vector
+
+    assert has_positive_null_vector([[R(1024, 25), R(1024, 25), 0], [R(128, 25), 0, -24]]) is False  # Eq. 16: μ = (75, −75, 16)
+    assert has_positive_null_vector([[R(1024, 25), -R(1024, 25), 0], [R(128, 25), 0, -24]]) is True  # Eq. 17
+    assert has_positive_null_vector([[1, 1, 0, 0], [0, 0, 1, 1]]) is False  # issue 17: drives 1 and 3 redefined
+    assert has_positive_null_vector([[1, -1, 0, 0], [0, 1, -1, 0], [0, 0, 1, -1]]) is True
+    assert has_positive_null_vector([[1, 0, -1, 0], [0, 1, 0, 0]]) is False  # drive 2 is dead
