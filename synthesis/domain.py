@@ -149,22 +149,27 @@ def _integer_planes(A) -> list[tuple[list[int], tuple[int, ...], list[int]]]:
 
 def _full_rank(rows: list[list[int]], n: int) -> bool:
     """Whether integer rows have rank n: modulo a large prime first (a rank n there is a
-    rank n over the rationals), exactly over the rationals only when that fails."""
+    rank n over the rationals), exactly over the rationals only when that fails.
+
+    The rows join an echelon basis one at a time (each reduced by the basis so far),
+    so that the work stops at the n-th independent row.
+    """
     p = (1 << 61) - 1
-    m = [[x % p for x in row] for row in rows]
-    rank = 0
-    for col in range(n):
-        pivot = next((i for i in range(rank, len(m)) if m[i][col]), None)
-        if pivot is None:
-            continue
-        m[rank], m[pivot] = m[pivot], m[rank]
-        inverse = pow(m[rank][col], -1, p)
-        for i in range(rank + 1, len(m)):
-            if m[i][col]:
-                f = m[i][col] * inverse % p
-                m[i] = [(a - f * b) % p for a, b in zip(m[i], m[rank])]
-        rank += 1
-    return rank == n or domain_matrix(sympy.Matrix(rows)).rank() == n
+    basis: dict[int, list[int]] = {}  # leading column -> row, leading entry 1
+    for row in rows:
+        v = [x % p for x in row]
+        for col in range(n):
+            if not v[col]:
+                continue
+            if col not in basis:
+                inverse = pow(v[col], -1, p)
+                basis[col] = [x * inverse % p for x in v]
+                break
+            f = v[col]
+            v = [(a - f * b) % p for a, b in zip(v, basis[col])]
+        if len(basis) == n:
+            return True
+    return domain_matrix(sympy.Matrix(rows)).rank() == n
 
 
 @dataclass(frozen=True)
