@@ -1,9 +1,12 @@
 """The paper's derivation for one design, as a report (Sec. 3–7).
 
 From a mechanism spec: the graph and the functional sketch of its mechanism,
-the structure matrix in tooth numbers (Eq. 15), its numeric value (Eq. 16),
-the sign-normalised form with its null vector (Eq. 17), the available
-joint-torque domain (Eq. 19, 23) with its plots (Fig. 8 and 9 style), the
+the structure matrix in tooth numbers (Eq. 15) and in gear-stage ratios
+ρ_{j,s} with a legend from each ratio to its teeth, its numeric value
+(Eq. 16), the sign-normalised form with its null vector (Eq. 17), the
+available joint-torque domain numerically (Eq. 19, 23) with its plots
+(Fig. 8 and 9 style) and symbolically in the ratios, by the named minors of
+Eq. 22–24 with their "where" block, the
 actuator sizing for the spec's required torques (Eq. 25), the end-effector
 sizing (Eq. 26–44) when the spec has an ``[arm]`` and a pose, and the
 fail-safe table (Sec. 7).  A report folder holds::
@@ -19,12 +22,15 @@ same bytes.
 References
 ----------
 Chang & Tsai 1993: Eq. 15–17 (A(N), A, the sign-normalised A), Eq. 19 and 23
-(the torque domain, Fig. 8 and 9), Eq. 25 (sizing), Eq. 26–44 (end-effector
+(the torque domain, Fig. 8 and 9), Eq. 22–24 (its boundary by the minors of
+A), Eq. 25 (sizing), Eq. 26–44 (end-effector
 sizing), Sec. 7 (fail-safe).
 
 See Also
 --------
 synthesis.spec : the spec read, and its cached Analysis.
+synthesis.kinematics : the stage ratios and A in ratios.
+synthesis.domain : :func:`~synthesis.domain.closed_form`, the named minors.
 synthesis.domain, synthesis.sizing, synthesis.effector, synthesis.failsafe :
     the stages whose results the report shows.
 synthesis.render : LaTeX, DOT, figures and templates the report is written with.
@@ -45,19 +51,71 @@ from .domain import torque_domain
 from .dynamics import terms_at_pose
 from .effector import derivation_latex, end_effector_ratings
 from .failsafe import failsafe
+from .catalog import where_lines
+from .domain import ClosedForm, closed_form
 from .io import InputError, atomic_directory, exact_rows, exact_str, latex
-from .kinematics import singular_drives
+from .kinematics import singular_drives, stage_ratios, structure_matrix_ratios, tooth_symbol
+from .minors import name_latex
 from .render.figures import figure_bytes, plot_actuator_box, plot_domain
 from .sizing import size_actuators
 from .sketch import sketch_svg
 from .spec import MechanismSpec, load_spec
 from .render.templates import render
 
-__all__ = ["report_data", "build_report"]
+__all__ = ["report_data", "build_report", "ratio_domain"]
 
 
-def _latex(M) -> str:
-    return latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="")
+def _latex(M, names: dict | None = None) -> str:
+    return latex(sympy.Matrix(M), mat_str="bmatrix", mat_delim="", symbol_names=names or {})
+
+
+def _named_latex(x: sympy.Expr) -> str:
+    """LaTeX of an expression in names, ratios, ``tau`` and ``xi`` (:func:`synthesis.minors.name_latex`)."""
+    return latex(x, symbol_names={s: name_latex(s) for s in sympy.sympify(x).free_symbols})
+
+
+def ratio_domain(form: ClosedForm, values: dict) -> list[dict]:
+    """The closed form of Eq. 22–24 as inequalities lower ≤ c·τ ≤ upper, ordered at a design.
+
+    For k = n + 1 each hyperplane of ``form`` (by named minors) bounds c·τ
+    between (c·A_i) ξ̂_i and (c·A_j) ξ̂_j.  At the design's ratios
+    ``values`` (symbol → number) each plane is turned so that its first
+    non-zero normal entry is positive, as in Eq. 19, and the negative bound
+    is written first; in Eq. 17's senses (μ > 0) the two have opposite signs.
+    Numbers put in give, up to a positive factor, the inequality of Eq. 19.
+
+    Parameters
+    ----------
+    form : ClosedForm
+        :func:`synthesis.domain.closed_form` of A in ratios, k = n + 1.
+    values : dict
+        The value of every ratio at the design.
+
+    Returns
+    -------
+    list of dict
+        Per hyperplane: ``omitted`` (i, j) and ``lower``, ``expression``,
+        ``upper`` by name, as sympy expressions and as LaTeX (``*_latex``).
+
+    Examples
+    --------
+    >>> r = sympy.symbols("r", positive=True)
+    >>> row = ratio_domain(closed_form([[1, -1, 0], [r, 0, -1]]), {r: 2})[2]
+    >>> row["omitted"], row["lower"], row["expression"], row["upper"]
+    ((2, 3), -r*xi2, r*tau1 - tau2, xi3)
+    """
+    rows = []
+    for plane in form:
+        first = next(x for x in plane.normal if x.xreplace(values) != 0)
+        turn = 1 if first.xreplace(values) > 0 else -1
+        bounds = [(turn * d).xreplace(values) for d in plane.bounds()]
+        named = [turn * b for b in plane.bounds(named=True)]
+        lower, upper = named if bounds[0] < 0 else named[::-1]
+        expression = turn * plane.expression(named=True)
+        rows.append({"omitted": plane.omitted, "lower": lower, "expression": expression, "upper": upper,
+                     **{f"{key}_latex": _named_latex(x) for key, x in
+                        (("lower", lower), ("expression", expression), ("upper", upper))}})
+    return rows
 
 
 def report_data(spec: MechanismSpec) -> dict:
@@ -78,6 +136,10 @@ def report_data(spec: MechanismSpec) -> dict:
     ([['1', '1', '0'], ['-2', '0', '1']], ['1', '-1', '2'], [2])
     >>> [exact_str(x) for x in data["sizing"].actuator_limits]
     ['1', '3/2', '3']
+    >>> data["structure_matrix_ratios"], data["ratio_legend"][0]["teeth"], data["ratio_legend"][0]["value"]
+    ([['1', '1', '0'], ['-rho1_1', '0', '1']], 'N2/N1', '2')
+    >>> [(b["lower"], b["expression"], b["upper"]) for b in data["ratio_domain"]][2]
+    ('-rho1_1*xi2', 'rho1_1*tau1 + tau2', 'xi3')
     """
     symbolic = spec.structure_matrix()
     given = spec.analysis  # the one analysis of the spec's A (Eq. 16), handed on below
@@ -99,17 +161,43 @@ def report_data(spec: MechanismSpec) -> dict:
         terms = terms_at_pose(spec.arm_model, list(requirements.pose))
         ratings = end_effector_ratings(analysis, terms, requirements.accel, requirements.vel)
     box = None if requirements.box is None else list(requirements.box)
+    ratios = stage_ratios(spec.mechanism)
+    R = structure_matrix_ratios(spec.mechanism, symbolic)
+    values = {r.symbol: r.teeth.xreplace({tooth_symbol(w): v for w, v in spec.teeth.items()}) for r in ratios}
+    # A in ratios with the motor senses of Eq. 17: the columns of the redefined drives negated
+    flips = sympy.diag(*[-1 if j in given.flipped_drives else 1 for j in range(1, k + 1)])
+    form = closed_form(R * flips)
+    definitions = {r.symbol: r.teeth for r in ratios} | form.definitions
+    names = {r.symbol: r.latex for r in ratios}
     return {
         "title": spec.name or spec.pattern.name,
         "pattern": spec.pattern,
         "symbolic": exact_rows(symbolic),
         "symbolic_latex": _latex(symbolic),
+        "structure_matrix_ratios": exact_rows(R),
+        "structure_matrix_ratios_latex": _latex(R, names),
+        "ratio_legend": [
+            {"ratio": str(r.symbol), "latex": r.latex, "teeth": exact_str(r.teeth), "teeth_latex": latex(r.teeth),
+             "value": exact_str(values[r.symbol]), "value_latex": latex(values[r.symbol]),
+             "idlers": list(r.idlers), "idlers_latex": ", ".join(latex(tooth_symbol(w)) for w in r.idlers)}
+            for r in ratios
+        ],
+        "closed_form": form,
+        "ratio_domain": [
+            {**row, **{key: exact_str(row[key]) for key in ("lower", "expression", "upper")},
+             "omitted": list(row["omitted"])}
+            for row in ratio_domain(form, values)
+        ],
+        "definitions": {str(x): exact_str(v) for x, v in definitions.items()},
+        "where": [(name_latex(x), where_lines(v)) for x, v in definitions.items()],
         "numeric": exact_rows(A),
         "numeric_latex": _latex(A),
         "null_vector": [exact_str(m) for m in given.null_vector],
         "flipped": list(given.flipped_drives),
         "normalized": exact_rows(An),
         "normalized_latex": _latex(An),
+        "normalized_ratios": exact_rows(R * flips),
+        "normalized_ratios_latex": _latex(R * flips, names),
         "normalized_null_vector": [exact_str(m) for m in analysis.null_vector],
         "singular": list(singular_drives(A)),
         "analysis": analysis,
