@@ -47,12 +47,11 @@ import sympy
 from .render.dot import render_dot
 from .render.latex import compile_latex
 from .diagrams import to_dot
-from .domain import torque_domain
+from .domain import ClosedForm, closed_form, torque_domain
 from .dynamics import terms_at_pose
 from .effector import derivation_latex, end_effector_ratings
 from .failsafe import failsafe
 from .catalog import where_lines
-from .domain import ClosedForm, closed_form
 from .io import InputError, atomic_directory, exact_rows, exact_str, latex
 from .kinematics import singular_drives, stage_ratios, structure_matrix_ratios, tooth_symbol
 from .minors import name_latex
@@ -121,6 +120,21 @@ def ratio_domain(form: ClosedForm, values: dict) -> list[dict]:
 def report_data(spec: MechanismSpec) -> dict:
     """Every result of the report, as plain values for the templates.
 
+    Returns
+    -------
+    dict
+        A(N) (``symbolic``, Eq. 15), A (``numeric``, Eq. 16) and its
+        sign-normalised form (``normalized``, Eq. 17) with their null
+        vectors, the analysis, domain (Eq. 19), sizing, ratings and
+        fail-safe results; in stage ratios ``structure_matrix_ratios`` and
+        ``normalized_ratios`` (Eq. 17's senses), ``ratio_legend`` (per ratio
+        its teeth, value and simple idlers), ``closed_form``
+        (:class:`~synthesis.domain.ClosedForm` in Eq. 17's senses),
+        ``ratio_domain`` (:func:`ratio_domain`, exact strings and LaTeX),
+        ``definitions`` (name → exact string: ratios to teeth, minors to
+        ratios) and ``where`` (their LaTeX lines).  Every ``*_latex`` key is
+        the LaTeX beside its value.
+
     Raises
     ------
     InputError
@@ -161,21 +175,47 @@ def report_data(spec: MechanismSpec) -> dict:
         terms = terms_at_pose(spec.arm_model, list(requirements.pose))
         ratings = end_effector_ratings(analysis, terms, requirements.accel, requirements.vel)
     box = None if requirements.box is None else list(requirements.box)
-    ratios = stage_ratios(spec.mechanism)
-    R = structure_matrix_ratios(spec.mechanism, symbolic)
-    values = {r.symbol: r.teeth.xreplace({tooth_symbol(w): v for w, v in spec.teeth.items()}) for r in ratios}
-    # A in ratios with the motor senses of Eq. 17: the columns of the redefined drives negated
-    flips = sympy.diag(*[-1 if j in given.flipped_drives else 1 for j in range(1, k + 1)])
-    form = closed_form(R * flips)
-    definitions = {r.symbol: r.teeth for r in ratios} | form.definitions
-    names = {r.symbol: r.latex for r in ratios}
     return {
         "title": spec.name or spec.pattern.name,
         "pattern": spec.pattern,
         "symbolic": exact_rows(symbolic),
         "symbolic_latex": _latex(symbolic),
+        "numeric": exact_rows(A),
+        "numeric_latex": _latex(A),
+        "null_vector": [exact_str(m) for m in given.null_vector],
+        "flipped": list(given.flipped_drives),
+        "normalized": exact_rows(An),
+        "normalized_latex": _latex(An),
+        "normalized_null_vector": [exact_str(m) for m in analysis.null_vector],
+        "singular": list(singular_drives(A)),
+        "analysis": analysis,
+        "domain": torque_domain(analysis),
+        "sizing": sizing,
+        "limits": limits,
+        "box": box,
+        "ratings": ratings,
+        "failsafe": failsafe(analysis, limits),
+        **_ratio_data(spec, symbolic, given.flipped_drives),
+    }
+
+
+def _ratio_data(spec: MechanismSpec, symbolic: sympy.Matrix, flipped: tuple[int, ...]) -> dict:
+    """The report's keys in stage ratios: A (as given and in Eq. 17's senses, the columns of the
+    ``flipped`` drives negated), the legend to teeth, and the domain by named minors with its
+    definitions (ratios first) and their "where" lines."""
+    ratios = stage_ratios(spec.mechanism)
+    R = structure_matrix_ratios(spec.mechanism, symbolic)
+    R17 = R * sympy.diag(*[-1 if j in flipped else 1 for j in range(1, R.cols + 1)])
+    teeth = {tooth_symbol(w): v for w, v in spec.teeth.items()}
+    values = {r.symbol: r.teeth.xreplace(teeth) for r in ratios}
+    form = closed_form(R17)
+    definitions = {r.symbol: r.teeth for r in ratios} | form.definitions
+    names = {r.symbol: r.latex for r in ratios}
+    return {
         "structure_matrix_ratios": exact_rows(R),
         "structure_matrix_ratios_latex": _latex(R, names),
+        "normalized_ratios": exact_rows(R17),
+        "normalized_ratios_latex": _latex(R17, names),
         "ratio_legend": [
             {"ratio": str(r.symbol), "latex": r.latex, "teeth": exact_str(r.teeth), "teeth_latex": latex(r.teeth),
              "value": exact_str(values[r.symbol]), "value_latex": latex(values[r.symbol]),
@@ -190,23 +230,6 @@ def report_data(spec: MechanismSpec) -> dict:
         ],
         "definitions": {str(x): exact_str(v) for x, v in definitions.items()},
         "where": [(name_latex(x), where_lines(v)) for x, v in definitions.items()],
-        "numeric": exact_rows(A),
-        "numeric_latex": _latex(A),
-        "null_vector": [exact_str(m) for m in given.null_vector],
-        "flipped": list(given.flipped_drives),
-        "normalized": exact_rows(An),
-        "normalized_latex": _latex(An),
-        "normalized_ratios": exact_rows(R * flips),
-        "normalized_ratios_latex": _latex(R * flips, names),
-        "normalized_null_vector": [exact_str(m) for m in analysis.null_vector],
-        "singular": list(singular_drives(A)),
-        "analysis": analysis,
-        "domain": torque_domain(analysis),
-        "sizing": sizing,
-        "limits": limits,
-        "box": box,
-        "ratings": ratings,
-        "failsafe": failsafe(analysis, limits),
     }
 
 
