@@ -17,6 +17,8 @@ import json
 import math
 import tempfile
 import tomllib
+import warnings
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
@@ -140,6 +142,22 @@ def test_json_options_never_crash(command, option, valid, rest, data):
 @given(text=st.text(max_size=30))
 def test_json_options_take_any_text(command, option, valid, rest, text):
     check([command, *rest, option, text], ".svg" if "svg" in rest else ".txt")
+
+
+@pytest.mark.parametrize("box, code", [("[1e300, 1]", 0), ("[1.7e308, 5]", 2), ("[1e300, 1, 1]", 0), ("[1.7e308, 1, 1]", 2)])
+def test_a_box_at_the_float_range_draws_or_says_why(box, code):
+    """Near 1e308 twice the box overflows a float: one line and exit 2, never numpy's warnings on stderr."""
+    A3 = [[40, -40, 0, 1], [5, 0, -24, 1], [1, 2, 3, -9]]
+    matrix, limits = (A, "[10, 12, 6]") if box.count(",") == 1 else (A3, "[10, 12, 6, 5]")
+    with tempfile.TemporaryDirectory() as folder, warnings.catch_warnings():
+        warnings.simplefilter("always")  # a warning shown once per process would hide behind test order
+        got, err = run(["domain", "--matrix", dump(matrix), "--limits", limits, "--box", box, "--format", "svg"],
+                       Path(folder) / "d.svg")
+        assert (got, len(err.splitlines())) == (code, 0 if code == 0 else 1), err
+        if code == 2:
+            assert err.startswith("synthesis domain: error: the required box (") and "too large to draw" in err
+        else:
+            assert ET.parse(Path(folder) / "d.svg").getroot().tag.endswith("svg")
 
 
 # the simulation runs for seconds when the input is valid: a few examples, marked slow

@@ -23,8 +23,10 @@ from __future__ import annotations
 import io
 import itertools
 from collections.abc import Sequence
+import warnings
 
 import matplotlib
+import numpy
 
 matplotlib.use("Agg")
 
@@ -91,7 +93,7 @@ def plot_domain(A, limits: Sequence, box: Sequence | None = None) -> Figure:
                 if all(abs(x - bound) <= 1e-9 * max(1.0, abs(bound)) for x in value):
                     ax.annotate(_edge_label(qs, side), ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2), fontsize=8, ha="center")
     if box is not None:
-        t1, t2 = (float(t) for t in box)
+        t1, t2 = _drawable(box)
         ax.add_patch(plt.Rectangle((-t1, -t2), 2 * t1, 2 * t2, fill=False, linestyle="--", edgecolor="#c0392b", label="required"))
     ax.axhline(0, color="grey", linewidth=0.5)
     ax.axvline(0, color="grey", linewidth=0.5)
@@ -136,6 +138,14 @@ def facet_polygons(points: Sequence[Sequence[float]]) -> list[list[list[float]]]
     return polygons
 
 
+def _drawable(box: Sequence) -> list[float]:
+    """The box |τ_i| ≤ T_i in floats, refused when its width overflows a float."""
+    T = [float(t) for t in box]
+    if not numpy.isfinite([2 * t for t in T]).all():
+        raise InputError(f"the required box ({', '.join(f'{t:.3g}' for t in T)}) is too large to draw (twice it overflows a float)")
+    return T
+
+
 def _plot_3d(domain, box: Sequence | None) -> Figure:
 
     pts = [[float(x) for x in v] for v in domain.vertices]
@@ -145,7 +155,7 @@ def _plot_3d(domain, box: Sequence | None) -> Figure:
     ax.add_collection3d(Poly3DCollection(faces, facecolor="#dbe8f5", edgecolor="#1f4e79", linewidth=0.3, alpha=0.5))
     ax.scatter(*zip(*pts), color="#1f4e79", s=6)
     if box is not None:
-        T = [float(t) for t in box]
+        T = _drawable(box)
         corners = list(itertools.product(*[(-t, t) for t in T]))
         for a, b in itertools.combinations(corners, 2):
             if sum(x != y for x, y in zip(a, b)) == 1:
@@ -226,13 +236,18 @@ def figure_bytes(fig: Figure, fmt: str) -> bytes:
     >>> figure_bytes(fig, "svg")[:5]
     b'<?xml'
     """
-    buf = io.BytesIO()
-    if fmt == "svg":
-        with matplotlib.rc_context({"svg.hashsalt": "synthesis"}):
-            fig.savefig(buf, format="svg", metadata={"Date": None})
-    elif fmt == "png":
-        fig.savefig(buf, format="png", metadata={"Software": None}, dpi=100)
-    else:
+    if fmt not in ("svg", "png"):
         raise InputError(f"plots are svg or png, not {fmt!r}")
+    buf = io.BytesIO()
+    # a box or limits near the float range (1e300) overflow matplotlib's
+    # transforms and tick locator: the picture is drawn as it comes, without
+    # numpy's warnings on stderr (the command's output is one line at most)
+    with warnings.catch_warnings(), numpy.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        if fmt == "svg":
+            with matplotlib.rc_context({"svg.hashsalt": "synthesis"}):
+                fig.savefig(buf, format="svg", metadata={"Date": None})
+        else:
+            fig.savefig(buf, format="png", metadata={"Software": None}, dpi=100)
     plt.close(fig)
     return buf.getvalue()
