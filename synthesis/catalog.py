@@ -40,7 +40,7 @@ from .diagrams import to_dot
 from .domain import limit_symbols
 from .io import InputError, NaturalLatexPrinter, atomic_directory, exact_rows, exact_str, latex
 from .kinematics import stage_ratios, structure_matrix, structure_matrix_ratios
-from .minors import MinorForm, minor_form, name_latex
+from .minors import MinorForm, maximal_by_cofactors, minor_form, name_latex
 from .patterns import Pattern, admissible_patterns, family_latex
 from .sketch import sketch_svg
 from .failsafe import failsafe
@@ -50,7 +50,7 @@ from .render.latex import compile_latex
 from .render.templates import render
 
 __all__ = ["catalog_entry", "build_catalog", "catalog_schema", "least_coupled",
-           "where_lines"]
+           "where_lines", "names_latex", "NAMES_LATEX"]
 
 #: Fixed dates, so that the PDFs of pdflatex and of Graphviz's cairo are the
 #: same bytes on every run.
@@ -99,15 +99,55 @@ def _catalog_name(s: sympy.Symbol) -> str:
 
 
 def _latex(x: sympy.Expr) -> str:
-    r"""LaTeX of a catalog expression; a Min or Max as ``\min(a, b)``.
+    r"""LaTeX of a catalog expression; a Min or Max as ``\min(a, b)``, an Abs as ``|a|``.
 
     >>> _latex(sympy.Min(*sympy.symbols("D1 xi2"), evaluate=False))
     '\\min(\\Delta_1, \\hat\\xi_2)'
+    >>> _latex(-sympy.Abs(sympy.Symbol("D1")) * sympy.Symbol("xi3"))
+    '- |\\Delta_1| \\hat\\xi_3'
     """
     if isinstance(x, (sympy.Min, sympy.Max)):
         name = "\\min" if isinstance(x, sympy.Min) else "\\max"
         return name + "(" + ", ".join(_latex(a) for a in x.args) + ")"
-    return latex(x, symbol_names={s: _catalog_name(s) for s in x.free_symbols})
+    bars = {a: sympy.Symbol(f"abs_{a.args[0]}") for a in x.atoms(sympy.Abs)}
+    names = {s: _catalog_name(s) for s in x.free_symbols} | {v: f"|{_catalog_name(a.args[0])}|" for a, v in bars.items()}
+    return latex(x.xreplace(bars), symbol_names=names)
+
+
+def _tight(tex: str) -> str:
+    r"""LaTeX without the spaces TeX ignores (all but those between a control word and a letter).
+
+    >>> _tight(r"- \sigma_1 \sigma_2 (\Delta_1 \tau_1 - a b) & \cdot x")
+    '-\\sigma_1\\sigma_2(\\Delta_1\\tau_1-a b)&\\cdot x'
+    """
+    return re.sub(r" +(?![a-zA-Z])|(?<![a-zA-Z]) +", "", tex)
+
+
+#: The LaTeX of the catalog's names (those of :func:`name_latex`), as (pattern, template):
+#: the first pattern that matches a whole name gives its LaTeX, the template with ``$1``,
+#: ``$2`` replaced by the pattern's groups.
+NAMES_LATEX = (
+    (r"rho(\d+)_(\d+)", r"\rho_{$1,$2}"),
+    (r"D_?(\d)", r"\Delta_$1"),
+    (r"D_?(.+)", r"\Delta_{$1}"),
+    (r"M(\d+)_(\d)", r"\Delta^{($1)}_$2"),
+    (r"M(\d+)_(.+)", r"\Delta^{($1)}_{$2}"),
+)
+
+
+def names_latex(name: str) -> str | None:
+    r"""A name's LaTeX by :data:`NAMES_LATEX`, or None when no pattern matches.
+
+    >>> names_latex("rho2_3"), names_latex("M1_24"), names_latex("D_1_12"), names_latex("N3")
+    ('\\rho_{2,3}', '\\Delta^{(1)}_{24}', '\\Delta_{1_12}', None)
+    """
+    for pattern, template in NAMES_LATEX:
+        match = re.fullmatch(pattern, name)
+        if match:
+            for g, value in enumerate(match.groups(), start=1):
+                template = template.replace(f"${g}", value)
+            return template
+    return None
 
 
 #: Visible characters of a displayed line of catalog.tex (10 pt, A4, 2 cm margins).
@@ -146,20 +186,24 @@ def where_lines(expr: sympy.Expr, width: int = LINE_WIDTH) -> list[str]:
     return lines
 
 
-def _inequality(normal, lower, upper, **extra) -> dict:
-    """One boundary inequality by named minors, as sympy strings and as LaTeX."""
+def _inequality(normal, lower, upper, *, scale: sympy.Expr = sympy.Integer(1), **extra) -> dict:
+    """One boundary inequality, lower ≤ scale·(normal·τ) ≤ upper, by named minors, as sympy strings and as LaTeX."""
     tau = sympy.symbols(f"tau_1:{len(normal) + 1}")
     expression = sum(c * t for c, t in zip(normal, tau))
     plain = {t: sympy.Symbol(str(t).replace("_", "")) for t in tau}
+    if scale == 1 or isinstance(expression, sympy.Mul) or expression.is_Symbol:
+        expression_latex = _latex(scale * expression)
+    else:
+        expression_latex = f"{_latex(scale)} ({_latex(expression)})"
     return {
         **extra,
         "normal": [exact_str(c) for c in normal],
-        "expression": exact_str(expression.xreplace(plain)),
+        "expression": exact_str(scale * expression.xreplace(plain)),
         "lower": exact_str(lower),
         "upper": exact_str(upper),
-        "expression_latex": _latex(expression),
-        "lower_latex": _latex(lower),
-        "upper_latex": _latex(upper),
+        "expression_latex": _tight(expression_latex),
+        "lower_latex": _tight(_latex(lower)),
+        "upper_latex": _tight(_latex(upper)),
     }
 
 
@@ -173,12 +217,26 @@ def _senses(signs: list[str]) -> list[sympy.Expr]:
     ]
 
 
-def _ordered(a: sympy.Expr, b: sympy.Expr, sa: str, sb: str) -> tuple[sympy.Expr, sympy.Expr]:
-    """The lower and the upper of two bounds of opposite signs (``sa``, ``sb``
-    their signs); Min and Max (unevaluated) where the signs are not known."""
+def _paper_form(plane, sigma: list, mu: list, signs: dict) -> tuple:
+    """(lower, upper, scale) of the hyperplane that omits drives i and j (Eq. 23, μ > 0).
+
+    c·τ lies between a = σ_i (c·A_i) ξ̂_i and b = σ_j (c·A_j) ξ̂_j, one negative and
+    one positive.  Where their signs are known the bounds are (b, a) or (a, b) and
+    the scale is 1.  Otherwise the paper's form: with s = sign(a) = σ_i σ_j (c·A_i)/μ_j
+    (c·A_i = ±|A_j| and μ_j = ±|A_j|, so the ratio is ±1),
+
+        −|c·A_j| ξ̂_j ≤ s (c·τ) ≤ |c·A_i| ξ̂_i.
+    """
+    sign = lambda x: _sign(x, signs)  # noqa: E731 - the sign of a product of named minors
+    (i, j), (di, dj) = plane.omitted, plane.coefficients
+    xi = limit_symbols(len(sigma))
+    a, b = sigma[i - 1] * di * xi[i - 1], sigma[j - 1] * dj * xi[j - 1]
+    sa, sb = sign(a), sign(b)
     if "-" in (sa, sb) or "+" in (sa, sb):
-        return (a, b) if sa == "-" or sb == "+" else (b, a)
-    return sympy.Min(a, b, evaluate=False), sympy.Max(a, b, evaluate=False)
+        return ((a, b) if sa == "-" or sb == "+" else (b, a)) + (sympy.Integer(1),)
+    scale = sigma[i - 1] * sigma[j - 1] * di / mu[j - 1]
+    size = lambda d: d if sign(d) == "+" else -d if sign(d) == "-" else sympy.Abs(d)  # noqa: E731
+    return -size(dj) * xi[j - 1], size(di) * xi[i - 1], scale
 
 
 def _facet_bound(terms: list, pick: str) -> sympy.Expr:
@@ -202,15 +260,16 @@ def _first_sign(normal: tuple, form: MinorForm, signs: dict) -> int:
     return -1 if form.expand(first).could_extract_minus_sign() else 1
 
 
-def _boundary(form: MinorForm, signs: dict, k: int, sigma: list | None) -> list[dict]:
+def _boundary(form: MinorForm, signs: dict, k: int, sigma: list | None, mu: list | None) -> list[dict]:
     """The symbolic boundary of the available joint-torque domain, by named minors.
 
     For k = n+1, Eq. 23 with the motor senses of Eq. 17 (μ > 0): on the
     hyperplane that omits drives i and j, c·τ lies between σ_i (c·A_i) ξ̂_i
     and σ_j (c·A_j) ξ̂_j, one bound negative and one positive (``sigma``,
-    from :func:`_senses`); where their signs depend on the tooth numbers the
-    bounds are written with Min and Max.  For k > n+1, every facet of D̂ in
-    the senses of the basic mechanism.
+    from :func:`_senses`); where their signs depend on the tooth numbers, the
+    paper's form −|c·A_j| ξ̂_j ≤ s (c·τ) ≤ |c·A_i| ξ̂_i with s a product of senses
+    (:func:`_paper_form`).  For k > n+1, every facet of D̂ in the senses of the
+    basic mechanism.
     """
     xi = limit_symbols(k)
     sign = lambda x: _sign(x, signs)  # noqa: E731 - the sign of a product of named minors
@@ -222,9 +281,8 @@ def _boundary(form: MinorForm, signs: dict, k: int, sigma: list | None) -> list[
             out.append(_inequality([flip * c for c in plane.normal], _facet_bound(terms, "-"),
                                    _facet_bound(terms, "+"), spanning=list(plane.spanning)))
             continue
-        (i, j), (di, dj) = plane.omitted, plane.coefficients
-        a, b = sigma[i - 1] * di * xi[i - 1], sigma[j - 1] * dj * xi[j - 1]
-        out.append(_inequality(plane.normal, *_ordered(a, b, sign(a), sign(b)), omitted=[i, j]))
+        lower, upper, scale = _paper_form(plane, sigma, mu, signs)
+        out.append(_inequality(plane.normal, lower, upper, scale=scale, omitted=list(plane.omitted)))
     return out
 
 
@@ -282,21 +340,21 @@ def catalog_entry(pattern: Pattern) -> dict:
     R = structure_matrix_ratios(mechanism, A)
     form = minor_form(R)
     n, k = A.shape
-    definitions = {r.symbol: r.teeth for r in ratios} | form.definitions
+    definitions = {r.symbol: r.teeth for r in ratios} | maximal_by_cofactors(form, R)
     signs = {name: {"+": 1, "-": -1}.get(_sign(x)) for name, x in form.definitions.items()}
     where = [(name_latex(x), where_lines(v)) for x, v in definitions.items()]
     data = pattern.to_dict()
     data["index"] = pattern.index
     data["structure_matrix"] = exact_rows(A)
-    data["structure_matrix_latex"] = latex(A, mat_str="bmatrix", mat_delim="")
+    data["structure_matrix_latex"] = _tight(latex(A, mat_str="bmatrix", mat_delim=""))
     data["structure_matrix_ratios"] = exact_rows(R)
-    data["structure_matrix_ratios_latex"] = latex(
-        R, mat_str="bmatrix", mat_delim="", symbol_names={r.symbol: r.latex for r in ratios})
+    data["structure_matrix_ratios_latex"] = _tight(latex(
+        R, mat_str="bmatrix", mat_delim="", symbol_names={r.symbol: r.latex for r in ratios}))
     data["definitions"] = {str(x): exact_str(v) for x, v in definitions.items()}
-    data["definitions_latex"] = {str(x): name for x, (name, _) in zip(definitions, where)}
+    data["definitions_latex"] = {str(x): name for x, (name, _) in zip(definitions, where) if names_latex(str(x)) != name}
     data["gear_wheels"] = len({w for d in mechanism.meshes() for w in (d["wheel_p"], d["wheel_q"])})
     data["motors_on_moving_links"] = sum(1 for mount, _ in mechanism.actuators if mount != "L0")
-    sigma = None
+    sigma = mu = None
     if k == n + 1:
         mu = list(form.null_vector())
         first = _first_sign(mu, form, signs)  # the sign rule of statics.null_vector
@@ -312,7 +370,7 @@ def catalog_entry(pattern: Pattern) -> dict:
     else:
         data.update(null_space_dimension=null_space(R).cols, null_vector=None, null_vector_signs=None,
                     senses=None, senses_latex=None)
-    data["boundary"] = _boundary(form, signs, k, sigma)
+    data["boundary"] = _boundary(form, signs, k, sigma, mu)
     data["failsafe"] = _failsafe(R, form)
     data["files"] = {
         "dot": f"graphs/{pattern.name}.dot",
@@ -430,7 +488,8 @@ def build_catalog(
         least = least_coupled(entries)
         for e in entries:
             e["least_coupled"] = e["name"] in least
-        catalog = {"dof": n, "drives": k, "count": len(entries), "families": families, "entries": entries}
+        catalog = {"dof": n, "drives": k, "count": len(entries), "families": families,
+                   "names_latex": [list(rule) for rule in NAMES_LATEX], "entries": entries}
         (tmp / "catalog.json").write_text(_catalog_json(catalog))
         context = {"dof": n, "drives": k, "entries": entries, "families": families,
                    "family_latex": {e["family"]: family_latex(e["actuators_per_axis"]) for e in entries},

@@ -25,7 +25,10 @@ Naming rules (the choices where DESIGN.md is silent):
   written ``-name``, and zero minors vanish;
 * a definition is the expanded minor with its monomial content pulled out
   (:func:`sympy.factor_terms`; a full factorisation is too slow at the
-  scale of the 4-DOF catalog).
+  scale of the 4-DOF catalog);
+* for k = n + 1, :func:`maximal_by_cofactors` writes each named |A_j| as
+  its cofactor expansion (Eq. 22) in the named (n−1)×(n−1) minors, along
+  the row or column that gives the shortest form (the catalogs use it).
 
 References
 ----------
@@ -49,7 +52,8 @@ from sympy.polys.matrices import DomainMatrix
 
 from .io import latex
 
-__all__ = ["MONOMIAL_DEGREE", "NamedPlane", "MinorForm", "minor_form", "expand_names", "name_latex"]
+__all__ = ["MONOMIAL_DEGREE", "NamedPlane", "MinorForm", "minor_form", "expand_names", "name_latex",
+           "maximal_by_cofactors"]
 
 #: The longest product of symbols a minor is written out as (longer ones get a name).
 MONOMIAL_DEGREE = 2
@@ -283,3 +287,55 @@ def _coefficient(namer: _Namer, value, S: tuple, j: int, n: int, k: int) -> symp
     # the named minor is det A_T; c·A_j = sign · det A_T
     sign = (-1) ** (n + 1) * (-1) ** sum(1 for s in S if s > j)
     return sign * namer.name(sign * value, label)
+
+
+def maximal_by_cofactors(form: MinorForm, A) -> dict:
+    """The definitions, each named maximal minor |A_j| by its cofactor expansion (Eq. 22).
+
+    For k = n + 1 the plane that omits drives i and j has c_r = (−1)^r |A^r_ij|
+    (0-based r), so expanding |A_j| along column i (at place p among the
+    columns without j) gives (−1)^p c·A_i, and along row r gives
+    Σ_p (−1)^p a_r,i c_r over the columns i ≠ j.  Of these n + k − 1 forms the
+    shortest is kept when it is shorter than the expanded one and names no
+    other maximal minor (so that the definitions stay free of cycles).
+
+    Parameters
+    ----------
+    form : MinorForm
+        :func:`minor_form` of ``A``.
+    A : matrix-like, n × (n + 1)
+        The same matrix (entries in stage ratios).
+
+    Returns
+    -------
+    dict
+        name → definition, in the order of ``form.definitions``.
+
+    Examples
+    --------
+    >>> a, b, c, d, e, f, g, h = sympy.symbols("a:h", positive=True)
+    >>> A = sympy.Matrix([[1, 1, 1, 1], [-a, -b, -c, -d], [a * e, b * f, c * g, d * h]])
+    >>> form = minor_form(A)
+    >>> D1 = sympy.Symbol("D1")
+    >>> form.definitions[D1], maximal_by_cofactors(form, A)[D1]
+    (b*c*f - b*c*g - b*d*f + b*d*h + c*d*g - c*d*h, M1_12 - M1_13 + M1_14)
+    """
+    A = sympy.Matrix(A)
+    n, k = A.shape
+    out = dict(form.definitions)
+    if k != n + 1:
+        return out
+    normals = {p.omitted: p.normal for p in form.planes}
+    maximal = {sympy.Symbol(f"D{j}") for j in range(1, k + 1)}
+    for j, d in enumerate(form.maximal, start=1):
+        if d != sympy.Symbol(f"D{j}") or d not in out:
+            continue
+        cols = [c for c in range(1, k + 1) if c != j]
+        c = {i: normals.get((min(i, j), max(i, j)), (0,) * n) for i in cols}
+        forms = [(-1) ** p * sum(c[i][r] * A[r, i - 1] for r in range(n)) for p, i in enumerate(cols)]
+        forms += [sum((-1) ** p * A[r, i - 1] * c[i][r] for p, i in enumerate(cols)) for r in range(n)]
+        forms = [x for x in forms if x != 0 and not x.free_symbols & maximal]
+        best = min(forms, key=lambda x: len(str(x)), default=None)
+        if best is not None and len(str(best)) < len(str(out[d])):
+            out[d] = best
+    return out

@@ -58,47 +58,133 @@ def test_catalog_json_validates_and_holds_table_1(two_dof):
     assert eq15["definitions"] == {"rho1_1": "N2/N1"}
 
 
-@pytest.mark.slow
-def test_symbolic_boundary_agrees_with_the_corner_images(two_dof):
-    # Independent check: with random tooth numbers and limits, in the motor
-    # senses that make the null vector positive (Eq. 17), every corner image
-    # A xi (xi_j in {0, limit_j}) satisfies each catalogued inequality, and
-    # each inequality is tight at some corner.
+def _evaluator(e: dict, teeth: dict):
+    """Parse an entry's strings; substitute the definitions repeatedly, then the tooth numbers ``teeth``."""
+    names = {name: sympy.Symbol(name) for name in e["definitions"]}
+    defs = {names[k]: sympy.sympify(v, locals=names) for k, v in e["definitions"].items()}
+
+    def parse(text, values=None):
+        x = sympy.sympify(text, locals=names)
+        for _ in range(len(defs) + 1):
+            if not x.free_symbols & set(defs):
+                break
+            x = x.xreplace(defs)
+        assert not x.free_symbols & set(defs), "the definitions refer to each other in a cycle"
+        return x.xreplace({sympy.Symbol(str(s)): v for s, v in teeth.items()} | (values or {}))
+
+    return parse
+
+
+def _check_entry(e: dict, rnd: random.Random, draws: int = 2) -> int:
+    """The boundary of one k = n + 1 entry at random tooth numbers and limits, exactly, two ways.
+
+    Eq. 23 from A(N) itself (cofactors c of the columns kept, bounds σ_i (c·A_i) ξ̂_i and
+    σ_j (c·A_j) ξ̂_j) and the corner images A diag(σ) ξ of the drive box (each inequality
+    holds at every corner and is tight at one); the names substituted back repeatedly.
+    Returns the number of inequalities checked."""
+    A = sympy.Matrix([[sympy.sympify(x) for x in row] for row in e["structure_matrix"]])
+    n, k = A.shape
+    symbols = sorted(A.free_symbols, key=str)
+    checked = 0
+    for _ in range(draws):
+        teeth = {s: rnd.randint(10, 120) for s in symbols}
+        An = A.xreplace(teeth)
+        parse = _evaluator(e, teeth)
+        mu = [parse(m) for m in e["null_vector"]]
+        assert An * sympy.Matrix(mu) == sympy.zeros(n, 1)
+        if any(m == 0 for m in mu):
+            continue
+        senses = [sympy.sign(m) for m in mu]
+        assert [parse(x) for x in e["senses"]] == senses
+        limits = [rnd.randint(1, 9) for _ in range(k)]
+        values = {sympy.Symbol(f"sigma{j}"): s for j, s in enumerate(senses, 1)}
+        values |= {sympy.Symbol(f"xi{j}"): v for j, v in enumerate(limits, 1)}
+        taus = sympy.symbols(f"tau1:{n + 1}")
+        corners = [An * sympy.diag(*senses) * sympy.Matrix([v if bit else 0 for bit, v in zip(bits, limits)])
+                   for bits in itertools.product((0, 1), repeat=k)]
+        for q in e["boundary"]:
+            i, j = q["omitted"]
+            keep = [c for c in range(k) if c not in (i - 1, j - 1)]
+            c = sympy.Matrix([(-1) ** r * An[[x for x in range(n) if x != r], keep].det() for r in range(n)])
+            assert [parse(x) for x in q["normal"]] == list(c), (e["name"], q["omitted"])
+            expr = parse(q["expression"], values)
+            coefficients = [expr.coeff(t) for t in taus]
+            s = next(x / y for x, y in zip(coefficients, c) if y)
+            assert s in (1, -1) and coefficients == [s * y for y in c]
+            a = senses[i - 1] * (c.T * An[:, i - 1])[0] * limits[i - 1]
+            b = senses[j - 1] * (c.T * An[:, j - 1])[0] * limits[j - 1]
+            lower, upper = (parse(q[key], values) for key in ("lower", "upper"))
+            assert (lower, upper) == (min(s * a, s * b), max(s * a, s * b)), (e["name"], q["omitted"])
+            at = [expr.xreplace(dict(zip(taus, corner))) for corner in corners]
+            assert (min(at), max(at)) == (lower, upper), (e["name"], q["expression"])
+            checked += 1
+    return checked
+
+
+def test_symbolic_boundary_agrees_with_eq_23_and_the_corner_images(two_dof):
     data = json.loads((two_dof / "catalog.json").read_text())
     rnd = random.Random(7)
-    for e in data["entries"]:
-        names = {name: sympy.Symbol(name) for name in e["definitions"]}
-        defs = {}
+    assert sum(_check_entry(e, rnd, draws=4) for e in data["entries"]) >= 4 * 3 * 3
 
-        def parse(text):
-            x = sympy.sympify(text, locals=names)
-            while x.free_symbols & set(defs):
-                x = x.xreplace(defs)
-            return x
 
+@pytest.mark.slow
+@pytest.mark.parametrize("dof", [3, 4])
+def test_every_bound_of_the_committed_catalogs_substitutes_back(dof):
+    # every bound of the committed 3- and 4-DOF catalogs, two random draws of teeth each
+    data = json.loads((ROOT / "catalogs" / f"{dof}dof" / "catalog.json").read_text())
+    rnd = random.Random(dof)
+    checked = sum(_check_entry(e, rnd) for e in data["entries"])
+    assert checked >= 1.5 * sum(len(e["boundary"]) for e in data["entries"])
+    papers = [q for e in data["entries"] for q in e["boundary"] if "sigma" in q["expression"]]
+    assert papers and not any("Min" in q["lower"] or "Max" in q["upper"] for e in data["entries"] for q in e["boundary"])
+    assert all(q["lower"].startswith("-") and "Abs(" in q["lower"] + q["upper"] for q in papers)
+
+
+@pytest.mark.parametrize("n", [2, 3, pytest.param(4, marks=pytest.mark.slow)])
+def test_random_entries_substitute_back_to_the_minors_of_a_n(n):
+    # symbolically: every definition, substituted repeatedly, is a minor of A(N) (sympy's
+    # own det), the maximal minors among them written by cofactors; then Eq. 23 numerically
+    from synthesis.catalog import catalog_entry
+    from synthesis.patterns import admissible_patterns
+
+    rnd = random.Random(100 + n)
+    patterns = list(admissible_patterns(n))
+    for pattern in rnd.sample(patterns, min(len(patterns), 3 if n == 4 else 5)):
+        e = catalog_entry(pattern)["data"]
         A = sympy.Matrix([[sympy.sympify(x) for x in row] for row in e["structure_matrix"]])
-        symbols = sorted(A.free_symbols, key=str)
-        names.update({str(s): sympy.Symbol(str(s), positive=True) for s in symbols})
-        defs.update({names[k]: sympy.sympify(v, locals=names) for k, v in e["definitions"].items()})
-        for _ in range(4):
-            values = {names[str(s)]: rnd.randint(10, 120) for s in symbols}
-            limits = [rnd.randint(1, 9) for _ in range(A.cols)]
-            mu = [parse(m).subs(values) for m in e["null_vector"]]
-            if any(m == 0 for m in mu):
-                continue
-            senses = [sympy.sign(m) for m in mu]
-            values.update({sympy.Symbol(f"sigma{j}"): s for j, s in enumerate(senses, 1)})
-            values.update({sympy.Symbol(f"xi{j}"): l for j, l in enumerate(limits, 1)})
-            assert [parse(x).subs(values) for x in e["senses"]] == senses
-            An = A.subs({s: values[names[str(s)]] for s in symbols}) * sympy.diag(*senses)
-            corners = [An * sympy.Matrix([l if b else 0 for b, l in zip(bits, limits)])
-                       for bits in itertools.product((0, 1), repeat=A.cols)]
-            taus = sympy.symbols(f"tau1:{A.rows + 1}")
-            for q in e["boundary"]:
-                lower, upper = (parse(q[k]).subs(values) for k in ("lower", "upper"))
-                expr = parse(q["expression"]).subs(values)
-                at = [expr.subs(dict(zip(taus, c))) for c in corners]
-                assert min(at) == lower and max(at) == upper, (e["name"], q["expression"])
+        k = A.cols
+        parse = _evaluator(e, {})
+        for j, m in enumerate(e["null_vector"]):
+            expected = A[:, [c for c in range(k) if c != j]].det(method="berkowitz")
+            assert sympy.cancel(parse(m) - (-1) ** j * expected) == 0 or sympy.cancel(parse(m) + (-1) ** j * expected) == 0
+        for q in e["boundary"]:
+            keep = [c for c in range(k) if c + 1 not in q["omitted"]]
+            for r, x in enumerate(q["normal"]):
+                minor = A[[y for y in range(n) if y != r], keep].det(method="berkowitz")
+                assert sympy.cancel(parse(x) - (-1) ** r * minor) == 0
+        assert _check_entry(e, rnd) > 0
+
+
+def test_k_above_n_plus_1_entries_hold_every_facet(tmp_path):
+    # k = n + 2: the facets in the basic mechanism's senses, checked at the corner images
+    from synthesis.catalog import catalog_entry
+    from synthesis.patterns import admissible_patterns
+
+    rnd = random.Random(5)
+    for pattern in rnd.sample(list(admissible_patterns(2, 4)), 3):
+        e = catalog_entry(pattern)["data"]
+        A = sympy.Matrix([[sympy.sympify(x) for x in row] for row in e["structure_matrix"]])
+        teeth = {s: rnd.randint(10, 120) for s in A.free_symbols}
+        parse = _evaluator(e, teeth)
+        limits = [rnd.randint(1, 9) for _ in range(A.cols)]
+        values = {sympy.Symbol(f"xi{j}"): v for j, v in enumerate(limits, 1)}
+        corners = [A.xreplace(teeth) * sympy.Matrix([v if bit else 0 for bit, v in zip(bits, limits)])
+                   for bits in itertools.product((0, 1), repeat=A.cols)]
+        taus = sympy.symbols(f"tau1:{A.rows + 1}")
+        for q in e["boundary"]:
+            expr = parse(q["expression"])
+            at = [expr.xreplace(dict(zip(taus, corner))) for corner in corners]
+            assert (min(at), max(at)) == (parse(q["lower"], values), parse(q["upper"], values))
 
 
 def test_no_formula_is_scaled_down(tmp_path, capsys):
@@ -214,8 +300,34 @@ def test_committed_4dof_catalog_is_up_to_date(tmp_path):
     assert digest(fresh) == digest(ROOT / "catalogs" / "4dof"), "catalogs/4dof is stale: run bash scripts/main.sh"
 
 
-def test_4dof_boundary_lines_are_short_and_the_json_compact():
-    data = json.loads((ROOT / "catalogs" / "4dof" / "catalog.json").read_text())
+def test_4dof_catalog_json_is_under_3_mb_with_short_boundary_lines():
+    path = ROOT / "catalogs" / "4dof" / "catalog.json"
+    assert path.stat().st_size < 3_000_000
+    data = json.loads(path.read_text())
     lines = [len(b["expression"]) + len(b["lower"]) + len(b["upper"]) for e in data["entries"] for b in e["boundary"]]
     assert len(lines) == 4420 and max(lines) <= 160
-    assert all(e["definitions_latex"].keys() == e["definitions"].keys() for e in data["entries"])
+
+
+@pytest.mark.parametrize("dof", [2, 3, 4])
+def test_names_latex_gives_the_latex_of_every_name(dof):
+    # read back: the catalog's [pattern, template] rules give each name the LaTeX of
+    # minors.name_latex, the one the LaTeX keys use; no entry needs its own
+    import re
+
+    from synthesis.minors import name_latex
+
+    data = json.loads((ROOT / "catalogs" / f"{dof}dof" / "catalog.json").read_text())
+
+    def by_rules(name):
+        for pattern, template in data["names_latex"]:
+            m = re.fullmatch(pattern, name)
+            if m:
+                return re.sub(r"\$(\d)", lambda g: m.group(int(g.group(1))), template)
+
+    for e in data["entries"]:
+        assert e["definitions_latex"] == {}
+        tex = " ".join([e["structure_matrix_ratios_latex"]] + [q[k] for q in e["boundary"] for k in
+                                                              ("expression_latex", "lower_latex", "upper_latex")])
+        for name in e["definitions"]:
+            assert by_rules(name) == name_latex(sympy.Symbol(name)), name
+            assert by_rules(name) in tex or name.startswith("D"), (e["name"], name)  # a D may appear only in a definition
