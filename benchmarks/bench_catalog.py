@@ -11,7 +11,10 @@ lines pdflatex reports too wide (none).
 * the whole 4-DOF catalog with its PDF and ``--jobs 2`` (issue 16: under 60 s);
 * with ``--baseline REV`` the same 4-DOF build of the code at git revision REV (for
   example the first round of issue 16, ``1864c4c``), in the same run, and the ratio;
-* with ``--five`` the 5-DOF catalog, ``--jobs 2 --no-pdf --no-sketches`` (under 10 min).
+* with ``--five`` the 5-DOF catalog, ``--jobs 2 --no-pdf --no-sketches`` (under 10 min);
+  ``--only-five`` builds that one alone, ``--keep DIR`` keeps it in DIR.
+
+Each line ends with the load average, since the machine is shared.
 """
 
 from __future__ import annotations
@@ -54,7 +57,8 @@ def describe(label: str, out: Path, wall: float, cpu: float, stderr: str) -> Non
     size = (out / "catalog.json").stat().st_size / 1e6
     total = sum(p.stat().st_size for p in out.rglob("*") if p.is_file()) / 1e6
     wide = re.search(r"(\d+) line\(s\) wider than the page, up to ([\d.]+) pt", stderr)
-    print(f"{label}: {wall:.1f} s wall, {cpu:.1f} s CPU; {data['count']} entries")
+    load = " ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"{label}: {wall:.1f} s wall, {cpu:.1f} s CPU (load average {load}); {data['count']} entries")
     print(f"  catalog.json {size:.2f} MB (folder {total:.1f} MB); {len(lines)} boundary lines, "
           f"median {lines[len(lines) // 2]}, longest {lines[-1]} characters; "
           + (f"{wide.group(1)} lines too wide (up to {wide.group(2)} pt)" if wide else "no line too wide"))
@@ -74,9 +78,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--baseline", metavar="REV", help="also build the 4-DOF catalog with the code at this revision")
     parser.add_argument("--five", action="store_true", help="also build the 5-DOF catalog (several minutes)")
+    parser.add_argument("--only-five", action="store_true", help="build the 5-DOF catalog alone")
+    parser.add_argument("--keep", metavar="DIR", type=Path, help="keep the 5-DOF catalog in DIR (replaced)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
+        if args.only_five:
+            five(args.keep.resolve() if args.keep else tmp / "c5")
+            return
         describe("3-DOF catalog, no PDF, --jobs 1", tmp / "c3", *build(3, tmp / "c3", "--no-pdf"))
         wall, cpu, err = build(4, tmp / "c4", "--jobs", "2")
         describe("4-DOF catalog with PDF, --jobs 2", tmp / "c4", wall, cpu, err)
@@ -86,8 +95,14 @@ def main() -> None:
             describe(f"the same at {args.baseline}", tmp / "b4", bw, bc, berr)
             print(f"  speed-up: {bw / wall:.2f}x wall, {bc / cpu:.2f}x CPU")
         if args.five:
-            describe("5-DOF catalog, --jobs 2 --no-pdf --no-sketches", tmp / "c5",
-                     *build(5, tmp / "c5", "--jobs", "2", "--no-pdf", "--no-sketches"))
+            five(args.keep.resolve() if args.keep else tmp / "c5")
+
+
+def five(out: Path) -> None:
+    """The 5-DOF catalog, ``--jobs 2 --no-pdf --no-sketches``, into ``out``."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    describe("5-DOF catalog, --jobs 2 --no-pdf --no-sketches", out,
+             *build(5, out, "--jobs", "2", "--no-pdf", "--no-sketches"))
 
 
 if __name__ == "__main__":

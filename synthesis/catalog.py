@@ -24,6 +24,7 @@ the same bytes whatever the number of worker processes.
 
 from __future__ import annotations
 
+import functools
 import json
 import multiprocessing
 import re
@@ -87,6 +88,10 @@ def _sign(x: sympy.Expr, signs: dict | None = None) -> str:
             return "?"
         product *= g ** int(e)
     return "+" if product > 0 else "-"
+
+
+#: :func:`exact_str`, memoised (the entries of a catalog share many definitions).
+_exact_str = functools.lru_cache(maxsize=8192)(exact_str)
 
 
 def _catalog_name(s: sympy.Symbol) -> str:
@@ -165,10 +170,17 @@ def where_lines(expr: sympy.Expr, width: int = LINE_WIDTH) -> list[str]:
     >>> where_lines(a * (b + c), width=3)
     ['a (b', '+ c)']
     """
+    return list(_where_lines(expr, width))
+
+
+@functools.lru_cache(maxsize=8192)
+def _where_lines(expr: sympy.Expr, width: int) -> tuple[str, ...]:
+    """:func:`where_lines`, memoised: the entries of a catalog share many definitions."""
     printer = NaturalLatexPrinter({"symbol_names": {s: name_latex(s) for s in expr.free_symbols}})
     inner = next((f for f in sympy.Mul.make_args(expr) if isinstance(f, sympy.Add)), None)
-    if inner is None or _visible(printer.doprint(expr)) <= width:
-        return [printer.doprint(expr)]
+    whole = printer.doprint(expr)
+    if inner is None or _visible(whole) <= width:
+        return (whole,)
     outside = sympy.Mul(*(f for f in sympy.Mul.make_args(expr) if f is not inner))
     head = "" if outside == 1 else ("-" if outside == -1 else printer.doprint(outside) + " ")
     pieces = []
@@ -183,7 +195,7 @@ def where_lines(expr: sympy.Expr, width: int = LINE_WIDTH) -> list[str]:
             lines.append(piece)
         else:
             lines[-1] += " " + piece
-    return lines
+    return tuple(lines)
 
 
 def _inequality(normal, lower, upper, *, scale: sympy.Expr = sympy.Integer(1), **extra) -> dict:
@@ -341,7 +353,7 @@ def catalog_entry(pattern: Pattern) -> dict:
     form = minor_form(R)
     n, k = A.shape
     definitions = {r.symbol: r.teeth for r in ratios} | maximal_by_cofactors(form, R)
-    signs = {name: {"+": 1, "-": -1}.get(_sign(x)) for name, x in form.definitions.items()}
+    signs = form.signs
     where = [(name_latex(x), where_lines(v)) for x, v in definitions.items()]
     data = pattern.to_dict()
     data["index"] = pattern.index
@@ -350,7 +362,7 @@ def catalog_entry(pattern: Pattern) -> dict:
     data["structure_matrix_ratios"] = exact_rows(R)
     data["structure_matrix_ratios_latex"] = _tight(latex(
         R, mat_str="bmatrix", mat_delim="", symbol_names={r.symbol: r.latex for r in ratios}))
-    data["definitions"] = {str(x): exact_str(v) for x, v in definitions.items()}
+    data["definitions"] = {str(x): _exact_str(v) for x, v in definitions.items()}
     data["definitions_latex"] = {str(x): name for x, (name, _) in zip(definitions, where) if names_latex(str(x)) != name}
     data["gear_wheels"] = len({w for d in mechanism.meshes() for w in (d["wheel_p"], d["wheel_q"])})
     data["motors_on_moving_links"] = sum(1 for mount, _ in mechanism.actuators if mount != "L0")

@@ -80,21 +80,31 @@ class _Namer:
         self.ring = ring
         self.names: dict = {}
         self.definitions: dict[sympy.Symbol, sympy.Expr] = {}
+        self.signs: dict[sympy.Symbol, int | None] = {}
+        self.positive = all(getattr(s, "is_positive", False) for s in getattr(ring, "symbols", ()))
 
     def name(self, value, label: str) -> sympy.Expr:
         """The minor as written: a number, a monomial, ``name`` or ``-name``."""
         if not value:
             return sympy.Integer(0)
+        for sign in (1, -1):  # a name is never a short monomial, so look it up first
+            if sign * value in self.names:
+                return sign * self.names[sign * value]
         expr = self.ring.to_sympy(value)
         if not isinstance(expr, sympy.Add) and _degree(expr) <= MONOMIAL_DEGREE:
             return expr
-        for sign in (1, -1):
-            if sign * value in self.names:
-                return sign * self.names[sign * value]
         symbol = sympy.Symbol(label)
         self.names[value] = symbol
         self.definitions[symbol] = self.factored(value, expr)
+        self.signs[symbol] = self.sign(value)
         return symbol
+
+    def sign(self, value) -> int | None:
+        """+1 or −1 when every coefficient of a polynomial in positive symbols has that sign, else None."""
+        if not self.positive or not hasattr(value, "coeffs"):
+            return None
+        signs = {1 if c > 0 else -1 for c in value.coeffs()}
+        return signs.pop() if len(signs) == 1 else None
 
     def factored(self, value, expr: sympy.Expr) -> sympy.Expr:
         """The minor with its monomial and numeric content pulled out."""
@@ -146,11 +156,15 @@ class MinorForm:
         |A_j| for k = n + 1 (by name), else empty.
     definitions : dict
         name → definition, in the order the names were met.
+    signs : dict
+        name → +1 or −1 when the minor has that sign for all positive
+        symbols (every coefficient of its polynomial has it), else None.
     """
 
     planes: tuple[NamedPlane, ...]
     maximal: tuple[sympy.Expr, ...]
     definitions: dict
+    signs: dict
 
     def expand(self, expr: sympy.Expr) -> sympy.Expr:
         """``expr`` with every name replaced by its definition."""
@@ -266,7 +280,7 @@ def minor_form(A) -> MinorForm:
         coefficients = tuple(_coefficient(namer, along[j], S, j, n, k) for j in out)
         spanning = tuple(j + 1 for j in range(k) if not along[j])
         planes.append(NamedPlane(spanning, tuple(j + 1 for j in out), normal, coefficients))
-    return MinorForm(tuple(planes), maximal, dict(namer.definitions))
+    return MinorForm(tuple(planes), maximal, dict(namer.definitions), dict(namer.signs))
 
 
 def _parallel(a: list, b: list) -> bool:
