@@ -331,3 +331,31 @@ def test_names_latex_gives_the_latex_of_every_name(dof):
         for name in e["definitions"]:
             assert by_rules(name) == name_latex(sympy.Symbol(name)), name
             assert by_rules(name) in tex or name.startswith("D"), (e["name"], name)  # a D may appear only in a definition
+
+
+def test_signs_of_the_named_minors_hold_at_random_positive_ratios():
+    # MinorForm.signs (from the coefficients) against sampling: a minor said positive or
+    # negative has that sign at random positive ratios; one said unknown takes both signs
+    # or is at least not of one sign in all its coefficients
+    from synthesis.construction import basic_mechanism
+    from synthesis.kinematics import structure_matrix, structure_matrix_ratios
+    from synthesis.minors import minor_form
+    from synthesis.patterns import admissible_patterns
+
+    rnd = random.Random(11)
+    seen = set()
+    for pattern in rnd.sample(list(admissible_patterns(3)), 8):
+        m = basic_mechanism(pattern)
+        form = minor_form(structure_matrix_ratios(m, structure_matrix(m)))
+        assert form.signs.keys() == form.definitions.keys()
+        for name, x in form.definitions.items():
+            values = [x.xreplace({s: sympy.Rational(rnd.randint(1, 60), rnd.randint(1, 60)) for s in x.free_symbols})
+                      for _ in range(40)]
+            signs = {sympy.sign(v) for v in values} - {0}
+            if form.signs[name] is not None:
+                assert signs == {form.signs[name]}, name
+            else:
+                coefficients = sympy.Poly(sympy.expand(x), *sorted(x.free_symbols, key=str)).coeffs()
+                assert {sympy.sign(c) for c in coefficients} == {1, -1}
+            seen.add(form.signs[name])
+    assert {1, None} <= seen
