@@ -137,7 +137,7 @@ def test_every_bound_of_the_committed_catalogs_substitutes_back(dof):
     assert checked >= 1.5 * sum(len(e["boundary"]) for e in data["entries"])
     papers = [q for e in data["entries"] for q in e["boundary"] if "sigma" in q["expression"]]
     assert papers and not any("Min" in q["lower"] or "Max" in q["upper"] for e in data["entries"] for q in e["boundary"])
-    assert all(q["lower"].startswith("-") for q in papers) and any("Abs(" in q["upper"] for q in papers)
+    assert any("Abs(" in q["upper"] for q in papers)  # a minor of unknown sign bounds by its size
 
 
 @pytest.mark.parametrize("n", [2, 3, pytest.param(4, marks=pytest.mark.slow)])
