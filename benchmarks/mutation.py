@@ -4,7 +4,8 @@ Run ``python benchmarks/mutation.py [MODULE ...] [--max-children 2]`` from
 the repository (default: every module in ``SELECTIONS``).  For each module
 the working tree (tracked and untracked, not ignored, files as they are now)
 is copied into a scratch directory, a ``[mutmut]`` section is written into
-its ``setup.cfg`` that mutates ``synthesis/<module>.py`` alone and runs the
+its ``setup.cfg`` that mutates ``synthesis/<module>.py`` alone (or every file of the
+package ``synthesis/<module>/``, e.g. ``gears``) and runs the
 module's own test selection, and ``mutmut run`` is started there, so the
 repository never gets a ``mutants/`` folder.
 
@@ -60,8 +61,8 @@ SELECTIONS: dict[str, list[str]] = {
     "analysis": ["tests/test_analysis.py", "tests/test_statics.py"],
     "minors": ["tests/test_minors.py", *SLOW_MINORS[:2]],
     "failsafe": ["tests/test_statics_failsafe.py"],
-    "patterns": ["tests/test_patterns.py"],
-    "effector": ["tests/test_effector.py", "tests/test_cli_dynamics.py"],
+    "patterns": ["tests/test_patterns.py", "tests/test_patterns_contract.py"],
+    "effector": ["tests/test_effector.py", "tests/test_effector_by_hand.py", "tests/test_cli_dynamics.py"],
     "gears": ["tests/test_gears.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
@@ -146,6 +147,14 @@ def scratch_copy(dest: Path) -> None:
             shutil.copy2(src, dest / name)
 
 
+def mutated_files(module: str) -> list[str]:
+    """The files mutated for ``module``: ``synthesis/<module>.py``, or every file of the package."""
+    package = ROOT / "synthesis" / module
+    if package.is_dir():
+        return [f"synthesis/{module}/{f.name}" for f in sorted(package.glob("*.py")) if f.name != "__init__.py"]
+    return [f"synthesis/{module}.py"]
+
+
 def mutmut_config(module: str, tests: list[str]) -> str:
     """The ``[mutmut]`` section of ``setup.cfg`` for one module and its tests."""
     def block(items: list[str]) -> str:
@@ -153,7 +162,7 @@ def mutmut_config(module: str, tests: list[str]) -> str:
     return (
         "[mutmut]\n"
         "source_paths = synthesis/\n"
-        f"only_mutate = synthesis/{module}.py\n"
+        "only_mutate =" + block(mutated_files(module)) + "\n"
         "pytest_add_cli_args =" + block(["-p", "no:cacheprovider", "-o", "addopts=", "-q", "-m", "not slow"]) + "\n"
         "pytest_add_cli_args_test_selection =" + block(tests) + "\n"
         "also_copy =" + block(["templates/", "examples/", "README.md", "catalogs/"]) + "\n"
@@ -165,7 +174,9 @@ def mutmut_config(module: str, tests: list[str]) -> str:
 DIFFS = """
 import json, sys
 from mutmut.mutation.diff_apply import get_diff_for_mutant
-json.dump({name: get_diff_for_mutant(name, path=sys.argv[1]) for name in sys.argv[2:]}, sys.stdout)
+def path(name):
+    return name.rsplit(".", 1)[0].replace(".", "/") + ".py"
+json.dump({name: get_diff_for_mutant(name, path=path(name)) for name in sys.argv[1:]}, sys.stdout)
 """
 
 
@@ -173,8 +184,7 @@ def mutant_diffs(work: Path, names: list[str]) -> dict[str, str]:
     """The diff of each named mutant, ``{name: unified diff}``."""
     if not names:
         return {}
-    path = f"synthesis/{names[0].split('.')[1]}.py"
-    out = subprocess.run([sys.executable, "-c", DIFFS, path, *names], cwd=work,
+    out = subprocess.run([sys.executable, "-c", DIFFS, *names], cwd=work,
                          capture_output=True, text=True, check=True).stdout
     return json.loads(out)
 
@@ -198,8 +208,7 @@ def run_module(module: str, *, max_children: int, equivalent: dict[str, str]) ->
         proc = subprocess.run(mutmut + ["run", "--max-children", str(max_children)],
                               cwd=work, capture_output=True, text=True)
         seconds = time.monotonic() - start
-        meta = work / "mutants" / "synthesis" / f"{module}.py.meta"
-        if not meta.exists():
+        if not all((work / "mutants" / f"{f}.meta").exists() for f in mutated_files(module)):
             sys.exit(f"mutation: mutmut failed on {module}:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
         listed = subprocess.run(mutmut + ["results", "--all", "true"], cwd=work,
                                 capture_output=True, text=True, check=True).stdout
