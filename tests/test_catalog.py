@@ -8,7 +8,6 @@ import random
 import signal
 import subprocess
 import sys
-import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -129,22 +128,47 @@ def test_builds_are_byte_identical_for_any_jobs(tmp_path, two_dof):
     assert digest(again) == digest(two_dof)
 
 
-@pytest.mark.slow
-def test_interrupted_run_leaves_the_earlier_catalog(tmp_path):
-    target = build_catalog(2, tmp_path / "cat", pdf=False)
-    before = digest(target)
-    proc = subprocess.Popen([sys.executable, "-m", "synthesis", "catalog", "--dof", "4", "--out", str(target)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    # synchronise on an event: the build has written its first file into its temporary folder
-    written = []
-    while not written and proc.poll() is None:
-        written = [p for t in tmp_path.glob(".cat.*.tmp") for p in (t / "graphs").glob("*")]
-        time.sleep(0.01)
-    assert written and proc.poll() is None, "the build should be midway, with a file written"
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
+# The build in a child process announces each finished entry on stdout and then waits on its stdin: the
+# parent reads the first announcement (a blocking readline, no polling) and interrupts the build at that
+# point, midway by construction, with one entry written into the temporary folder and the rest to come.
+MIDWAY_BUILD = """
+import sys
+from synthesis.catalog import build_catalog
+def on_entry(data):
+    print(data["name"], flush=True)
+    sys.stdin.readline()
+build_catalog(2, sys.argv[1], pdf=False)
+build_catalog(2, sys.argv[1], pdf=False, on_entry=on_entry)
+"""
+
+
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["interrupted", "killed"])
+def test_interrupted_run_leaves_the_earlier_catalog(tmp_path, stop):
+    target = tmp_path / "cat"
+    proc = subprocess.Popen([sys.executable, "-c", MIDWAY_BUILD, str(target)], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        first = proc.stdout.readline().strip()
+        # the first build is in place; the second one has written its first entry and waits
+        before = digest(target)
+        assert first == "g3-1" and "graphs/g3-1.svg" in before
+        (midway,) = tmp_path.glob(".cat.*.tmp")
+        assert sorted(p.name for p in (midway / "graphs").iterdir()) == ["g3-1.dot", "g3-1.svg"]
+        assert ET.parse(midway / "graphs" / "g3-1.svg").getroot().tag.endswith("svg")
+        assert not (midway / "catalog.json").exists()
+        proc.send_signal(stop)
+        assert proc.wait() != 0
+    finally:
+        proc.kill()
+        proc.wait()
     assert digest(target) == before
-    assert sorted(p.name for p in tmp_path.iterdir() if not p.name.startswith(".")) == ["cat"]
+    left = sorted(p.name for p in tmp_path.iterdir())
+    if stop == signal.SIGINT:
+        assert left == ["cat"]  # interrupted: the temporary folder is removed
+    else:
+        # killed outright: no clean-up can run, so at most the hidden temporary folder stays beside it
+        (hidden,) = set(left) - {"cat"}
+        assert "cat" in left and hidden.startswith(".cat.") and hidden.endswith(".tmp")
 
 
 def test_user_templates_escape_tex_text(tmp_path):
