@@ -2,7 +2,9 @@
 
 import itertools
 import json
+import re
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pytest
@@ -219,8 +221,11 @@ def test_the_out_folder_and_jobs(capsys, tmp_path, example_json):
     assert json.loads((out / "design.json").read_text()) == example_json[1]  # --jobs 2 gives the same answer
     spec = spec_from_text((out / f"{stem}.toml").read_text())
     assert spec.requirements == {"box": [100, 50]}
-    assert (out / f"{stem}-report" / "report.md").exists()
-    assert (out / "pareto.svg").read_bytes().startswith(b"<?xml")
+    assert first["pattern"] in (out / f"{stem}-report" / "report.md").read_text()
+    svg = (out / "pareto.svg").read_text()
+    root = ElementTree.fromstring(svg)  # a well-formed SVG with the plot's axis labels (text drawn as paths,
+    assert root.tag == "{http://www.w3.org/2000/svg}svg"  # each named in a comment)
+    assert {"number of gears", "total rating (sum of xi_hat_j)"} <= set(re.findall(r"<!-- (.*?) -->", svg))
     assert first["pattern"] in (out / "designs.md").read_text()
 
 

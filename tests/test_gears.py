@@ -3,9 +3,11 @@
 import itertools
 import json
 import math
+import re
 import tomllib
 from fractions import Fraction
 from pathlib import Path
+from xml.etree import ElementTree
 
 import pytest
 import sympy
@@ -370,7 +372,12 @@ def test_cli_sweep_outputs_are_deterministic(capsys, tmp_path):
     for name in ("a.svg", "b.svg"):
         assert run(capsys, *args, "--format", "svg", "--out", str(tmp_path / name))[0] == 0
         svgs.append((tmp_path / name).read_bytes())
-    assert svgs[0] == svgs[1] and svgs[0].startswith(b"<?xml")
+    assert svgs[0] == svgs[1]
+    root = ElementTree.fromstring(svgs[0])  # a well-formed SVG with the two plots' labels (drawn as paths, each
+    assert root.tag == "{http://www.w3.org/2000/svg}svg" and len(root.get("viewBox").split()) == 4
+    labels = set(re.findall(r"<!-- (.*?) -->", svgs[0].decode()))  # text named in a comment)
+    assert {"teeth N8", "rating xi_hat_j", "drive 1", "drive 2", "drive 3", "mu_1", "mu_2", "mu_3"} <= labels
+    assert {"10.0", "13.0"} <= labels  # the x axis spans the varied teeth 10..13
 
 
 #: ``synthesis gears`` output for Eq. 16 with module 1 and offset 50, as the single-module explorer wrote it.
