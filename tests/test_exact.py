@@ -178,3 +178,54 @@ def test_small_kernel_rules_by_hand():
     assert cofactor_normal(sympy.Matrix(1, 0, [])) == [1]  # n = 1: any c spans the (empty) hyperplane
     assert signed_minors([[a, b]]) == [b, -a]  # a·b + b·(−a) = 0
     assert rank([[1, 2], [2, 4]]) == 1 and det([[2, 0], [0, R(1, 2)]]) == 1
+
+
+# ---- mutation-testing additions (issue 15): degenerate programmes, by hand ----
+
+FREE = [(None, None)] * 2
+
+
+def test_a_programme_with_no_active_constraint_is_the_origin():
+    # min 0 over the whole plane: nothing is tight, so the float point is rationalised (0, 0)
+    assert exact_linprog([0, 0], bounds=FREE) == sympy.Matrix([0, 0])
+
+
+def test_an_optimal_face_gives_an_exact_point_on_it():
+    # min x1 + x2 with x1 + x2 >= 1/3: one active row cannot fix two unknowns (a degenerate optimum);
+    # the rationalised point lies exactly on the face x1 + x2 = 1/3
+    point = exact_linprog([1, 1], ub=([[-1, -1]], [R(-1, 3)]), bounds=FREE)
+    assert all(x.is_Rational for x in point) and point[0] + point[1] == R(1, 3)
+    point = exact_linprog([1, 0], bounds=[(R(1, 3), None), (None, None)])
+    assert point[0] == R(1, 3) and point[1].is_Rational
+
+
+@pytest.mark.parametrize(
+    "ub, bounds",
+    [
+        # 1/3 + 10⁻¹² rationalises to 1/3 (tolerance 10⁻⁹), which violates the row and the bound by 10⁻¹²
+        (([[-1, -1]], [-(R(1, 3) + R(1, 10**12))]), FREE),
+        (None, [(R(1, 3) + R(1, 10**12), None), (None, None)]),
+    ],
+)
+def test_a_face_with_no_simple_exact_point_is_refused(ub, bounds):
+    with pytest.raises(InputError) as err:
+        exact_linprog([1, 1] if ub else [1, 0], ub=ub, bounds=bounds)
+    assert str(err.value) == "the linear programme's optimum could not be made exact"
+
+
+def test_a_square_matrix_is_not_a_column():
+    with pytest.raises(InputError) as err:
+        column([[1, 2], [3, 4]], 2, "the torque")
+    assert str(err.value) == "the torque needs 2 entries, got 4"
+    assert column([[1, 2]], 2, "the torque") == sympy.Matrix([1, 2])
+
+
+def test_tidy_returns_a_number_unchanged():
+    x = sympy.sqrt(5) / 40 + R(21, 40)
+    assert tidy(x) is x and str(tidy(x)) == "sqrt(5)/40 + 21/40"
+
+
+def test_orientation_keeps_a_first_entry_known_to_be_positive():
+    x = sympy.Symbol("x", negative=True)
+    assert primitive_vector([-x, 1]) == [-x, 1]  # −x > 0
+    assert primitive_vector([x, 1]) == [-x, -1]
