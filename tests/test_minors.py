@@ -156,3 +156,68 @@ def test_long_products_of_ratios_get_a_name_and_short_ones_stay_written_out():
     assert named.free_symbols <= set(form.definitions) and form.expand(named) == -r[0] * r[1] * r[2]
     for d, j in zip(form.maximal, range(3)):  # and each substitutes back to sympy's determinant
         assert sympy.expand(form.expand(d) - A[:, [c for c in range(3) if c != j]].det()) == 0
+
+
+# ---- mutation-testing additions (round 3): each naming rule on a matrix small enough to work by hand ----
+
+
+def test_a_zero_column_spans_no_plane_and_the_others_still_do():
+    # n = 2: S = {3} is the zero column (no normal); S = {2} gives c = (2, −1), S = {1} gives c = (1, −1)
+    f = minor_form(sympy.Matrix([[1, 1, 0], [1, 2, 0]]))
+    assert [(p.omitted, p.normal) for p in f.planes] == [((1, 3), (2, -1)), ((2, 3), (1, -1))]
+
+
+def test_k_equal_n_plus_1_keeps_one_plane_per_omitted_pair_even_when_two_coincide():
+    # columns 1 and 2 parallel: the planes omitting (2, 3) and (1, 3) are the same line, both kept (Eq. 22)
+    f = minor_form(sympy.Matrix([[1, 2, 0], [1, 2, 1]]))
+    assert [p.omitted for p in f.planes] == [(1, 2), (1, 3), (2, 3)]
+
+
+def test_normals_parallel_by_a_symbol_are_different_planes_for_k_above_n_plus_1():
+    # c = (x, −1) for column 1 = (1, x) and c = (x², −x) = x·(x, −1) for column 2 = (x, x²): they differ by
+    # the factor x, not by a number, so both are kept
+    x = sympy.Symbol("x", positive=True)
+    f = minor_form(sympy.Matrix([[1, x, 1, 0], [x, x**2, 0, 1]]))
+    assert [p.normal for p in f.planes] == [(1, 0), (0, -1), (x**2, -x), (x, -1)]
+
+
+def test_the_cofactor_names_of_a_generic_3_by_4():
+    a = sympy.Matrix(3, 4, sympy.symbols("a1:4(1:5)"))
+    f = minor_form(a)
+    M1, M2, M3, D1, D2 = sympy.symbols("M1_12 M2_12 M3_12 D1 D2")
+    # the plane omitting drives 1, 2 is spanned by columns 3, 4: c_r = (−1)^(r+1) |A^r_12| (rows without r)
+    assert f.planes[0].normal == (M1, -M2, M3) and f.planes[0].coefficients == (D2, D1)
+    s = {str(v): v for v in a}
+    assert f.definitions[M1] == s["a23"] * s["a34"] - s["a24"] * s["a33"]
+    assert f.definitions[M2] == s["a13"] * s["a34"] - s["a14"] * s["a33"]
+    assert f.definitions[M3] == s["a13"] * s["a24"] - s["a14"] * s["a23"]
+    assert [str(p.normal[0]) for p in f.planes] == ["M1_12", "M1_13", "M1_14", "M1_23", "M1_24", "M1_34"]
+
+
+def test_a_named_minor_has_its_numeric_content_and_monomial_outside():
+    x, y, z = sympy.symbols("x y z")
+    # |A_1| = x²·y + x²·z and |A_3| = 2y + 2z (columns 2, 3 and 1, 2)
+    f = minor_form(sympy.Matrix([[1, x**2, x**2], [-1, -z, y]]))
+    D1 = sympy.Symbol("D1")
+    assert str(f.definitions[D1]) == "x**2*(y + z)"
+    g = minor_form(sympy.Matrix([[2, -2, 1], [z, y, 0]]))
+    assert str(g.definitions[sympy.Symbol("D3")]) == "2*(y + z)"
+
+
+def test_a_product_of_two_ratios_stays_written_out_and_equal_minors_share_a_name():
+    x, y, z = sympy.symbols("x y z")
+    assert minor_form(sympy.Matrix([[x, 0, 1], [0, y, 1]])).maximal == (-y, x, x * y)
+    # columns 1 and 2 equal: |A_1| = |A_2| = xz − y, |A_3| = 0
+    f = minor_form(sympy.Matrix([[x, x, 1], [y, y, z]]))
+    D1 = sympy.Symbol("D1")
+    assert f.maximal == (D1, D1, 0) and f.definitions == {D1: x * z - y}
+
+
+def test_minors_in_tooth_numbers_are_named_as_cancelled_fractions():
+    N1, N2, N3 = sympy.symbols("N1 N2 N3", positive=True)
+    f = minor_form(sympy.Matrix([[N2 / N1, N3 / N1, 1], [N3 / N2, 1, N2 / N3]]))
+    D2, D3 = sympy.symbols("D2 D3")
+    # |A_3| = N2/N1 − N3²/(N1 N2), |A_2| = N2²/(N1 N3) − N3/N2 (by hand)
+    assert sympy.cancel(f.maximal[0] - (N2 - N1) / N1) == 0 and f.maximal[1:] == (D2, D3)
+    assert sympy.cancel(f.definitions[D3] - (N2**2 - N3**2) / (N1 * N2)) == 0
+    assert sympy.cancel(f.definitions[D2] - (N2**3 - N1 * N3**2) / (N1 * N2 * N3)) == 0
