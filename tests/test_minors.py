@@ -202,6 +202,9 @@ def test_a_named_minor_has_its_numeric_content_and_monomial_outside():
     assert str(f.definitions[D1]) == "x**2*(y + z)"
     g = minor_form(sympy.Matrix([[2, -2, 1], [z, y, 0]]))
     assert str(g.definitions[sympy.Symbol("D3")]) == "2*(y + z)"
+    # a negative minor keeps its sign inside, the positive content 2 outside (as the committed catalogs print it)
+    h = minor_form(sympy.Matrix([[-2, 2, 1], [z, y, 0]]))
+    assert str(h.definitions[sympy.Symbol("D3")]) == "2*(-y - z)"
 
 
 def test_a_product_of_two_ratios_stays_written_out_and_equal_minors_share_a_name():
