@@ -63,7 +63,7 @@ SELECTIONS: dict[str, list[str]] = {
     "failsafe": ["tests/test_statics_failsafe.py"],
     "patterns": ["tests/test_patterns.py", "tests/test_patterns_contract.py"],
     "effector": ["tests/test_effector.py", "tests/test_effector_by_hand.py", "tests/test_cli_dynamics.py"],
-    "gears": ["tests/test_gears.py"],
+    "gears": ["tests/test_gears.py", "tests/test_gears_contract.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
 

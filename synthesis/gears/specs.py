@@ -173,25 +173,21 @@ def _value(x) -> str:
         return "[" + ", ".join(_value(v) for v in x) + "]"
     if isinstance(x, str):
         return json.dumps(x, ensure_ascii=False)
-    if isinstance(x, bool):
-        return "true" if x else "false"
     if isinstance(x, (int, sympy.Integer)) or (isinstance(x, sympy.Rational)):
         return decimal_text(x)
     raise InputError(f"cannot write {x!r} in a TOML spec")
 
 
 def _nested(v) -> bool:
-    return isinstance(v, dict) or (isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v))
+    return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
 
 
 def _table(title: str, table: dict, array: bool = False) -> str:
-    """A TOML table: its values, then its sub-tables [title.key] and arrays of tables [[title.key]]."""
+    """A TOML table: its values, then its arrays of tables [[title.key]] (the arm's links)."""
     out = f"\n[[{title}]]\n" if array else f"\n[{title}]\n"
     out += "".join(f"{k} = {_value(v)}\n" for k, v in table.items() if not _nested(v))
     for k, v in table.items():
-        if isinstance(v, dict):
-            out += _table(f"{title}.{k}", v)
-        elif _nested(v):
+        if _nested(v):
             out += "".join(_table(f"{title}.{k}", x, array=True) for x in v)
     return out
 
