@@ -17,7 +17,7 @@ import sympy
 from sympy import Rational as R
 
 from synthesis import InputError
-from synthesis.gears import parse_teeth, parse_vary, plot_sweep, spec_toml, stage_ratios, sweep, train_spec
+from synthesis.gears import parse_teeth, parse_vary, plot_sweep, realise, spec_toml, stage_ratios, sweep, train_spec
 from synthesis.gears.factorise import MAX_TEETH, describe_teeth
 from synthesis.gears.specs import LineTrain, decimal_text
 from synthesis.patterns import pattern_from_name
@@ -201,3 +201,102 @@ def test_the_sweep_plot_shows_the_rows():
     assert crosses.get_linestyle() == "None" and crosses.get_marker() == "x" and crosses.get_markersize() == 10
     assert crosses.get_color() == "black"
     assert sorted(set(crosses.get_xdata())) == [74, 76]  # the idler spans the 50 mm offset up to N6 = 72
+
+
+# --- realise: what it refuses, why it finds nothing, and how it writes what it finds ---------------------------
+
+G2S2 = pattern_from_name("g2s-2")
+TEETH = range(10, 121)
+EQ16 = [["1024/25", "1024/25", 0], ["128/25", 0, -24]]
+
+
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        (dict(target=[[1, 1], [1, 0]]), "the target is 2 x 2, but pattern g2s-2 is 2 x 3"),
+        (dict(target=[[1, 1, 0], ["x", 0, 1]]), "target entry (2, 1) must be a real number, got x"),
+        (dict(target=[[1, 1, 0], [sympy.I, 0, 1]]), "target entry (2, 1) must be a real number, got I"),
+        (dict(target=[[1, 0, 1], [1, 0, 1]]),
+         "target entry (1, 2) is 0, but pattern g2s-2 needs a non-zero there (column 2 spans rows 1..1)"),
+        (dict(target=[[1, 1, 0], [1, 1, 1]]),
+         "target entry (2, 2) is 1, but pattern g2s-2 needs a zero there (column 2 spans rows 1..1)"),
+        (dict(target=[[1, 1, 1], [1, 0, 1]]),
+         "target entry (1, 3) is 1, but pattern g2s-2 needs a zero there (column 3 spans rows 2..2)"),
+        (dict(target=[[1, 1, 0], [0, 0, 1]]),
+         "target entry (2, 1) is 0, but pattern g2s-2 needs a non-zero there (column 1 spans rows 1..2)"),
+        (dict(teeth=[]), "the allowed tooth numbers must be 1..1000 positive integers"),
+        (dict(teeth=[0, 5]), "the allowed tooth numbers must be 1..1000 positive integers"),
+        (dict(teeth=range(1, 1002)), "the allowed tooth numbers must be 1..1000 positive integers"),
+        (dict(max_stages=-1), "max_stages must be >= 0, limit and budget >= 1"),
+        (dict(limit=0), "max_stages must be >= 0, limit and budget >= 1"),
+        (dict(budget=0), "max_stages must be >= 0, limit and budget >= 1"),
+        (dict(tolerance=float("inf")), "tolerance must be finite, got inf"),
+        (dict(target=[[1, 1, 0], [sympy.sqrt(2), 0, 1]]), "the target has irrational entries: give a tolerance"),
+        (dict(module=1), "give both module and offsets for the centre-distance check, or neither"),
+        (dict(offsets=[50]), "give both module and offsets for the centre-distance check, or neither"),
+        (dict(module=float("inf"), offsets=[50]), "module must be finite, got inf"),
+        (dict(module=1, offsets=[float("nan")]), "offset must be finite, got nan"),
+        (dict(module=1, offsets=[50, 60]), "offsets needs 1 entries (a_1..a_1), got 2"),
+        (dict(train=load_spec(EXAMPLES / "spatial-arm.toml")), "the train is of pattern g2se-6, not g2s-2"),
+    ],
+)
+def test_realise_refuses_with_a_reason(changes, message):
+    args = dict(target=[[1, 1, 0], [8, 0, -6]], teeth=TEETH) | changes
+    with pytest.raises(InputError) as err:
+        realise(G2S2, args.pop("target"), args.pop("teeth"), **args)
+    assert str(err.value) == message
+
+
+def test_the_least_teeth_and_the_widest_set_are_accepted():
+    assert realise(G2S2, [[1, 1, 0], [2, 0, -2]], [1, 2], max_stages=1).solutions  # 1 is a tooth number
+    assert realise(G2S2, [[1, 1, 0], [2, 0, -2]], range(1, 1001), max_stages=1, limit=1).solutions
+    assert realise(G2S2, [[1, 1, 0], [1, 0, 1]], TEETH, max_stages=0, limit=1, budget=1).solutions == ()
+
+
+ARM_SPEC = load_spec(ARM)
+
+
+@pytest.mark.parametrize(
+    "target, options, reason",
+    [
+        # 120/10 = 12 a stage: 1 stage spans 1/12..12, 3 stages 1/1728..1728; an even count gives a positive ratio
+        ([[1, 1, 0], [1, 0, -5000]], {},
+         "line 3 [2, 2]: motor reduction A[2] = -5000: no train of at most 3 stages with teeth in 10..120 gives it; "
+         "1 stage gives ratios from 1/12 to 12 only; 3 stages give ratios from 1/1728 to 1728 only; "
+         "a negative reduction needs an odd number of stages"),
+        ([[1, 1, 0], [1, 0, 3]], dict(max_stages=1),
+         "line 3 [2, 2]: motor reduction A[2] = 3: no train of at most 1 stages with teeth in 10..120 gives it; "
+         "a positive reduction needs an even number of stages"),
+        # the experimental arm's line 3 has three external stages: a negative ratio
+        ([[1, 1, 0], [1, 0, 24]], dict(train=ARM_SPEC),
+         "line 3 [2, 2]: motor reduction A[2] = 24: the spec's train gives a negative ratio here, the target a positive one"),
+        ([[1, 1, 0], [1, 0, -5000]], dict(train=ARM_SPEC),
+         "line 3 [2, 2]: motor reduction A[2] = -5000: the spec's train with teeth in 10..120 gives no solution; "
+         "3 stages give ratios from 1/1728 to 1728 only; a negative reduction needs an odd number of stages"),
+    ],
+)
+def test_no_train_and_the_reason_why(target, options, reason):
+    result = realise(G2S2, target, TEETH, **options)
+    assert result.solutions == () and result.reason == reason
+    assert result.to_dict() == {"solutions": [], "reason": reason}
+    assert result.text() == f"no train exists within the bounds: {reason}\n"
+
+
+def test_each_solution_counts_its_wheels_and_the_text_lists_them():
+    result = realise(G2S2, EQ16, TEETH, limit=3, module=1, offsets=[50])
+    blocks = result.text().split("# solution ")[1:]
+    assert len(result.solutions) == len(blocks) == 3
+    for i, (s, block) in enumerate(zip(result.solutions, blocks), start=1):
+        spec = spec_from_text(s.spec)
+        # a simple idler is one wheel met twice, a compound one two: the wheels are the spec's tooth symbols
+        assert s.gears == len(spec.teeth) and s.largest == max(spec.teeth.values()) and s.error == 0
+        assert block == f"{i}: {s.gears} gears, largest {s.largest}, exact\n{s.spec}" + ("\n" if i < 3 else "")
+        assert spec.numeric_structure_matrix() == sympy.Matrix(EQ16).applyfunc(sympy.Rational)
+
+
+def test_a_tolerance_solution_shows_its_error():
+    result = realise(G2S2, [[1, 1, 0], [sympy.sqrt(2), 0, 1]], TEETH, tolerance="1/1000", limit=1)
+    (s,) = result.solutions
+    error = sympy.sqrt(2) - R(41, 29)  # 41/29 = 1.41379…, the best internal mesh up to 120 teeth
+    assert sympy.simplify(abs(s.error) - abs(error)) == 0
+    assert result.text().startswith(f"# solution 1: 2 gears, largest 41, error {s.error} ~ {float(s.error):.3g}\n")
