@@ -23,7 +23,11 @@ report ``benchmarks/MUTATION.md`` (``--results``) is written from all the
 modules stored there, with the diff of every surviving mutant (what
 ``mutmut show NAME`` prints), so a reader sees what no test noticed.
 ``--report-only`` rewrites the report (after editing the equivalent list)
-without running mutmut.
+without running mutmut.  ``--survivors`` reruns only a module's stored
+survivors, and every mutant of a mutated file changed since the stored run
+(its mutants are renumbered); the others keep their stored verdicts, since
+adding tests cannot revive a killed mutant.  The ``tree`` column then shows
+both commits.
 
 The runs take minutes a module on two cores: every surviving mutant runs
 every test that reaches its function.
@@ -32,6 +36,7 @@ every test that reaches its function.
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import json
 import shutil
 import subprocess
@@ -194,18 +199,32 @@ def function_of(name: str) -> str:
     return name.rsplit(".", 1)[1].removeprefix("x").removeprefix("_").rsplit("__mutmut_", 1)[0]
 
 
-def run_module(module: str, *, max_children: int, equivalent: dict[str, str]) -> ModuleResult:
-    """Mutate ``synthesis/<module>.py`` in a scratch copy and collect mutmut's verdicts."""
+def rerun_names(module: str, previous: dict) -> list[str]:
+    """For ``--survivors``: the stored survivors, and every mutant of a file changed since the stored run."""
+    names = [n for n, s in previous["status"].items() if s not in KILLED | TIMEOUT]
+    since = previous["commit"].split("+")[-1]
+    changed = subprocess.run(["git", "diff", "--name-only", since, "--", *mutated_files(module)],
+                             cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    return names + [f.removesuffix(".py").replace("/", ".") + ".*" for f in changed]
+
+
+def run_module(module: str, *, max_children: int, equivalent: dict[str, str], previous: dict | None = None) -> ModuleResult:
+    """Mutate ``synthesis/<module>.py`` in a scratch copy and collect mutmut's verdicts.
+
+    With ``previous`` (a stored run) only :func:`rerun_names` run; the other
+    mutants keep their stored verdict (killed stays killed when tests are only added).
+    """
     mutmut = [sys.executable, "-m", "mutmut"]
     # the commit the scratch copy starts from (plus any uncommitted edits)
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    names = [] if previous is None else rerun_names(module, previous)
     with tempfile.TemporaryDirectory(prefix=f"mutation-{module}-") as tmp:
         work = Path(tmp)
         scratch_copy(work)
         with open(work / "setup.cfg", "a") as cfg:
             cfg.write("\n" + mutmut_config(module, SELECTIONS[module]))
         start = time.monotonic()
-        proc = subprocess.run(mutmut + ["run", "--max-children", str(max_children)],
+        proc = subprocess.run(mutmut + ["run", "--max-children", str(max_children), *names],
                               cwd=work, capture_output=True, text=True)
         seconds = time.monotonic() - start
         if not all((work / "mutants" / f"{f}.meta").exists() for f in mutated_files(module)):
@@ -213,6 +232,11 @@ def run_module(module: str, *, max_children: int, equivalent: dict[str, str]) ->
         listed = subprocess.run(mutmut + ["results", "--all", "true"], cwd=work,
                                 capture_output=True, text=True, check=True).stdout
         status = dict(line.strip().split(": ", 1) for line in listed.splitlines() if ": " in line)
+        if previous is not None:
+            rerun = [n for n in status if any(fnmatch.fnmatch(n, g) for g in names)]
+            status = {n: s if n in rerun else previous["status"].get(n, s) for n, s in status.items()}
+            seconds += previous["seconds"]
+            commit = f"{previous['commit']}+{commit}"
         diffs = mutant_diffs(work, [n for n, s in status.items() if s not in KILLED | TIMEOUT])
     eq = {n: r for n, r in equivalent.items() if n in status}
     return ModuleResult(module, status, eq, seconds, diffs, commit)
@@ -261,6 +285,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--results", type=Path, default=ROOT / "benchmarks" / "MUTATION.md")
     parser.add_argument("--store", type=Path, default=ROOT / "benchmarks" / "mutation_results.json",
                         help="the raw verdicts of every module run so far (merged; the report covers them all)")
+    parser.add_argument("--survivors", action="store_true",
+                        help="rerun only the stored survivors (and every mutant of a file changed since); "
+                             "the others keep their stored verdicts")
     parser.add_argument("--report-only", action="store_true",
                         help="run nothing: rewrite the report from the stored verdicts and the equivalent list")
     args = parser.parse_args(argv)
@@ -270,7 +297,8 @@ def main(argv: list[str] | None = None) -> int:
     equivalent = load_equivalent()
     store = json.loads(args.store.read_text()) if args.store.exists() else {}
     for module in [] if args.report_only else args.modules or DEFAULT:
-        result = run_module(module, max_children=args.max_children, equivalent=equivalent)
+        previous = store.get(module) if args.survivors else None
+        result = run_module(module, max_children=args.max_children, equivalent=equivalent, previous=previous)
         print(result.to_text(), flush=True)
         store[module] = result.to_json()
         args.store.write_text(json.dumps(store, indent=1, sort_keys=True, ensure_ascii=False) + "\n")

@@ -300,3 +300,17 @@ def test_a_tolerance_solution_shows_its_error():
     error = sympy.sqrt(2) - R(41, 29)  # 41/29 = 1.41379…, the best internal mesh up to 120 teeth
     assert sympy.simplify(abs(s.error) - abs(error)) == 0
     assert result.text().startswith(f"# solution 1: 2 gears, largest 41, error {s.error} ~ {float(s.error):.3g}\n")
+
+
+def test_a_sweep_row_as_json_holds_the_papers_values():
+    # N8 = 12 is the experimental arm itself: Eq. 16's A, μ = (75, −75, 16), the limits of Eq. 25 for (100, 50)
+    fit, misfit = sweep(load_spec(ARM), {"N6": (16, 80)}, [100, 50])
+    assert fit.to_dict() == {
+        "teeth": {"N6": 16}, "structure_matrix": [["1024/25", "1024/25", "0"], ["128/25", "0", "-24"]],
+        "null_vector": ["75", "-75", "16"], "actuator_limits": ["625/64", "3125/256", "125/48"], "fits": True,
+    }
+    data = misfit.to_dict()
+    assert data["fits"] is False and data["note"] == "line 1 does not fit link 1 (offset 50, module 1)"
+    assert list(data) == ["teeth", "structure_matrix", "null_vector", "actuator_limits", "fits", "note"]
+    plain = sweep(spec_from_text('pattern = "g2s-2"\n[teeth]\nN1 = 64\nN2 = 16'), {"N2": (16,)}, [1, 1])[0].to_dict()
+    assert "fits" not in plain and "note" not in plain and plain["teeth"] == {"N2": 16}
