@@ -213,3 +213,14 @@ def test_rate_drives_refuses_with_a_reason(kwargs, message):
     with pytest.raises(InputError) as err:
         rate_drives(A, ARM, **args)
     assert str(err.value) == message
+
+
+def test_a_users_derivation_template_gets_each_facets_gravity_term(tmp_path):
+    # the shipped derivation.tex writes g_j; a user's template may take the gravity term (Eq. 30) itself
+    (tmp_path / "derivation.tex").write_text(
+        "<% for d in drives %><% for f in d.facets %><< f.gravity >>;<% endfor %><% endfor %>")
+    out = end_effector_ratings(A, terms_at_pose(ARM, [0, "pi/2"]), 2, "1/2", **ARGS)
+    # g = w·f = 20 w_1 for each facet's hand weights
+    expected = [sympy.latex(20 * w[0]) for j in (1, 2, 3) for _, w in WEIGHTS[j]]
+    assert out.to_latex(str(tmp_path)).split(";")[:-1] == expected == [
+        r"\frac{1}{2}", "0", r"- \frac{1}{2}", r"- \frac{1}{2}", "0", r"\frac{5}{48}"]
