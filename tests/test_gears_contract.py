@@ -314,3 +314,10 @@ def test_a_sweep_row_as_json_holds_the_papers_values():
     assert list(data) == ["teeth", "structure_matrix", "null_vector", "actuator_limits", "fits", "note"]
     plain = sweep(spec_from_text('pattern = "g2s-2"\n[teeth]\nN1 = 64\nN2 = 16'), {"N2": (16,)}, [1, 1])[0].to_dict()
     assert "fits" not in plain and "note" not in plain and plain["teeth"] == {"N2": 16}
+
+
+def test_a_spec_with_a_module_but_no_offsets_is_not_checked_for_fit():
+    text = ARM.read_text().replace("offsets = [50]\n", "")
+    spec = spec_from_text(text)
+    assert spec.module == 1 and spec.offsets is None
+    assert [r.fits for r in sweep(spec, {"N6": (16, 80)}, [100, 50])] == [None, None]
