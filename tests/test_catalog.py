@@ -132,7 +132,8 @@ def test_builds_are_byte_identical_for_any_jobs(tmp_path, two_dof):
 # parent reads the first announcement (a blocking readline, no polling) and interrupts the build at that
 # point, midway by construction, with one entry written into the temporary folder and the rest to come.
 MIDWAY_BUILD = """
-import sys
+import signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)  # a background shell starts children with SIGINT ignored
 from synthesis.catalog import build_catalog
 def on_entry(data):
     print(data["name"], flush=True)
@@ -157,7 +158,7 @@ def test_interrupted_run_leaves_the_earlier_catalog(tmp_path, stop):
         assert ET.parse(midway / "graphs" / "g3-1.svg").getroot().tag.endswith("svg")
         assert not (midway / "catalog.json").exists()
         proc.send_signal(stop)
-        assert proc.wait() != 0
+        assert proc.wait(timeout=120) != 0
     finally:
         proc.kill()
         proc.wait()
