@@ -202,6 +202,8 @@ def test_positive_null_vectors_by_hand():
     assert has_positive_null_vector([[1, 1, 0, 0], [0, 0, 1, 1]]) is False  # issue 17: drives 1 and 3 redefined
     assert has_positive_null_vector([[1, -1, 0, 0], [0, 1, -1, 0], [0, 0, 1, -1]]) is True
     assert has_positive_null_vector([[1, 0, -1, 0], [0, 1, 0, 0]]) is False  # drive 2 is dead
+
+
 # ---- mutation-testing additions (issue 15): degenerate programmes, by hand ----
 
 FREE = [(None, None)] * 2
