@@ -408,6 +408,19 @@ def _vertices(A, xi, planes, both_senses):
     return tuple(v for _, v in out)
 
 
+def _times_limit(d: sympy.Expr, j: int) -> str:
+    r"""``d \hat\xi_j`` as LaTeX, with parentheses only around a sum.
+
+    >>> a, b = sympy.symbols("a b")
+    >>> _times_limit(-a, 2), _times_limit(a + b, 1), _times_limit(sympy.Integer(1), 3)
+    ('- a\\hat\\xi_{2}', '\\left(a + b\\right)\\hat\\xi_{1}', '\\hat\\xi_{3}')
+    """
+    if d in (1, -1):
+        return ("- " if d == -1 else "") + rf"\hat\xi_{{{j}}}"
+    tex = latex(d, symbol_names=_latex_names([d]))
+    return (rf"\left({tex}\right)" if isinstance(d, sympy.Add) else tex) + rf"\hat\xi_{{{j}}}"
+
+
 @dataclass(frozen=True)
 class BoundaryPlane:
     """One boundary hyperplane of Eq. 23 in closed form, in full and by named minors.
@@ -450,12 +463,10 @@ class BoundaryPlane:
         r"""``c^T \tau`` between its bounds, as LaTeX (by name with ``named``)."""
         normal = self.named_normal if named else self.normal
         lhs = latex(facet_expression(list(normal), _tau_symbols(len(normal))), symbol_names=_latex_names(normal))
-        terms = [
-            (latex(d, symbol_names=_latex_names([d])), j)
-            for d, j in zip(self.named_coefficients if named else self.coefficients, self.omitted)
-        ]
+        coefficients = list(zip(self.named_coefficients if named else self.coefficients, self.omitted))
+        terms = [(latex(d, symbol_names=_latex_names([d])), j) for d, j in coefficients]
         if len(terms) == 2:
-            pair = r",\ ".join(rf"\left({d}\right)\hat\xi_{{{j}}}" for d, j in terms)
+            pair = r",\ ".join(_times_limit(d, j) for d, j in coefficients)
             return rf"\min\left({pair}\right) \le {lhs} \le \max\left({pair}\right)"
         low = " + ".join(rf"\min\left(0, {d}\right)\hat\xi_{{{j}}}" for d, j in terms)
         high = " + ".join(rf"\max\left(0, {d}\right)\hat\xi_{{{j}}}" for d, j in terms)

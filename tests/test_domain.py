@@ -217,9 +217,9 @@ def test_closed_form_text_latex_and_json_of_a_2x3_matrix():
         "where\n  D1 = a12*a23 - a13*a22\n  D2 = a11*a23 - a13*a21\n  D3 = a11*a22 - a12*a21\n")
     tex = c.to_latex()
     assert tex.startswith("% Closed form (Eq. 22-24)")
-    assert ("  & \\min\\left(\\left(\\Delta_2\\right)\\hat\\xi_{1},\\ \\left(\\Delta_1\\right)\\hat\\xi_{2}\\right)"
-            " \\le - a_{13} \\tau_{2} + a_{23} \\tau_{1} \\le \\max\\left(\\left(\\Delta_2\\right)\\hat\\xi_{1},\\ "
-            "\\left(\\Delta_1\\right)\\hat\\xi_{2}\\right) \\\\\n") in tex
+    assert ("  & \\min\\left(\\Delta_2\\hat\\xi_{1},\\ \\Delta_1\\hat\\xi_{2}\\right)"
+            " \\le - a_{13} \\tau_{2} + a_{23} \\tau_{1} \\le \\max\\left(\\Delta_2\\hat\\xi_{1},\\ "
+            "\\Delta_1\\hat\\xi_{2}\\right) \\\\\n") in tex
     assert tex.endswith("where\n\\begin{align*}\n  \\Delta_1 &= a_{12} a_{23} - a_{13} a_{22} \\\\\n"
                         "  \\Delta_2 &= a_{11} a_{23} - a_{13} a_{21} \\\\\n"
                         "  \\Delta_3 &= a_{11} a_{22} - a_{12} a_{21}\n\\end{align*}\n")
@@ -337,3 +337,51 @@ def test_the_domain_command_prints_the_named_form_with_its_where_block(capsys):
     assert "where\n  D1 = a12*a23 - a13*a22\n" in text
     assert main(["domain", "--matrix", matrix, "--format", "latex"]) == 0
     assert r"\Delta_1 &= a_{12} a_{23} - a_{13} a_{22}" in capsys.readouterr().out
+
+
+# ---- mutation survivors of the second round (issue 15), each against a hand derivation ----
+
+def test_a_vertex_on_two_lower_facets_is_in_the_domain():
+    # Eq. 17 with ξ̂ = (10, 12, 6): ξ = (0, 12, 6) gives τ = (−12288/25, −144), the least τ1 and the least τ2
+    D = torque_domain(EQ17, [10, 12, 6])
+    corner = [R(-12288, 25), -144]
+    assert D.contains(corner)
+    assert not D.contains([R(-12288, 25) - R(1, 1000), -144]) and not D.contains([R(-12288, 25), -144 - R(1, 1000)])
+
+
+def _generic(n, k):
+    return sympy.Matrix(n, k, lambda i, j: sympy.Symbol(f"a{i + 1}{j + 1}"))
+
+
+def test_the_closed_form_text_is_written_by_name():
+    # generic 3 x 4: omitting drives 1, 2 the plane is spanned by A3, A4, so c = A3 × A4 (by hand), and
+    # c·A1 = det[A1 A3 A4] = Δ2, c·A2 = det[A2 A3 A4] = Δ1
+    a = _generic(3, 4)
+    text = closed_form(a).to_text().splitlines()
+    assert text[0] == "omitting drives (1, 2): M1_12*tau1 - M2_12*tau2 + M3_12*tau3 between D2*xi1, D1*xi2"
+    assert "  M1_12 = a23*a34 - a24*a33" in text
+
+
+def test_a_boundary_plane_is_expanded_unless_asked_by_name():
+    a = _generic(3, 4)
+    plane = closed_form(a).planes[0]
+    tau = sympy.symbols("tau1:4")
+    cross = a[:, 2].cross(a[:, 3])  # c = A3 × A4, by hand
+    assert sympy.expand(plane.expression() - sum(c * t for c, t in zip(cross, tau))) == 0
+    M1, M2, M3 = sympy.symbols("M1_12 M2_12 M3_12")
+    assert plane.expression(named=True) == M1 * tau[0] - M2 * tau[1] + M3 * tau[2]
+    assert "a_{23} a_{34}" in plane.latex() and r"\Delta^{(1)}_{12}" not in plane.latex()
+    assert r"\Delta^{(1)}_{12} \tau_{1}" in plane.latex(named=True)
+
+
+def test_the_closed_form_latex_names_the_ratios_and_brackets_only_sums():
+    # the experimental arm in stage ratios: A = [[ρ11ρ12, ρ21ρ22, 0], [ρ11ρ12ρ13ρ14, 0, −ρ31ρ32ρ33]]
+    rho = {name: sympy.Symbol(name) for name in ("rho1_1", "rho1_2", "rho1_3", "rho1_4", "rho2_1", "rho2_2",
+                                                  "rho3_1", "rho3_2", "rho3_3")}
+    r = sympy.Matrix([[rho["rho1_1"] * rho["rho1_2"], rho["rho2_1"] * rho["rho2_2"], 0],
+                      [rho["rho1_1"] * rho["rho1_2"] * rho["rho1_3"] * rho["rho1_4"], 0,
+                       -rho["rho3_1"] * rho["rho3_2"] * rho["rho3_3"]]])
+    tex = closed_form(r).to_latex()
+    assert r"\Delta_1 &= - \rho_{2,1} \rho_{2,2} \rho_{3,1} \rho_{3,2} \rho_{3,3}" in tex  # Δ1 = |A2 A3|, by hand
+    assert r"\min\left(\Delta_2\hat\xi_{1},\ \Delta_1\hat\xi_{2}\right)" in tex
+    assert "rho1" not in tex and "rho2" not in tex and r"\left(\Delta_2\right)" not in tex
