@@ -385,3 +385,11 @@ def test_the_closed_form_latex_names_the_ratios_and_brackets_only_sums():
     assert r"\Delta_1 &= - \rho_{2,1} \rho_{2,2} \rho_{3,1} \rho_{3,2} \rho_{3,3}" in tex  # Δ1 = |A2 A3|, by hand
     assert r"\min\left(\Delta_2\hat\xi_{1},\ \Delta_1\hat\xi_{2}\right)" in tex
     assert "rho1" not in tex and "rho2" not in tex and r"\left(\Delta_2\right)" not in tex
+
+
+def test_a_unit_coefficient_is_written_as_the_limit_alone():
+    # A = [[1, −1, 0], [1, 0, −1]]: omitting drives 1, 2 leaves A3 = (0, −1), so c = (−1, 0) and
+    # c·A1 = −1, c·A2 = 1 (by hand): −ξ̂1 and ξ̂2, no "1" written and no brackets
+    rows = closed_form([[1, -1, 0], [1, 0, -1]]).to_latex().splitlines()
+    assert rows[2] == r"  & \min\left(- \hat\xi_{1},\ \hat\xi_{2}\right) \le - \tau_{1} \le \max\left(- \hat\xi_{1},\ \hat\xi_{2}\right) \\"
+    assert rows[3].startswith(r"  & \min\left(\hat\xi_{1},\ - \hat\xi_{3}\right) \le \tau_{2}")
