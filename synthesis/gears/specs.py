@@ -173,7 +173,7 @@ def _value(x) -> str:
         return "[" + ", ".join(_value(v) for v in x) + "]"
     if isinstance(x, str):
         return json.dumps(x, ensure_ascii=False)
-    if isinstance(x, (int, sympy.Integer)) or (isinstance(x, sympy.Rational)):
+    if isinstance(x, (int, sympy.Rational)) and not isinstance(x, bool):  # a bool is refused, not written as 1
         return decimal_text(x)
     raise InputError(f"cannot write {x!r} in a TOML spec")
 
