@@ -224,3 +224,44 @@ def test_minors_in_tooth_numbers_are_named_as_cancelled_fractions():
     assert sympy.cancel(f.maximal[0] - (N2 - N1) / N1) == 0 and f.maximal[1:] == (D2, D3)
     assert sympy.cancel(f.definitions[D3] - (N2**2 - N3**2) / (N1 * N2)) == 0
     assert sympy.cancel(f.definitions[D2] - (N2**3 - N1 * N3**2) / (N1 * N2 * N3)) == 0
+
+
+# ---- maximal_by_cofactors (Eq. 22): each Δ_j by its shortest cofactor expansion ----
+
+def _substituted(expr, definitions):
+    for _ in range(4):
+        expr = sympy.sympify(expr).subs(definitions)
+    return sympy.expand(expr)
+
+
+def test_maximal_minors_by_cofactors_substitute_back_to_the_determinants():
+    from synthesis.minors import maximal_by_cofactors
+
+    a, b, c, d, e, f, g, h = sympy.symbols("a:h", positive=True)
+    ones = sympy.Matrix([[1, 1, 1, 1], [-a, -b, -c, -d], [a * e, b * f, c * g, d * h]])
+    generic = sympy.Matrix(3, 4, lambda i, j: sympy.Symbol(f"a{i + 1}{j + 1}"))
+    for A in (ones, generic):
+        form = minor_form(A)
+        defs = maximal_by_cofactors(form, A)
+        assert list(defs) == list(form.definitions)  # the same names, in the same order
+        for j in range(1, 5):
+            D = sympy.Symbol(f"D{j}")
+            if D not in defs:
+                continue
+            named = defs[D].free_symbols & {sympy.Symbol(f"D{i}") for i in range(1, 5)}
+            assert not named  # a Δ never refers to another Δ: no cycles
+            minor = A[:, [c for c in range(4) if c != j - 1]].det()  # |A_j|, sympy's own determinant
+            assert _substituted(defs[D], defs) == sympy.expand(minor)
+            assert len(str(defs[D])) <= len(str(form.definitions[D]))
+    # the first row of ones: expanding |A_1| = |A2 A3 A4| along it gives the three minors of rows 2 and 3, by hand
+    defs = maximal_by_cofactors(minor_form(ones), ones)
+    M = sympy.symbols("M1_12 M1_13 M1_14")
+    assert defs[sympy.Symbol("D1")] == M[0] - M[1] + M[2]
+
+
+def test_maximal_minors_are_left_expanded_when_k_exceeds_n_plus_1():
+    from synthesis.minors import maximal_by_cofactors
+
+    A = sympy.Matrix(2, 4, lambda i, j: sympy.Symbol(f"a{i + 1}{j + 1}"))
+    form = minor_form(A)
+    assert maximal_by_cofactors(form, A) == dict(form.definitions)
