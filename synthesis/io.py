@@ -29,6 +29,7 @@ synthesis.render : writes the documents and pictures into these folders.
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import os
 import re
@@ -167,6 +168,7 @@ def parse_matrix(value, what: str = "matrix") -> sympy.ImmutableMatrix:
     )
 
 
+@functools.lru_cache(maxsize=1 << 16)
 def natural_key(factor: sympy.Expr) -> tuple:
     """Sort key of a product's factor: numbers, then symbols (and their powers)
     by name and number, then everything else in sympy's order.
@@ -175,6 +177,8 @@ def natural_key(factor: sympy.Expr) -> tuple:
 
     >>> sorted(sympy.symbols("N11 N9 N2 a"), key=natural_key)
     [N2, N9, N11, a]
+
+    Memoised: a catalog sorts the same factors many times over.
     """
     base = factor.base if factor.is_Pow else factor
     if factor.is_Number:
@@ -186,9 +190,18 @@ def natural_key(factor: sympy.Expr) -> tuple:
 
 
 class _Natural:
-    """Printing products with their factors in :func:`natural_key` order."""
+    """Printing products with their factors in :func:`natural_key` order.
+
+    A printer remembers the products it has printed (the same monomials recur
+    across the terms of many minors): a product's text depends only on the
+    product, the order in force and the printer's settings, which do not change.
+    """
 
     _outer = ()  # (the order setting,) while a product is printed with order "none"
+
+    def __init__(self, settings=None):
+        super().__init__(settings)
+        self._products: dict = {}
 
     def _print_Add(self, expr, order=None):
         if order is None and self._outer:
@@ -201,6 +214,12 @@ class _Natural:
 
     def _print_Mul(self, expr):
         order = self._outer[0] if self._outer else self._settings["order"]
+        key = (expr, order)
+        if key not in self._products:
+            self._products[key] = self._print_product(expr, order)
+        return self._products[key]
+
+    def _print_product(self, expr, order):
         if order in ("old", "none"):
             return super()._print_Mul(expr)
         coeff, factors = expr.as_coeff_mul()
