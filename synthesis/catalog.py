@@ -90,8 +90,8 @@ def _sign(x: sympy.Expr, signs: dict | None = None) -> str:
     return "+" if product > 0 else "-"
 
 
-#: :func:`exact_str`, memoised (the entries of a catalog share many definitions).
-_exact_str = functools.lru_cache(maxsize=8192)(exact_str)
+#: :func:`exact_str`, memoised (the entries of a catalog share many definitions and bounds).
+_exact_str = functools.lru_cache(maxsize=1 << 15)(exact_str)
 
 
 def _catalog_name(s: sympy.Symbol) -> str:
@@ -103,6 +103,7 @@ def _catalog_name(s: sympy.Symbol) -> str:
     return name_latex(s)
 
 
+@functools.lru_cache(maxsize=1 << 15)
 def _latex(x: sympy.Expr) -> str:
     r"""LaTeX of a catalog expression; a Min or Max as ``\min(a, b)``, an Abs as ``|a|``.
 
@@ -209,10 +210,10 @@ def _inequality(normal, lower, upper, *, scale: sympy.Expr = sympy.Integer(1), *
         expression_latex = f"{_latex(scale)} ({_latex(expression)})"
     return {
         **extra,
-        "normal": [exact_str(c) for c in normal],
-        "expression": exact_str(scale * expression.xreplace(plain)),
-        "lower": exact_str(lower),
-        "upper": exact_str(upper),
+        "normal": [_exact_str(c) for c in normal],
+        "expression": _exact_str(scale * expression.xreplace(plain)),
+        "lower": _exact_str(lower),
+        "upper": _exact_str(upper),
         "expression_latex": _tight(expression_latex),
         "lower_latex": _tight(_latex(lower)),
         "upper_latex": _tight(_latex(upper)),
@@ -374,9 +375,9 @@ def catalog_entry(pattern: Pattern) -> dict:
         mu_signs = [_sign(m, signs) for m in mu]
         sigma = _senses(mu_signs)
         data.update(
-            null_vector=[exact_str(m) for m in mu],
+            null_vector=[_exact_str(m) for m in mu],
             null_vector_signs=mu_signs,
-            senses=[exact_str(sympy.sign(m)) if x.is_Symbol else exact_str(x) for m, x in zip(mu, sigma)],
+            senses=[_exact_str(sympy.sign(m)) if x.is_Symbol else _exact_str(x) for m, x in zip(mu, sigma)],
             senses_latex=[latex(x) for x in sigma],
         )
     else:

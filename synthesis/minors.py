@@ -44,6 +44,7 @@ synthesis.catalog : the minor form of every catalog entry.
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass
 
@@ -303,6 +304,12 @@ def _coefficient(namer: _Namer, value, S: tuple, j: int, n: int, k: int) -> symp
     return sign * namer.name(sign * value, label)
 
 
+@functools.lru_cache(maxsize=1 << 15)
+def _printed_length(x: sympy.Expr) -> int:
+    """len(str(x)), memoised: the catalog's entries compare the same cofactor forms."""
+    return len(str(x))
+
+
 def maximal_by_cofactors(form: MinorForm, A) -> dict:
     """The definitions, each named maximal minor |A_j| by its cofactor expansion (Eq. 22).
 
@@ -346,10 +353,11 @@ def maximal_by_cofactors(form: MinorForm, A) -> dict:
             continue
         cols = [c for c in range(1, k + 1) if c != j]
         c = {i: normals.get((min(i, j), max(i, j)), (0,) * n) for i in cols}
-        forms = [(-1) ** p * sum(c[i][r] * A[r, i - 1] for r in range(n)) for p, i in enumerate(cols)]
-        forms += [sum((-1) ** p * A[r, i - 1] * c[i][r] for p, i in enumerate(cols)) for r in range(n)]
+        products = {i: [c[i][r] * A[r, i - 1] for r in range(n)] for i in cols}  # a_ri c_r
+        forms = [(-1) ** p * sympy.Add(*products[i]) for p, i in enumerate(cols)]
+        forms += [sympy.Add(*((-1) ** p * products[i][r] for p, i in enumerate(cols))) for r in range(n)]
         forms = [x for x in forms if x != 0 and not x.free_symbols & maximal]
-        best = min(forms, key=lambda x: len(str(x)), default=None)
-        if best is not None and len(str(best)) < len(str(out[d])):
+        best = min(forms, key=_printed_length, default=None)
+        if best is not None and _printed_length(best) < _printed_length(out[d]):
             out[d] = best
     return out
