@@ -91,14 +91,23 @@ class _Namer:
         for sign in (1, -1):  # a name is never a short monomial, so look it up first
             if sign * value in self.names:
                 return sign * self.names[sign * value]
-        expr = self.ring.to_sympy(value)
-        if not isinstance(expr, sympy.Add) and _degree(expr) <= MONOMIAL_DEGREE:
-            return expr
+        if self.written_out(value):
+            return self.ring.to_sympy(value)
         symbol = sympy.Symbol(label)
         self.names[value] = symbol
-        self.definitions[symbol] = self.factored(value, expr)
+        self.definitions[symbol] = self.factored(value)
         self.signs[symbol] = self.sign(value)
         return symbol
+
+    def written_out(self, value) -> bool:
+        """Whether a minor is a number or a signed monomial of degree ≤ :data:`MONOMIAL_DEGREE`
+        (read off the polynomial's terms when its coefficients are rationals and its generators symbols)."""
+        ring = getattr(value, "ring", None)
+        if ring is not None and (ring.domain.is_ZZ or ring.domain.is_QQ) and all(g.is_Symbol for g in ring.symbols):
+            terms = value.terms()
+            return len(terms) == 1 and sum(terms[0][0]) <= MONOMIAL_DEGREE
+        expr = self.ring.to_sympy(value)
+        return not isinstance(expr, sympy.Add) and _degree(expr) <= MONOMIAL_DEGREE
 
     def sign(self, value) -> int | None:
         """+1 or −1 when every coefficient of a polynomial in positive symbols has that sign, else None."""
@@ -107,19 +116,19 @@ class _Namer:
         signs = {1 if c > 0 else -1 for c in value.coeffs()}
         return signs.pop() if len(signs) == 1 else None
 
-    def factored(self, value, expr: sympy.Expr) -> sympy.Expr:
+    def factored(self, value) -> sympy.Expr:
         """The minor with its monomial and numeric content pulled out."""
         if not hasattr(value, "monoms"):
-            return sympy.factor_terms(expr)
+            return sympy.factor_terms(self.ring.to_sympy(value))
         terms = value.terms()
         if len(terms) == 1:
-            return expr
+            return self.ring.to_sympy(value)
         monomial = tuple(min(m[i] for m, _ in terms) for i in range(value.ring.ngens))
         rest = value.ring.from_dict({tuple(e - g for e, g in zip(m, monomial)): c for m, c in terms})
         content, rest = rest.primitive()
         outside = [value.ring.domain.to_sympy(content)] if content != 1 else []
         outside += [g ** e for g, e in zip(value.ring.symbols, monomial) if e]
-        return sympy.Mul(*outside, self.ring.to_sympy(rest), evaluate=False) if outside else expr
+        return sympy.Mul(*outside, self.ring.to_sympy(rest), evaluate=False) if outside else self.ring.to_sympy(value)
 
 
 @dataclass(frozen=True)
