@@ -94,6 +94,7 @@ def _sign(x: sympy.Expr, signs: dict | None = None) -> str:
 _exact_str = functools.lru_cache(maxsize=1 << 15)(exact_str)
 
 
+@functools.lru_cache(maxsize=1 << 12)
 def _catalog_name(s: sympy.Symbol) -> str:
     """A symbol's LaTeX in the catalog: a name (:func:`name_latex`), ``\\hat\\xi_j`` or ``\\tau_j``."""
     text = str(s)

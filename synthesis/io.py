@@ -189,6 +189,36 @@ def natural_key(factor: sympy.Expr) -> tuple:
     return (2, (), sympy.default_sort_key(factor))
 
 
+def _lex_terms(expr: sympy.Add) -> list | None:
+    """The terms of a sum of rational multiples of products of symbols in the order
+    :meth:`sympy.Expr.as_ordered_terms` gives them (lex on the exponents of the
+    symbols sorted by :func:`sympy.default_sort_key`, highest first), without its
+    floating-point coefficient keys; None for any other sum, or when two terms
+    have the same monomial (then the coefficients would decide).
+
+    >>> a, b = sympy.symbols("a b")
+    >>> _lex_terms(1 + a), _lex_terms(b - 2 * a * b + a**2) == (b - 2 * a * b + a**2).as_ordered_terms()
+    (None, True)
+    """
+    powers = []
+    for term in expr.args:
+        coeff, rest = term.as_coeff_Mul()
+        if not coeff.is_Rational or rest is sympy.S.One:
+            return None
+        exponents = {}
+        for factor in sympy.Mul.make_args(rest):
+            base, e = (factor.base, factor.exp) if factor.is_Pow else (factor, sympy.S.One)
+            if type(base) is not sympy.Symbol or not base.is_commutative or not e.is_Integer:
+                return None
+            exponents[base] = int(e)
+        powers.append(exponents)
+    gens = sorted({g for p in powers for g in p}, key=sympy.default_sort_key)
+    keys = [tuple(-p.get(g, 0) for g in gens) for p in powers]
+    if len(set(keys)) < len(keys):
+        return None
+    return [term for _, term in sorted(zip(keys, expr.args), key=lambda pair: pair[0])]
+
+
 class _Natural:
     """Printing products with their factors in :func:`natural_key` order.
 
@@ -202,6 +232,14 @@ class _Natural:
     def __init__(self, settings=None):
         super().__init__(settings)
         self._products: dict = {}
+
+    def _as_ordered_terms(self, expr, order=None):
+        """sympy's order of the terms of a sum (by :func:`_lex_terms` where it applies: faster, the same)."""
+        if (order or self.order) is None and expr.is_Add:
+            terms = _lex_terms(expr)
+            if terms is not None:
+                return terms
+        return super()._as_ordered_terms(expr, order=order)
 
     def _print_Add(self, expr, order=None):
         if order is None and self._outer:
@@ -224,6 +262,10 @@ class _Natural:
             return super()._print_Mul(expr)
         coeff, factors = expr.as_coeff_mul()
         ordered = sorted(factors, key=natural_key)
+        if (coeff is sympy.S.One or coeff is sympy.S.NegativeOne) and all(type(f) is sympy.Symbol for f in ordered):
+            text = self._print_monomial(coeff is sympy.S.NegativeOne, [self._print(f) for f in ordered])
+            if text is not None:
+                return text
         args = ordered if coeff == 1 else [coeff, *ordered]
         saved = self._outer, self._settings["order"]
         self._outer, self._settings["order"] = (order,), "none"
@@ -236,9 +278,21 @@ class _Natural:
 class NaturalStrPrinter(_Natural, StrPrinter):
     """sympy's string printer, with products in natural order (``N9*N11``)."""
 
+    def _print_monomial(self, negative: bool, factors: list[str]) -> str:
+        """±x*y*z, the text :meth:`StrPrinter._print_Mul` gives a product of plain symbols."""
+        return ("-" if negative else "") + "*".join(factors)
+
 
 class NaturalLatexPrinter(_Natural, LatexPrinter):
     """sympy's LaTeX printer, with products in natural order (``N_{9} N_{11}``)."""
+
+    def _print_monomial(self, negative: bool, factors: list[str]) -> str | None:
+        """±x y z, the text :meth:`LatexPrinter._print_Mul` gives a product of plain symbols
+        whose LaTeX begins with a letter or a backslash (else None: sympy may put its
+        number separator between them)."""
+        if not all(f[:1] == "\\" or (f[:1].isascii() and f[:1].isalpha()) for f in factors):
+            return None
+        return ("- " if negative else "") + self._settings["mul_symbol_latex"].join(factors)
 
 
 def latex(expr, **settings) -> str:

@@ -205,6 +205,7 @@ def _braced(index: str) -> str:
     return index if len(index) == 1 else f"{{{index}}}"
 
 
+@functools.lru_cache(maxsize=1 << 12)
 def name_latex(name: sympy.Symbol) -> str:
     r"""The LaTeX of a name: ``\rho_{j,s}``, ``\Delta_j``, ``\Delta^{(r)}_{ij}``, ``\sigma_j``, ``\hat{\xi}_{j}``.
 
