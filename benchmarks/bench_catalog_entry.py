@@ -5,7 +5,7 @@ Two samples of N admissible 5-DOF patterns each: N drawn at random, and a run of
 consecutive ones in catalog order from a random start (what a worker of a catalog
 build sees, where neighbouring entries share definitions and bounds).  Each sample is
 timed in a fresh process (CPU seconds of ``catalog_entry`` alone, import excluded), with
-the code at REV (default ``main``) and with this tree, alternately; the ratio is the
+the code at REV (default: where this branch left main) and with this tree, alternately; the ratio is the
 speed-up.  The two must give the same entries: the script compares the SHA-256 of
 their JSON (data, where lines, graph and sketch) and stops when they differ.
 """
@@ -53,10 +53,13 @@ def timed(code: Path, count: int, seed: int, mode: str) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--baseline", metavar="REV", default="main", help="the revision to compare with (default main)")
+    parser.add_argument("--baseline", metavar="REV", help="the revision to compare with (default: git merge-base main HEAD)")
     parser.add_argument("--count", type=int, default=60, help="patterns per sample (default 60)")
     parser.add_argument("--seed", type=int, default=7)
     args = parser.parse_args()
+    if args.baseline is None:
+        args.baseline = subprocess.run(["git", "-C", str(ROOT), "merge-base", "main", "HEAD"], capture_output=True,
+                                       text=True, check=True).stdout.strip()[:7]
     with tempfile.TemporaryDirectory() as tmp:
         base = checkout(args.baseline, Path(tmp))
         for mode in ("random", "consecutive"):

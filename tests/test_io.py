@@ -244,3 +244,37 @@ def test_natural_order_reads_back_and_each_product_is_sorted(terms):
     for product in text.replace("(", " ").replace(")", " ").replace("+", " ").replace("-", " ").replace("/", " ").split():
         numbers = [int(f[1:].split("**")[0]) for f in product.split("*") if f.startswith("N")]
         assert numbers == sorted(numbers), (text, product)
+
+
+# sums of monomials: the terms keep sympy's order, only the factors are reordered ----------------------------
+
+SYMBOLS = N[:12] + sympy.symbols("rho1_1 rho1_2 rho2_10 rho10_1 a b")
+monomials = st.builds(
+    lambda c, factors: c * sympy.Mul(*[SYMBOLS[i] ** e for i, e in factors]),
+    st.integers(-6, 6).filter(bool), st.lists(st.tuples(st.integers(0, len(SYMBOLS) - 1), st.integers(1, 3)),
+                                              min_size=1, max_size=5),
+)
+
+
+def _terms(text: str, plus: str, minus: str) -> list[tuple[str, list[str]]]:
+    """(sign, sorted factors) of each term of a printed sum of monomials."""
+    text = text if text.startswith("-") else "+" + text
+    out = []
+    for chunk in text.replace(minus, "\0-").replace(plus, "\0+").split("\0"):
+        chunk = chunk.strip()
+        if chunk:
+            sign, body = chunk[0], chunk[1:].strip()
+            out.append((sign, sorted(body.replace("*", " ").replace("\\cdot", " ").split())))
+    return out
+
+
+@settings(max_examples=80, deadline=None)
+@given(terms=st.lists(monomials, min_size=2, max_size=8))
+def test_sums_of_monomials_keep_sympys_term_order(terms):
+    expr = sympy.Add(*terms)
+    text = exact_str(expr)
+    assert sympy.sympify(text, locals={str(s): s for s in SYMBOLS}) == expr
+    # sympy's own printers order the terms themselves (as_ordered_terms); the natural
+    # printers order them faster, and must agree term by term
+    assert _terms(text.replace("**", "^"), " + ", " - ") == _terms(str(expr).replace("**", "^"), " + ", " - ")
+    assert _terms(latex(expr), " + ", " - ") == _terms(sympy.latex(expr), " + ", " - ")
