@@ -39,15 +39,17 @@ cpu = time.process_time()
 for p in sample:
     e = catalog_entry(p)
     digest.update(json.dumps([e["data"], e["where"], e["dot"], e["sketch"]], ensure_ascii=False).encode())
-print(json.dumps({"cpu": time.process_time() - cpu, "sha256": digest.hexdigest()}))
+import synthesis
+print(json.dumps({"cpu": time.process_time() - cpu, "sha256": digest.hexdigest(), "code": synthesis.__file__}))
 """
 
 
 def timed(code: Path, count: int, seed: int, mode: str) -> dict:
     """CPU seconds and digest of one sample, in a fresh process importing the package from ``code``."""
     env = dict(os.environ, PYTHONPATH=str(code))
+    # run in ``code``: ``python -c`` puts the current folder first on the path
     done = subprocess.run([sys.executable, "-c", WORK, str(count), str(seed), mode],
-                          env=env, capture_output=True, text=True, check=True)
+                          env=env, cwd=code, capture_output=True, text=True, check=True)
     return json.loads(done.stdout)
 
 
@@ -65,6 +67,7 @@ def main() -> None:
         for mode in ("random", "consecutive"):
             old = timed(base, args.count, args.seed, mode)
             new = timed(ROOT, args.count, args.seed, mode)
+            assert Path(old["code"]).is_relative_to(base) and Path(new["code"]).is_relative_to(ROOT), (old, new)
             if old["sha256"] != new["sha256"]:
                 sys.exit(f"{mode} sample: the entries differ from {args.baseline}'s")
             load = " ".join(f"{x:.1f}" for x in os.getloadavg())
