@@ -288,9 +288,9 @@ class NaturalLatexPrinter(_Natural, LatexPrinter):
 
     def _print_monomial(self, negative: bool, factors: list[str]) -> str | None:
         """±x y z, the text :meth:`LatexPrinter._print_Mul` gives a product of plain symbols
-        whose LaTeX begins with a letter or a backslash (else None: sympy may put its
-        number separator between them)."""
-        if not all(f[:1] == "\\" or (f[:1].isascii() and f[:1].isalpha()) for f in factors):
+        whose LaTeX begins with a letter or a control word other than ``\\frac`` (else None:
+        sympy may put its number separator between them)."""
+        if not all((f[:1].isascii() and f[:1].isalpha()) or (f[:1] == "\\" and not f.startswith("\\frac")) for f in factors):
             return None
         return ("- " if negative else "") + self._settings["mul_symbol_latex"].join(factors)
 

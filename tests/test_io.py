@@ -278,3 +278,20 @@ def test_sums_of_monomials_keep_sympys_term_order(terms):
     # printers order them faster, and must agree term by term
     assert _terms(text.replace("**", "^"), " + ", " - ") == _terms(str(expr).replace("**", "^"), " + ", " - ")
     assert _terms(latex(expr), " + ", " - ") == _terms(sympy.latex(expr), " + ", " - ")
+
+
+TRICKY = ["2", "x_{1}", r"\frac{1}{2}", r"\alpha", "N_{11}", "3a", r"\hat\xi_2"]
+
+
+@settings(max_examples=80, deadline=None)
+@given(picks=st.lists(st.tuples(st.integers(0, len(SYMBOLS) - 1), st.sampled_from([None, *TRICKY])), min_size=2,
+                      max_size=6, unique_by=lambda p: p[0]), negative=st.booleans())
+def test_products_of_symbols_print_as_sympys_unevaluated_products(picks, negative):
+    from synthesis.io import natural_key
+    factors = [SYMBOLS[i] for i, _ in picks]
+    names = {SYMBOLS[i]: name for i, name in picks if name is not None}
+    expr = (-1 if negative else 1) * sympy.Mul(*factors)
+    # sympy's own printers on the product in natural order, unevaluated
+    ordered = sympy.Mul(*([-1] if negative else []), *sorted(factors, key=natural_key), evaluate=False)
+    assert exact_str(expr) == sympy.sstr(ordered, order="none")
+    assert latex(expr, symbol_names=names) == sympy.latex(ordered, order="none", symbol_names=names)
