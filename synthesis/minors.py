@@ -44,6 +44,7 @@ synthesis.catalog : the minor form of every catalog entry.
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass
 
@@ -90,14 +91,23 @@ class _Namer:
         for sign in (1, -1):  # a name is never a short monomial, so look it up first
             if sign * value in self.names:
                 return sign * self.names[sign * value]
-        expr = self.ring.to_sympy(value)
-        if not isinstance(expr, sympy.Add) and _degree(expr) <= MONOMIAL_DEGREE:
-            return expr
+        if self.written_out(value):
+            return self.ring.to_sympy(value)
         symbol = sympy.Symbol(label)
         self.names[value] = symbol
-        self.definitions[symbol] = self.factored(value, expr)
+        self.definitions[symbol] = self.factored(value)
         self.signs[symbol] = self.sign(value)
         return symbol
+
+    def written_out(self, value) -> bool:
+        """Whether a minor is a number or a signed monomial of degree ≤ :data:`MONOMIAL_DEGREE`
+        (read off the polynomial's terms when its coefficients are rationals and its generators symbols)."""
+        ring = getattr(value, "ring", None)
+        if ring is not None and (ring.domain.is_ZZ or ring.domain.is_QQ) and all(g.is_Symbol for g in ring.symbols):
+            terms = value.terms()
+            return len(terms) == 1 and sum(terms[0][0]) <= MONOMIAL_DEGREE
+        expr = self.ring.to_sympy(value)
+        return not isinstance(expr, sympy.Add) and _degree(expr) <= MONOMIAL_DEGREE
 
     def sign(self, value) -> int | None:
         """+1 or −1 when every coefficient of a polynomial in positive symbols has that sign, else None."""
@@ -106,19 +116,19 @@ class _Namer:
         signs = {1 if c > 0 else -1 for c in value.coeffs()}
         return signs.pop() if len(signs) == 1 else None
 
-    def factored(self, value, expr: sympy.Expr) -> sympy.Expr:
+    def factored(self, value) -> sympy.Expr:
         """The minor with its monomial and numeric content pulled out."""
         if not hasattr(value, "monoms"):
-            return sympy.factor_terms(expr)
+            return sympy.factor_terms(self.ring.to_sympy(value))
         terms = value.terms()
         if len(terms) == 1:
-            return expr
+            return self.ring.to_sympy(value)
         monomial = tuple(min(m[i] for m, _ in terms) for i in range(value.ring.ngens))
         rest = value.ring.from_dict({tuple(e - g for e, g in zip(m, monomial)): c for m, c in terms})
         content, rest = rest.primitive()
         outside = [value.ring.domain.to_sympy(content)] if content != 1 else []
         outside += [g ** e for g, e in zip(value.ring.symbols, monomial) if e]
-        return sympy.Mul(*outside, self.ring.to_sympy(rest), evaluate=False) if outside else expr
+        return sympy.Mul(*outside, self.ring.to_sympy(rest), evaluate=False) if outside else self.ring.to_sympy(value)
 
 
 @dataclass(frozen=True)
@@ -195,6 +205,7 @@ def _braced(index: str) -> str:
     return index if len(index) == 1 else f"{{{index}}}"
 
 
+@functools.lru_cache(maxsize=1 << 12)
 def name_latex(name: sympy.Symbol) -> str:
     r"""The LaTeX of a name: ``\rho_{j,s}``, ``\Delta_j``, ``\Delta^{(r)}_{ij}``, ``\sigma_j``, ``\hat{\xi}_{j}``.
 
@@ -303,6 +314,12 @@ def _coefficient(namer: _Namer, value, S: tuple, j: int, n: int, k: int) -> symp
     return sign * namer.name(sign * value, label)
 
 
+@functools.lru_cache(maxsize=1 << 15)
+def _printed_length(x: sympy.Expr) -> int:
+    """len(str(x)), memoised: the catalog's entries compare the same cofactor forms."""
+    return len(str(x))
+
+
 def maximal_by_cofactors(form: MinorForm, A) -> dict:
     """The definitions, each named maximal minor |A_j| by its cofactor expansion (Eq. 22).
 
@@ -346,10 +363,11 @@ def maximal_by_cofactors(form: MinorForm, A) -> dict:
             continue
         cols = [c for c in range(1, k + 1) if c != j]
         c = {i: normals.get((min(i, j), max(i, j)), (0,) * n) for i in cols}
-        forms = [(-1) ** p * sum(c[i][r] * A[r, i - 1] for r in range(n)) for p, i in enumerate(cols)]
-        forms += [sum((-1) ** p * A[r, i - 1] * c[i][r] for p, i in enumerate(cols)) for r in range(n)]
+        products = {i: [c[i][r] * A[r, i - 1] for r in range(n)] for i in cols}  # a_ri c_r
+        forms = [(-1) ** p * sympy.Add(*products[i]) for p, i in enumerate(cols)]
+        forms += [sympy.Add(*((-1) ** p * products[i][r] for p, i in enumerate(cols))) for r in range(n)]
         forms = [x for x in forms if x != 0 and not x.free_symbols & maximal]
-        best = min(forms, key=lambda x: len(str(x)), default=None)
-        if best is not None and len(str(best)) < len(str(out[d])):
+        best = min(forms, key=_printed_length, default=None)
+        if best is not None and _printed_length(best) < _printed_length(out[d]):
             out[d] = best
     return out
