@@ -39,9 +39,9 @@ import sympy
 from .construction import basic_mechanism
 from .diagrams import to_dot
 from .domain import limit_symbols
-from .io import InputError, NaturalLatexPrinter, atomic_directory, exact_rows, exact_str, latex
+from .io import InputError, atomic_directory, exact_rows, exact_str, latex
 from .kinematics import stage_ratios, structure_matrix, structure_matrix_ratios
-from .minors import MinorForm, maximal_by_cofactors, minor_form, name_latex
+from .minors import MinorForm, maximal_by_cofactors, minor_form, name_latex, where_lines
 from .patterns import Pattern, admissible_patterns, family_latex
 from .sketch import sketch_svg
 from .failsafe import failsafe
@@ -51,7 +51,7 @@ from .render.latex import compile_latex
 from .render.templates import render
 
 __all__ = ["catalog_entry", "build_catalog", "catalog_schema", "least_coupled",
-           "where_lines", "names_latex", "NAMES_LATEX"]
+           "names_latex", "NAMES_LATEX"]
 
 #: Fixed dates, so that the PDFs of pdflatex and of Graphviz's cairo are the
 #: same bytes on every run.
@@ -155,49 +155,6 @@ def names_latex(name: str) -> str | None:
                 template = template.replace(f"${g}", value)
             return template
     return None
-
-
-#: Visible characters of a displayed line of catalog.tex (10 pt, A4, 2 cm margins).
-LINE_WIDTH = 56
-
-
-def _visible(tex: str) -> int:
-    return len(re.sub(r"\\[a-zA-Z]+|[{}_^ ]", "", tex))
-
-
-def where_lines(expr: sympy.Expr, width: int = LINE_WIDTH) -> list[str]:
-    """A definition's LaTeX in lines of at most ``width`` visible characters, broken before a + or −.
-
-    >>> a, b, c = sympy.symbols("a b c")
-    >>> where_lines(a * (b + c), width=3)
-    ['a (b', '+ c)']
-    """
-    return list(_where_lines(expr, width))
-
-
-@functools.lru_cache(maxsize=8192)
-def _where_lines(expr: sympy.Expr, width: int) -> tuple[str, ...]:
-    """:func:`where_lines`, memoised: the entries of a catalog share many definitions."""
-    printer = NaturalLatexPrinter({"symbol_names": {s: name_latex(s) for s in expr.free_symbols}})
-    inner = next((f for f in sympy.Mul.make_args(expr) if isinstance(f, sympy.Add)), None)
-    whole = printer.doprint(expr)
-    if inner is None or _visible(whole) <= width:
-        return (whole,)
-    outside = sympy.Mul(*(f for f in sympy.Mul.make_args(expr) if f is not inner))
-    head = "" if outside == 1 else ("-" if outside == -1 else printer.doprint(outside) + " ")
-    pieces = []
-    for t in printer._as_ordered_terms(inner):
-        negative = t.could_extract_minus_sign()
-        pieces.append(("- " if negative else "+ ") + printer.doprint(-t if negative else t))
-    pieces[0] = head + "(" + pieces[0].removeprefix("+ ")
-    pieces[-1] += ")"
-    lines = [pieces[0]]
-    for piece in pieces[1:]:
-        if _visible(lines[-1] + piece) > width:
-            lines.append(piece)
-        else:
-            lines[-1] += " " + piece
-    return tuple(lines)
 
 
 def _inequality(normal, lower, upper, *, scale: sympy.Expr = sympy.Integer(1), **extra) -> dict:

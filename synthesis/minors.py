@@ -46,15 +46,16 @@ from __future__ import annotations
 
 import functools
 import itertools
+import re
 from dataclasses import dataclass
 
 import sympy
 from sympy.polys.matrices import DomainMatrix
 
-from .io import latex
+from .io import NaturalLatexPrinter, latex
 
 __all__ = ["MONOMIAL_DEGREE", "NamedPlane", "MinorForm", "minor_form", "expand_names", "name_latex",
-           "maximal_by_cofactors"]
+           "maximal_by_cofactors", "where_lines", "LINE_WIDTH"]
 
 #: The longest product of symbols a minor is written out as (longer ones get a name).
 MONOMIAL_DEGREE = 2
@@ -371,3 +372,46 @@ def maximal_by_cofactors(form: MinorForm, A) -> dict:
         if best is not None and _printed_length(best) < _printed_length(out[d]):
             out[d] = best
     return out
+
+
+#: Visible characters of a displayed line of catalog.tex and report.tex (10 pt, A4, 2 cm margins).
+LINE_WIDTH = 56
+
+
+def _visible(tex: str) -> int:
+    return len(re.sub(r"\\[a-zA-Z]+|[{}_^ ]", "", tex))
+
+
+def where_lines(expr: sympy.Expr, width: int = LINE_WIDTH) -> list[str]:
+    """A definition's LaTeX in lines of at most ``width`` visible characters, broken before a + or −.
+
+    >>> a, b, c = sympy.symbols("a b c")
+    >>> where_lines(a * (b + c), width=3)
+    ['a (b', '+ c)']
+    """
+    return list(_where_lines(expr, width))
+
+
+@functools.lru_cache(maxsize=8192)
+def _where_lines(expr: sympy.Expr, width: int) -> tuple[str, ...]:
+    """:func:`where_lines`, memoised: the entries of a catalog share many definitions."""
+    printer = NaturalLatexPrinter({"symbol_names": {s: name_latex(s) for s in expr.free_symbols}})
+    inner = next((f for f in sympy.Mul.make_args(expr) if isinstance(f, sympy.Add)), None)
+    whole = printer.doprint(expr)
+    if inner is None or _visible(whole) <= width:
+        return (whole,)
+    outside = sympy.Mul(*(f for f in sympy.Mul.make_args(expr) if f is not inner))
+    head = "" if outside == 1 else ("-" if outside == -1 else printer.doprint(outside) + " ")
+    pieces = []
+    for t in printer._as_ordered_terms(inner):
+        negative = t.could_extract_minus_sign()
+        pieces.append(("- " if negative else "+ ") + printer.doprint(-t if negative else t))
+    pieces[0] = head + "(" + pieces[0].removeprefix("+ ")
+    pieces[-1] += ")"
+    lines = [pieces[0]]
+    for piece in pieces[1:]:
+        if _visible(lines[-1] + piece) > width:
+            lines.append(piece)
+        else:
+            lines[-1] += " " + piece
+    return tuple(lines)

@@ -51,10 +51,9 @@ from .domain import ClosedForm, closed_form, torque_domain
 from .dynamics import terms_at_pose
 from .effector import derivation_latex, end_effector_ratings
 from .failsafe import failsafe
-from .catalog import where_lines
 from .io import InputError, atomic_directory, exact_rows, exact_str, latex
 from .kinematics import singular_drives, stage_ratios, structure_matrix_ratios, tooth_symbol
-from .minors import name_latex
+from .minors import name_latex, where_lines
 from .render.figures import figure_bytes, plot_actuator_box, plot_domain
 from .sizing import size_actuators
 from .sketch import sketch_svg
