@@ -144,9 +144,10 @@ def test_json_options_take_any_text(command, option, valid, rest, text):
     check([command, *rest, option, text], ".svg" if "svg" in rest else ".txt")
 
 
-@pytest.mark.parametrize("box, code", [("[1e300, 1]", 0), ("[1.7e308, 5]", 2), ("[1e300, 1, 1]", 0), ("[1.7e308, 1, 1]", 2)])
+@pytest.mark.parametrize("box, code", [("[1e300, 1]", 0), ("[8e307, 1]", 2), ("[1.7e308, 5]", 2), ("[1e300, 1, 1]", 0),
+                                       ("[1.7e308, 1, 1]", 2)])
 def test_a_box_at_the_float_range_draws_or_says_why(box, code):
-    """Near 1e308 twice the box overflows a float: one line and exit 2, never numpy's warnings on stderr."""
+    """Near 1e308 matplotlib's ticks overflow (a traceback at 8e307): one line and exit 2, never numpy's warnings."""
     A3 = [[40, -40, 0, 1], [5, 0, -24, 1], [1, 2, 3, -9]]
     matrix, limits = (A, "[10, 12, 6]") if box.count(",") == 1 else (A3, "[10, 12, 6, 5]")
     with tempfile.TemporaryDirectory() as folder, warnings.catch_warnings():
@@ -158,6 +159,19 @@ def test_a_box_at_the_float_range_draws_or_says_why(box, code):
             assert err.startswith("synthesis domain: error: the required box (") and "too large to draw" in err
         else:
             assert ET.parse(Path(folder) / "d.svg").getroot().tag.endswith("svg")
+
+
+@pytest.mark.parametrize("argv", [
+    ["statics", "--matrix", "[[40, -40, 0], [5, 0, -24]]", "--limits", "[1e20, 12, 6]"],  # Fig. 8's box flat in floats
+    ["domain", "--matrix", "[[40, -40, 0, 1], [5, 0, -24, 1], [1, 2, 3, -9]]", "--limits", "[1e308, 12, 6, 5]"],
+])
+def test_a_picture_degenerate_in_floats_is_one_line(argv):
+    """scipy's hull of points too far apart in size was a QhullError traceback: one line and exit 2."""
+    with tempfile.TemporaryDirectory() as folder:
+        code, err = run([*argv, "--format", "svg"], Path(folder) / "p.svg")
+        assert code == 2 and len(err.splitlines()) == 1, err
+        assert err.startswith(f"synthesis {argv[0]}: error: the picture cannot be drawn in floating point")
+        assert not list(Path(folder).iterdir())
 
 
 # the simulation runs for seconds when the input is valid: a few examples, marked slow

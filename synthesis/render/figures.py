@@ -116,10 +116,9 @@ def facet_polygons(points: Sequence[Sequence[float]]) -> list[list[list[float]]]
     [4, 4, 4, 4, 4, 4]
     """
     import numpy as np
-    from scipy.spatial import ConvexHull
 
     pts = np.asarray(points, dtype=float)
-    hull = ConvexHull(pts)
+    hull = _hull(pts)
     scale = max(1.0, float(np.abs(pts).max()))
     groups: dict[tuple, set[int]] = {}
     for simplex, eq in zip(hull.simplices, hull.equations):
@@ -138,11 +137,29 @@ def facet_polygons(points: Sequence[Sequence[float]]) -> list[list[list[float]]]
     return polygons
 
 
+#: The largest box entry drawn: matplotlib's margins and tick locator need headroom
+#: below the float range (at 8e307 its tick arange overflows).
+LARGEST_DRAWN = 1e300
+
+
+def _hull(points):
+    """scipy's convex hull of float points; one line when they are degenerate in floats
+    (limits of very different sizes, e.g. 1e20 beside 12, flatten a box to a line)."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        return ConvexHull(points)
+    except QhullError:
+        raise InputError("the picture cannot be drawn in floating point: its points are degenerate at this scale "
+                         "(limits or vertices of very different sizes)") from None
+
+
 def _drawable(box: Sequence) -> list[float]:
-    """The box |τ_i| ≤ T_i in floats, refused when its width overflows a float."""
+    """The box |τ_i| ≤ T_i in floats, refused when an entry is beyond :data:`LARGEST_DRAWN`."""
     T = [float(t) for t in box]
-    if not numpy.isfinite([2 * t for t in T]).all():
-        raise InputError(f"the required box ({', '.join(f'{t:.3g}' for t in T)}) is too large to draw (twice it overflows a float)")
+    if not all(abs(t) <= LARGEST_DRAWN for t in T):  # also refuses inf and nan
+        raise InputError(f"the required box ({', '.join(f'{t:.3g}' for t in T)}) is too large to draw "
+                         f"(an entry above {LARGEST_DRAWN:.0e})")
     return T
 
 
@@ -178,7 +195,6 @@ def projected_domain(corners: Sequence[Sequence[float]], mu: Sequence[float]) ->
     (6, True)
     """
     import numpy as np
-    from scipy.spatial import ConvexHull
 
     m = np.asarray(mu, dtype=float)
     m /= np.linalg.norm(m)
@@ -186,7 +202,7 @@ def projected_domain(corners: Sequence[Sequence[float]], mu: Sequence[float]) ->
     u /= np.linalg.norm(u)
     v = np.cross(m, u)
     flat = np.array([[p @ u, p @ v] for p in np.asarray(corners, dtype=float)])
-    hull = ConvexHull(flat)
+    hull = _hull(flat)
     return [[float(c) for c in flat[i, 0] * u + flat[i, 1] * v] for i in hull.vertices]
 
 
