@@ -40,6 +40,7 @@ synthesis.statics, synthesis.domain, synthesis.sizing, synthesis.failsafe :
 from __future__ import annotations
 
 import itertools
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -49,7 +50,7 @@ from .exact import (MatrixLike, as_matrix, domain_matrix, exact_linprog, has_pos
                     primitive_vector, signed_minors)
 from .io import InputError, exact_rows, exact_str, latex
 
-__all__ = ["Controllability", "Analysis", "analyze", "null_basis", "sign_flips"]
+__all__ = ["Controllability", "Analysis", "analyze", "null_basis", "sign_flips", "sense_matrix"]
 
 
 @dataclass(frozen=True)
@@ -117,6 +118,18 @@ def sign_flips(mu: MatrixLike) -> tuple[tuple[int, ...], str | None]:
         elif not m.is_positive:
             return (), f"the sign of null vector entry {j} ({m}) is not determined; give tooth numbers"
     return tuple(flipped), None
+
+
+def sense_matrix(flipped: Sequence[int], k: int) -> sympy.ImmutableMatrix:
+    """S = diag(±1) with −1 for each flipped (1-based) drive: A S is A in the senses of Eq. 17.
+
+    >>> sense_matrix((2,), 3)
+    Matrix([
+    [1,  0, 0],
+    [0, -1, 0],
+    [0,  0, 1]])
+    """
+    return sympy.ImmutableMatrix(sympy.diag(*[-1 if j in flipped else 1 for j in range(1, k + 1)]))
 
 
 def _dead(N: sympy.ImmutableMatrix) -> tuple[int, ...]:
@@ -266,7 +279,7 @@ class Analysis:
         if not self.flipped_drives:
             return self
         k = self.shape[1]
-        signs = sympy.diag(*[-1 if j in self.flipped_drives else 1 for j in range(1, k + 1)])
+        signs = sense_matrix(self.flipped_drives, k)
         N = sympy.ImmutableMatrix(signs * self.null_space)
         return Analysis(self.normalized_matrix, N, self.dead_drives, (), self.normalized_matrix, None, self.normalized_null_vector)
 
@@ -341,5 +354,5 @@ def analyze(A: Analysis | MatrixLike) -> Analysis:
         flipped, positive, why_not = _positive_null_vector(A, N)
     normalized = None
     if why_not is None:
-        normalized = sympy.ImmutableMatrix(A * sympy.diag(*[-1 if j in flipped else 1 for j in range(1, k + 1)]))
+        normalized = sympy.ImmutableMatrix(A * sense_matrix(flipped, k))
     return Analysis(A, N, _dead(N), flipped, normalized, why_not, positive)

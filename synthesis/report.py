@@ -47,6 +47,7 @@ import sympy
 from .render.dot import render_dot
 from .render.latex import compile_latex
 from .diagrams import to_dot
+from .analysis import sense_matrix
 from .domain import ClosedForm, closed_form, torque_domain
 from .dynamics import terms_at_pose
 from .effector import derivation_latex, end_effector_ratings
@@ -204,7 +205,7 @@ def _ratio_data(spec: MechanismSpec, symbolic: sympy.Matrix, flipped: tuple[int,
     definitions (ratios first) and their "where" lines."""
     ratios = stage_ratios(spec.mechanism)
     R = structure_matrix_ratios(spec.mechanism, symbolic)
-    R17 = R * sympy.diag(*[-1 if j in flipped else 1 for j in range(1, R.cols + 1)])
+    R17 = R * sense_matrix(flipped, R.cols)
     teeth = {tooth_symbol(w): v for w, v in spec.teeth.items()}
     values = {r.symbol: r.teeth.xreplace(teeth) for r in ratios}
     form = closed_form(R17)

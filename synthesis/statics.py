@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .analysis import Analysis, Controllability, analyze
+from .analysis import Analysis, Controllability, analyze, sense_matrix
 from .exact import MatrixLike, Number, as_matrix, broadcast, column, exact_linprog
 from .failsafe import LostDrive, failsafe
 from .io import InputError, exact_rows, exact_str, latex
@@ -177,7 +177,7 @@ def normalize_signs(A: Analysis | MatrixLike, mu: MatrixLike | None = None) -> N
         flipped, why_not = sign_flips(mu)
         if why_not:
             raise InputError(why_not)
-        signs = sympy.diag(*[-1 if j in flipped else 1 for j in range(1, len(mu) + 1)])
+        signs = sense_matrix(flipped, len(mu))
         return Normalized(sympy.ImmutableMatrix(A * signs), sympy.ImmutableMatrix(signs * mu), flipped, mu)
     analysis = analyze(A)
     if analysis.why_not is not None:

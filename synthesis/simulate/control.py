@@ -68,6 +68,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy
 
+from ..analysis import sense_matrix
 from ..io import InputError
 from ..statics import normalize_signs, null_space, pseudo_inverse
 from .plant import Model, Parameters, line_ratios
@@ -101,7 +102,7 @@ def motor_senses(A) -> tuple[sympy.ImmutableMatrix, tuple[int, ...]]:
         v = basis * sympy.Matrix(weights)
         if all(x != 0 for x in v):
             flipped = tuple(j + 1 for j in range(k) if v[j] < 0)
-            signs = sympy.diag(*[-1 if j + 1 in flipped else 1 for j in range(k)])
+            signs = sense_matrix(flipped, k)
             return sympy.ImmutableMatrix(A * signs), flipped
     raise InputError("no null vector of the structure matrix is free of zeros: the drives cannot all be preloaded")
 
