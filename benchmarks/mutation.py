@@ -72,6 +72,7 @@ SELECTIONS: dict[str, list[str]] = {
     "ellipsoid": ["tests/test_properties_ellipsoid.py", "tests/test_effector.py", "tests/test_effector_by_hand.py",
                   "tests/test_cli_dynamics.py"],
     "workspace": ["tests/test_effector.py"],
+    "dynamics": ["tests/test_dynamics.py", "tests/test_chain.py"],
     "construction": ["tests/test_mutants_construction.py", "tests/test_mechanism.py", "tests/test_mechanism_views.py", "tests/test_mutants_spec.py",
                      "tests/test_spec.py"],
     "spec": ["tests/test_mutants_spec.py", "tests/test_spec.py", "tests/test_mechanism.py"],
