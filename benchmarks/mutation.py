@@ -71,8 +71,9 @@ SELECTIONS: dict[str, list[str]] = {
     "gears": ["tests/test_gears.py", "tests/test_gears_contract.py"],
     "ellipsoid": ["tests/test_properties_ellipsoid.py", "tests/test_effector.py", "tests/test_effector_by_hand.py",
                   "tests/test_cli_dynamics.py"],
-    "workspace": ["tests/test_effector.py"],
-    "dynamics": ["tests/test_dynamics.py", "tests/test_chain.py"],
+    # workspace and dynamics: fast hand-checked tests on small arms (the sweeps of test_effector.py are slow)
+    "workspace": ["tests/test_mutants_workspace.py"],
+    "dynamics": ["tests/test_mutants_dynamics.py", "tests/test_dynamics.py", "tests/test_chain.py"],
     "construction": ["tests/test_mutants_construction.py", "tests/test_mechanism.py", "tests/test_mechanism_views.py", "tests/test_mutants_spec.py",
                      "tests/test_spec.py"],
     "spec": ["tests/test_mutants_spec.py", "tests/test_spec.py", "tests/test_mechanism.py"],
