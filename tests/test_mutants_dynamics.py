@@ -12,6 +12,8 @@ names the wrong answers caught.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import sympy
@@ -19,7 +21,8 @@ from sympy import Rational as R
 from sympy import cos, sin
 
 from synthesis import InputError
-from synthesis.dynamics import Arm, Link, effector_terms, equations_of_motion, numeric_model, terms_at_pose
+from synthesis.dynamics import (Arm, Link, NumericModel, effector_terms, equations_of_motion, is_algebraic_pose, numeric_model,
+                                terms_at_pose)
 
 m1, m2, m3, l1, l2, l3, c1, c2, c3, I1, I2, I3 = sympy.symbols("m1 m2 m3 l1 l2 l3 c1 c2 c3 I1 I2 I3", positive=True)
 gx, gy, gz = sympy.symbols("gx gy gz", real=True)
@@ -78,6 +81,8 @@ def test_planar_2r_christoffel_symbols_hessians_and_jacobian_rate_by_hand():
     _same(eom.hessians[1], [[-s, -t], [-t, -t]])
     w = qd1 + qd2
     _same(eom.jacobian_rate, [[-a * qd1 - b * qd2, -b * w], [-s * qd1 - t * qd2, -t * w]])
+    # joint rates are real numbers: the velocity terms equal their complex conjugates
+    assert eom.velocity_terms.applyfunc(sympy.conjugate) == eom.velocity_terms
 
 
 def test_planar_3r_orientation_row_and_gravity_by_hand():
@@ -252,6 +257,7 @@ def test_a_chain_takes_the_exact_route_at_an_algebraic_pose_and_floats_elsewhere
     ([0, float("inf")], r"^pose entry 2 must be a finite angle, got inf$"),
     ([float("nan"), 1], r"^pose entry 1 must be a finite angle, got nan$"),
     (["I", 1], r"^pose entry 1 must be a real angle, got 'I'$"),
+    ([0, "x?"], r"^pose entry 2 is not a number or expression: 'x\?'$"),
     ("01", r"^the pose must be a list of 2 joint angles$"),
     (5, r"^the pose must be a list of 2 joint angles$"),
     ([1, 2, 3], r"^the pose must be a list of 2 joint angles$"),
@@ -295,3 +301,77 @@ def test_a_joint_inertia_adds_to_a_spatial_arms_diagonal():
     plain, loaded = equations_of_motion(arm), equations_of_motion(arm.with_joint_inertia(["1/2", "1/3", "1/4"]))
     assert sympy.expand(loaded.mass_matrix - plain.mass_matrix) == sympy.diag(R(1, 2), R(1, 3), R(1, 4))
     assert loaded.velocity_terms == plain.velocity_terms and loaded.gravity == plain.gravity
+
+
+def test_a_chain_with_a_given_jacobian_keeps_it():
+    """The point-mass 2R as a general chain: its effector rows (x, y) give the 2 × 2 J by hand
+    [[−sin q1 − sin q12, −sin q12], [cos q1 + cos q12, cos q12]], although its position is the 3-vector of the
+    tip point.  Catches the given J replaced by ∂x/∂q of the tip point (3 × 2)."""
+    eom = equations_of_motion(POINT_2R.chain())
+    q1, q2 = eom.q
+    assert eom.jacobian.shape == (2, 2)
+    _same(eom.jacobian, [[-sin(q1) - sin(q1 + q2), -sin(q1 + q2)], [cos(q1) + cos(q1 + q2), cos(q1 + q2)]])
+
+
+def test_a_chain_with_transcendental_numbers_takes_floats_at_an_algebraic_pose():
+    """Turn link 2's frame of the point-mass chain by 1/2 rad about z (cos(1/2) is transcendental): the chain is
+    no longer exact, so at (0, π/2) terms_at_pose takes floats (the documented route), equal to the unturned
+    chain's at (0, π/2 + 1/2) (the same arm, link 2 turned further).  Catches a chain's exactness ignored."""
+    chain = POINT_2R.chain()
+    half = R(1, 2)
+    turn = sympy.Matrix([[cos(half), -sin(half), 0], [sin(half), cos(half), 0], [0, 0, 1]])
+    turned = dataclasses.replace(chain, links=(chain.links[0], dataclasses.replace(chain.links[1], rotation=turn)))
+    terms = terms_at_pose(turned, [0, "pi/2"])
+    assert not terms.exact
+    same = terms_at_pose(POINT_2R, [0, np.pi / 2 + 0.5])
+    np.testing.assert_allclose(np.array(terms.G), np.array(same.G), atol=1e-12)
+    np.testing.assert_allclose(terms.f, same.f, atol=1e-12)
+
+
+def test_a_decimal_multiple_of_pi_is_algebraic():
+    """Angles are read exactly, so "0.5*pi" is π/2 and 0.0 is 0, rational multiples of π; "0.5" rad is not.
+    Catches a decimal kept as a float (0.5 π / π is then not known to be rational)."""
+    assert is_algebraic_pose(["0.5*pi", 0.0]) and is_algebraic_pose(["-0.25*pi", "pi/3"])
+    assert not is_algebraic_pose(["0.5", 0])
+
+
+def test_the_exact_route_at_a_transcendental_pose_is_in_lowest_terms():
+    """At (π/2, 1/2) every exact entry of G, P and f is one fraction of polynomials in sin(1/2), cos(1/2) with
+    no common factor (the values are tidied as rational functions of stand-ins for sin and cos).  Catches the
+    stand-ins left out for transcendental numbers (an unreduced sum of fractions, correct in value)."""
+    terms = terms_at_pose(POINT_2R, ["pi/2", "1/2"], exact=True)
+    s, c = sympy.symbols("s c")
+    for entry in [*terms.f, *[x for g in terms.G for x in g], *[x for p in terms.P for x in p]]:
+        num, den = sympy.fraction(entry.subs({sin(R(1, 2)): s, cos(R(1, 2)): c}))
+        assert num.is_polynomial(s, c) and den.is_polynomial(s, c) and sympy.gcd(num, den) == 1, entry
+
+
+def test_the_float_model_takes_exact_numbers_and_returns_floats():
+    """NumericModel works in floats whatever numbers come in: a pose of sympy rationals gives the same G, P, f
+    as its floats, and an arm without gravity has f = 0 as a float array.  Catches the pose not converted
+    (numpy object arrays, a TypeError in cos) and an integer array of zeros."""
+    model = numeric_model(POINT_2R)
+    for got, want in zip(model.effector_terms([R(1, 2), R(3, 2)]), model.effector_terms([0.5, 1.5])):
+        np.testing.assert_array_equal(got, want)
+    flat = numeric_model(Arm("planar", POINT_2R.links, (0, 0)))
+    f = flat.gravity([0.1, 0.2])
+    assert f.dtype == np.float64 and f.tolist() == [0.0, 0.0]
+
+
+def _diagonal_model(d2):
+    """A hand-made float model of 2 joints: M = 1, no velocity terms or gravity, J = diag(1, d2)."""
+    zeros = lambda *_: np.zeros((2, 2, 2))  # noqa: E731
+    return NumericModel(2, lambda q: np.eye(2), lambda q, qd: np.zeros(2), lambda q: np.zeros(2), zeros,
+                        lambda q: np.zeros(2), lambda q: np.diag([1.0, d2]), zeros)
+
+
+def test_the_singularity_bound_is_a_condition_number_above_1e10():
+    """The documented bound: J is singular to working precision when its condition number exceeds 1e10.
+    J = diag(1, 1e−10) has condition number 1e10 exactly (accepted, G = M J⁻¹ = diag(1, 1e10) by hand);
+    diag(1, 1/(1e10 + 0.5)) just above (refused).  Catches the bound moved or made inclusive."""
+    assert np.linalg.cond(np.diag([1.0, 1e-10])) == 1e10
+    G, P, f = _diagonal_model(1e-10).effector_terms([0.0, 0.0])
+    np.testing.assert_allclose(G, np.diag([1.0, 1e10]), rtol=1e-15)
+    assert 1e10 < np.linalg.cond(np.diag([1.0, 1 / (1e10 + 0.5)])) < 1e10 + 1
+    with pytest.raises(InputError, match="the end-effector Jacobian is singular"):
+        _diagonal_model(1 / (1e10 + 0.5)).effector_terms([0.0, 0.0])
