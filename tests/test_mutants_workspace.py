@@ -153,6 +153,19 @@ def test_one_point_per_joint_is_the_centre_of_the_ranges():
     np.testing.assert_allclose(ws.ratings, _brute_force(A2, ARM_2R, ws.axes, 1, 1), rtol=1e-10)
 
 
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(accel=-1, vel=1), r"^the acceleration a_s must be a number >= 0, got -1$"),
+    (dict(accel=1, vel="-1/2"), r"^the velocity v_s must be a number >= 0, got '-1/2'$"),
+    (dict(accel=1, vel=1, W_a=[[1, 2], [2, 1]]), r"^W_a must be positive definite$"),
+    (dict(accel=1, vel=1, W_v=[1, 0]), r"^W_v must be positive definite$"),
+])
+def test_bad_requirements_are_named(kwargs, message):
+    """A negative a_s or v_s, or a weight matrix that is not positive definite, is refused naming which
+    (Eq. 14).  Catches a_s and v_s or W_a and W_v named for each other, or not named."""
+    with pytest.raises(InputError, match=message):
+        workspace_ratings(A2, ARM_2R, points=2, **kwargs)
+
+
 def test_a_structure_matrix_for_another_arm_and_latex_are_refused():
     """A 3-joint A on a 2-joint arm is refused naming both sizes; a sweep has no LaTeX form.
     Catches the size check dropped (a numpy shape error instead) and a garbled message."""
@@ -195,9 +208,34 @@ def test_the_plot_shows_each_drives_largest_over_joint_1_against_the_last_two_jo
     assert (tmp_path / "r.figure").read_bytes() == (tmp_path / "r.svg").read_bytes()
 
 
-def test_the_png_is_a_panel_of_3_2_by_3_inches_per_drive(tmp_path):
-    """The PNG (format from the suffix) of a 2-drive sweep is 2 × 3.2 in by 3 in at 100 dpi: 640 × 300 px.
-    Catches a wrong figure size and the suffix not read."""
-    plot_workspace(SWEEP_3, tmp_path / "r.png")
-    png = (tmp_path / "r.png").read_bytes()
+def _png_text_keys(png):
+    """The keywords of a PNG's tEXt chunks (PNG spec §11.3.4), read chunk by chunk."""
+    keys, at = [], 8
+    while at < len(png):
+        length, kind = struct.unpack(">I4s", png[at:at + 8])
+        if kind == b"tEXt":
+            keys.append(png[at + 8:at + 8 + length].split(b"\0")[0].decode())
+        at += 12 + length
+    return keys
+
+
+def test_the_png_is_a_panel_of_3_2_by_3_inches_per_drive_without_a_date_or_version(tmp_path):
+    """The PNG (format from the suffix, also in capitals) of a 2-drive sweep is 2 × 3.2 in by 3 in at 100 dpi:
+    640 × 300 px, and carries no Software chunk (a matplotlib version would make the file differ between
+    installs).  Catches a wrong figure size, the suffix not read or not lower-cased, and the fixed metadata
+    lost."""
+    plot_workspace(SWEEP_3, tmp_path / "R.PNG")
+    png = (tmp_path / "R.PNG").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", png[16:24]) == (640, 300)
+    assert "Software" not in _png_text_keys(png)
+
+
+def test_the_svg_and_pdf_carry_no_date(tmp_path):
+    """A one-drive plot as SVG has no <dc:date> and as PDF no /CreationDate, so the file is the same on
+    every run (not only within a second).  Catches the fixed metadata of either format lost."""
+    ws = WorkspaceRatings((np.arange(2.0), np.arange(2.0)), np.arange(4.0).reshape(1, 2, 2), 0)
+    plot_workspace(ws, tmp_path / "r.svg")
+    assert b"<dc:date>" not in (tmp_path / "r.svg").read_bytes()
+    plot_workspace(ws, tmp_path / "r.pdf")
+    pdf = (tmp_path / "r.pdf").read_bytes()
+    assert pdf[:5] == b"%PDF-" and b"/CreationDate" not in pdf
