@@ -44,7 +44,7 @@ def _same(a, b, seed=0, tol=1e-10):
 def test_planar_2r_in_a_slanted_gravity_field_by_hand():
     """2R with symbolic parameters and gravity (g_x, g_y): by hand V = −Σ m_i gᵀp_i with
     p_1 = c1 (cos q1, sin q1), p_2 = l1 (cos q1, sin q1) + c2 (cos q12, sin q12), so
-    f_2 = m2 c2 (−g_x sin q12 + g_y cos q12) and f_1 = that + (m1 c1 + m2 l1)(−g_x sin q1 + g_y cos q1);
+    f_2 = −m2 c2 (−g_x sin q12 + g_y cos q12) and f_1 = f_2 − (m1 c1 + m2 l1)(−g_x sin q1 + g_y cos q1);
     the tip x = (l1 cos q1 + l2 cos q12, l1 sin q1 + l2 sin q12) and J = ∂x/∂q.
     Catches a gravity component dropped, swapped or mis-signed (the other tests have g_x = 0), the centre
     of mass used for the tip (or the length for the centre of mass), and a wrong Jacobian."""
