@@ -171,14 +171,14 @@ def test_eq_13_at_a_right_angle_by_hand():
     H_y = −[[1, 1], [1, 1]]: P_1 = J⁻ᵀ(C_1 + H_x − 2 H_y)J⁻¹ = [[1, 0], [0, 0]] and P_2 = J⁻ᵀ(C_2 + H_x)J⁻¹ = 0
     (a check: v = (1, 0) needs q̇ = (0, −1), q̈ = (1, −1), τ = (1, 0)).  Exactly on the exact route and to 1e-12
     on the numeric one.  Catches G as J⁻¹ M or M J, P with the wrong sign of the Hessian term or an M J⁻¹
-    index swapped, f from the wrong joint, and the numeric route's index contractions."""
+    index swapped, f from the wrong joint, the numeric route's index contractions, and a pose not kept."""
     exact = terms_at_pose(POINT_2R, [0, "pi/2"])
     assert exact.exact and exact.pose == (0, sympy.pi / 2)
     assert [list(g) for g in exact.G] == [[-1, 2], [-1, 0]]
     assert exact.P[0] == sympy.Matrix([[1, 0], [0, 0]]) and exact.P[1] == sympy.zeros(2, 2)
     assert exact.f == sympy.Matrix([20, 0]) and exact.jacobian == sympy.Matrix([[-1, -1], [1, 0]])
     numeric = terms_at_pose(POINT_2R, [0, "pi/2"], exact=False)
-    assert not numeric.exact
+    assert not numeric.exact and numeric.pose == (0, sympy.pi / 2)  # the pose as given, exactly, on both routes
     np.testing.assert_allclose(np.array(numeric.G), [[-1, 2], [-1, 0]], atol=1e-12)
     np.testing.assert_allclose(np.array(numeric.P), [[[1, 0], [0, 0]], [[0, 0], [0, 0]]], atol=1e-12)
     np.testing.assert_allclose(numeric.f, [20, 0], atol=1e-12)
