@@ -34,7 +34,9 @@ from .io import InputError, atomic_write, exact_rows, exact_str
 from .sizing import drive_bounds
 from .analysis import Analysis, analyze
 
-__all__ = ["flipped_note", "requirements_dict", "WorkspaceRatings", "workspace_ratings", "plot_workspace"]
+__all__ = ["flipped_note", "requirements_dict", "WorkspaceRatings", "workspace_ratings", "plot_format", "plot_workspace"]
+
+PLOT_FORMATS = ("png", "pdf", "svg")
 
 
 def flipped_note(flipped: Sequence[int]) -> str:
@@ -211,13 +213,37 @@ def workspace_ratings(
     return WorkspaceRatings(axes, ratings, skipped, a_s, v_s, W_a, W_v, A, given.flipped_drives)
 
 
+def plot_format(path: str | os.PathLike, fmt: str | None = None) -> str:
+    """The format of a workspace plot: ``fmt``, or the suffix of ``path``; png, pdf or svg.
+
+    Raises
+    ------
+    InputError
+        Any other format (a path without a suffix, ``ratings.dat``).
+
+    Examples
+    --------
+    >>> plot_format("ratings.SVG"), plot_format("out", "png")
+    ('svg', 'png')
+    """
+    fmt = fmt or str(path).rsplit(".", 1)[-1].lower()
+    if fmt not in PLOT_FORMATS:
+        raise InputError(f"a plot is written as png, pdf or svg (the file's suffix), got {fmt!r} for {str(path)!r}")
+    return fmt
+
+
 def plot_workspace(ws: WorkspaceRatings, path: str | os.PathLike, fmt: str | None = None) -> None:
     """Plot each drive's rating over the workspace, one panel per drive.
 
     The axes are the last two joints (for n = 3 the rating shown is the
     largest over joint 1).  Written atomically; the format follows the file
-    suffix (png, pdf, svg), with fixed metadata so that the file is the same
-    on every run.
+    suffix (png, pdf, svg; :func:`plot_format`), with fixed metadata so that
+    the file is the same on every run.
+
+    Raises
+    ------
+    InputError
+        A format other than png, pdf and svg (checked before drawing).
 
     Examples
     --------
@@ -227,9 +253,9 @@ def plot_workspace(ws: WorkspaceRatings, path: str | os.PathLike, fmt: str | Non
     >>> plot_workspace(ws, path); path.read_text().startswith("<?xml")
     True
     """
+    fmt = plot_format(path, fmt)
     from .render.figures import plt  # matplotlib with its backend chosen once, there
 
-    fmt = fmt or str(path).rsplit(".", 1)[-1].lower()
     k, n = ws.ratings.shape[0], ws.ratings.ndim - 1
     shown = ws.ratings if n == 2 else np.nanmax(ws.ratings, axis=1)
     x, y = ws.axes[-2], ws.axes[-1]

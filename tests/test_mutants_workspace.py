@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import json
 import struct
+import warnings
+from pathlib import Path
 from xml.etree import ElementTree
 
 import numpy as np
@@ -19,9 +21,11 @@ import pytest
 import sympy
 
 from synthesis import InputError
+from synthesis.cli import main
 from synthesis.dynamics import Arm, Link, terms_at_pose
 from synthesis.effector import end_effector_ratings
-from synthesis.workspace import WorkspaceRatings, flipped_note, plot_workspace, workspace_ratings
+from synthesis.render.figures import plt
+from synthesis.workspace import WorkspaceRatings, flipped_note, plot_format, plot_workspace, workspace_ratings
 
 # Eq. 16 (rounded): Eq. 17 redefines drive 2's sense, so the sweep reports drive 2 flipped
 A2 = [[40, 40, 0], [5, 0, -24]]
@@ -219,15 +223,56 @@ def _png_text_keys(png):
     return keys
 
 
-def test_the_png_is_a_panel_of_3_2_by_3_inches_per_drive_without_a_date_or_version(tmp_path):
-    """The PNG (format from the suffix, also in capitals) of a 2-drive sweep is 2 × 3.2 in by 3 in at 100 dpi:
-    640 × 300 px, and carries no Software chunk (a matplotlib version would make the file differ between
-    installs).  Catches a wrong figure size, the suffix not read or not lower-cased, and the fixed metadata
-    lost."""
-    plot_workspace(SWEEP_3, tmp_path / "R.PNG")
-    png = (tmp_path / "R.PNG").read_bytes()
+def test_the_png_is_a_panel_of_3_2_by_3_inches_per_drive_with_nothing_cut_at_the_edges(tmp_path):
+    """The PNG (format from the last suffix, in capitals too) of a 2-drive sweep is 2 × 3.2 in by 3 in at
+    100 dpi, 640 × 300 px, with a white border (no label cut at an edge: the layout makes room for the labels
+    and colour bars), no Software chunk (a matplotlib version would make the file differ between installs),
+    and viridis colours from both ends of the map whatever the user's matplotlib settings (here a grey map
+    and flat shading), drawn without a warning.  Catches a wrong figure size, the suffix not read, taken
+    from the first dot or not lower-cased, no constrained layout (the x labels run off the bottom), the fixed
+    metadata lost, and the colour map or the shading left to the user's settings or misspelt."""
+    path = tmp_path / "sweep.v2.PNG"
+    with warnings.catch_warnings(), plt.rc_context({"image.cmap": "gray", "pcolor.shading": "flat"}):
+        warnings.simplefilter("error")
+        plot_workspace(SWEEP_3, path)
+    png = path.read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", png[16:24]) == (640, 300)
     assert "Software" not in _png_text_keys(png)
+    rgb = plt.imread(path)[..., :3]
+    for edge in (rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]):
+        assert (edge > 0.99).all()
+    viridis = plt.get_cmap("viridis")
+    for end in (0.0, 1.0):
+        assert (np.abs(rgb - viridis(end)[:3]).max(axis=-1) < 0.01).any()
+
+
+def test_a_plot_is_png_pdf_or_svg():
+    """The format is fmt, or the path's last suffix lower-cased; only png, pdf and svg are written (the
+    metadata are fixed for those three).  A path without a suffix or with another one is an input error,
+    raised before anything is drawn.  Catches the suffix taken after the first dot, and a traceback from
+    matplotlib instead of the one-line error."""
+    assert plot_format("run.v2/ratings.SVG") == "svg" and plot_format("ratings", "pdf") == "pdf"
+    for path, fmt in (("ratings.dat", None), ("ratings", None), ("ratings.png", "jpg")):
+        with pytest.raises(InputError, match=r"^a plot is written as png, pdf or svg \(the file's suffix\), got '"):
+            plot_workspace(SWEEP_3, path, fmt)
+
+
+def test_the_cli_refuses_a_plot_it_cannot_write_before_the_sweep(capsys, tmp_path, monkeypatch):
+    """synthesis size --over-workspace N --plot ratings.dat: exit status 2 and one line naming the formats
+    (the guide's rule for bad input), nothing written, and no sweep started (the format is checked first:
+    the sweep stands replaced by one that fails the test).  Caught a traceback and exit 1 from matplotlib
+    after the whole sweep."""
+    def no_sweep(*args, **kwargs):
+        raise AssertionError("the sweep ran before the plot's format was checked")
+
+    monkeypatch.setattr("synthesis.effector.workspace_ratings", no_sweep)
+    spec = str(Path(__file__).parent.parent / "examples" / "experimental-arm.toml")
+    plot = tmp_path / "ratings.dat"
+    status = main(["size", "--spec", spec, "--over-workspace", "50", "--accel", "1", "--vel", "1", "--plot", str(plot)])
+    out, err = capsys.readouterr()
+    assert status == 2 and out == "" and not plot.exists()
+    (line,) = err.splitlines()
+    assert line.startswith("synthesis size: error: ") and "png, pdf or svg" in line and "'dat'" in line
 
 
 def test_the_svg_and_pdf_carry_no_date(tmp_path):

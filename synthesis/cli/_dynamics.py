@@ -70,12 +70,14 @@ def run_end_effector(args: argparse.Namespace, A, arm: Arm) -> int:
     from ..effector import rate_drives
     from ..io import parse_number
     from ..spec import load_spec
-    from ..workspace import plot_workspace
+    from ..workspace import plot_format, plot_workspace
 
     if args.accel is None or args.vel is None:
         raise InputError("end-effector sizing needs both --accel A_S and --vel V_S")
     if args.plot and args.over_workspace is None:
         raise InputError("--plot needs --over-workspace N")
+    if args.plot:
+        plot_format(args.plot)  # a file matplotlib cannot write is refused before the sweep
     fmt = getattr(args, "format", "text")
     if fmt == "latex" and args.over_workspace is not None:
         raise InputError("a workspace sweep has no LaTeX form; use --format text or json (the derivation is per pose)")
