@@ -249,11 +249,12 @@ def test_the_png_is_a_panel_of_3_2_by_3_inches_per_drive_with_nothing_cut_at_the
 def test_a_plot_is_png_pdf_or_svg():
     """The format is fmt, or the path's last suffix lower-cased; only png, pdf and svg are written (the
     metadata are fixed for those three).  A path without a suffix or with another one is an input error,
-    raised before anything is drawn.  Catches the suffix taken after the first dot, and a traceback from
-    matplotlib instead of the one-line error."""
+    raised before anything is drawn, naming the format and the path.  Catches the suffix taken after the first
+    dot, a traceback from matplotlib instead of the one-line error, and a message without the path."""
     assert plot_format("run.v2/ratings.SVG") == "svg" and plot_format("ratings", "pdf") == "pdf"
-    for path, fmt in (("ratings.dat", None), ("ratings", None), ("ratings.png", "jpg")):
-        with pytest.raises(InputError, match=r"^a plot is written as png, pdf or svg \(the file's suffix\), got '"):
+    for path, fmt, got in (("ratings.dat", None, "dat"), ("ratings", None, "ratings"), ("ratings.png", "jpg", "jpg")):
+        with pytest.raises(InputError, match=rf"^a plot is written as png, pdf or svg \(the file's suffix\), got '{got}' "
+                                             rf"for '{path}'$"):
             plot_workspace(SWEEP_3, path, fmt)
 
 
