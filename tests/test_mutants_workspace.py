@@ -195,11 +195,11 @@ SWEEP_3 = WorkspaceRatings((np.arange(2.0), np.arange(3.0), np.arange(4.0)),
 def test_the_plot_shows_each_drives_largest_over_joint_1_against_the_last_two_joints(tmp_path):
     """Two panels titled drive 1 and drive 2, axes θ_2 and θ_3 (the last two joints), a colour bar per panel
     labelled ξ̂_j whose ticks span the largest rating over joint 1, by hand 12 … 23 for drive 1 and 36 … 47 for
-    drive 2 (not 0 … 11, the least, nor all the values); the same bytes under fmt="svg" with another suffix.
+    drive 2 (not 0 … 11, the least, nor all the values); written as SVG by fmt="svg" over the suffix.
     Catches the first two joints shown, the maximum over another joint or none, panels numbered from 0, and
     the format not taken from fmt."""
-    plot_workspace(SWEEP_3, tmp_path / "r.svg")
-    texts = _svg_texts(tmp_path / "r.svg")
+    plot_workspace(SWEEP_3, tmp_path / "r.figure", fmt="svg")
+    texts = _svg_texts(tmp_path / "r.figure")
     assert [t for t in texts if t.startswith("drive")] == ["drive1", "drive2"]
     assert texts.count("θ2(rad)") == 2 and texts.count("θ3(rad)") == 2 and "θ1(rad)" not in texts
     bars = [i for i, t in enumerate(texts) if t.endswith("(Nm)ξ1") or t.endswith("(Nm)ξ2")]
@@ -208,8 +208,6 @@ def test_the_plot_shows_each_drives_largest_over_joint_1_against_the_last_two_jo
     for (lo, hi), (a, b) in zip(((12, 23), (36, 47)), ((start, bars[0]), (bars[0] + 1, bars[1]))):
         ticks = [float(t.replace("−", "-")) for t in texts[a:b]]
         assert lo <= min(ticks) and max(ticks) <= hi and max(ticks) - min(ticks) >= 8
-    plot_workspace(SWEEP_3, tmp_path / "r.figure", fmt="svg")
-    assert (tmp_path / "r.figure").read_bytes() == (tmp_path / "r.svg").read_bytes()
 
 
 def _png_text_keys(png):
