@@ -29,13 +29,29 @@ MANIFEST = ".synthesis-manifest.json"
 SIGNALS = [signal.SIGTERM, signal.SIGHUP, signal.SIGINT]
 SHORT_MOVES = '{"cycles": 1, "move_time": 0.05, "dwell": 0.02}'
 
-# command (with {out}), whether --out is a folder, the stages a run passes through
+# A 1-DOF requirement (one pattern): the signal handling is the command's, whatever it builds,
+# and a build to the "folder-built" stage costs 2 s of CPU instead of 2-DOF's 8.
+REQUIREMENT_1DOF = """dof = 1
+drives = 2
+
+[requirements]
+box = [10]
+joint_speed = [1]
+
+[motor]
+max_speed = 50
+
+[gears]
+teeth = "10..40"
+max_stages = 2
+"""
+
+# command, the stages a run passes through; {requirement} is a 1-DOF requirement file
 FOLDERS = {
     "catalog": (["catalog", "--dof", "2", "--no-pdf", "--no-sketches", "--jobs", "2"],
                 ["folder-started", "catalog-entry", "folder-built"]),
-    "report": (["report", ARM, "--no-pdf"], ["folder-started", "folder-built"]),
-    "design": (["design", str(EXAMPLES / "requirement-2dof.toml"), "--top", "1", "--jobs", "1"],
-               ["folder-built"]),
+    "report": (["report", str(EXAMPLES / "one-dof.toml"), "--no-pdf"], ["folder-started", "folder-built"]),
+    "design": (["design", "{requirement}", "--top", "1", "--jobs", "1"], ["folder-built"]),
 }
 FILES = {
     "enumerate": ["enumerate", "--dof", "3"],
@@ -119,11 +135,14 @@ FOLDER_CASES = [
 
 @pytest.mark.parametrize("command, stage, sig, users", FOLDER_CASES)
 @pytest.mark.slow
-def test_a_signalled_folder_build_leaves_the_earlier_folder(tmp_path, command, stage, sig, users):
+def test_a_signalled_folder_build_leaves_the_earlier_folder(tmp_path_factory, tmp_path, command, stage, sig, users):
+    requirement = tmp_path_factory.mktemp("requirement") / "requirement-1dof.toml"  # not beside the output
+    requirement.write_text(REQUIREMENT_1DOF)
     target = tmp_path / "out"
     earlier_output(target, folder=True, users=users)
     before = digest(target)
-    argv = FOLDERS[command][0] + ["--out", str(target)] + (["--force"] if users else [])
+    argv = [a.format(requirement=requirement) for a in FOLDERS[command][0]]
+    argv += ["--out", str(target)] + (["--force"] if users else [])
     status, said = signalled_run(argv, stage, sig, tmp_path)
     check_untouched(tmp_path, target, before, status, said, sig, resumable=command == "catalog")
 
