@@ -145,3 +145,19 @@ def test_a_misspelt_option_command_or_choice_gets_did_you_mean(capsys, argv, hin
     err = capsys.readouterr().err
     assert stop.value.code == 2 and len(err.splitlines()) == 1 and hint in err
     assert err.rstrip().endswith(("did you mean --limits?", "did you mean design?", "did you mean json?", "--dof 2", "--help"))
+
+
+def test_the_catalog_usage_shows_its_sub_command_as_optional(capsys, tmp_path):
+    """`synthesis catalog --dof 1 --out DIR` builds with no sub-command, so the usage line brackets it
+    (it read ``SUBCOMMAND ...``, as if one were required); a wrong one is still one error line."""
+    with pytest.raises(SystemExit) as stop:
+        main(["catalog", "--help"])
+    usage = capsys.readouterr().out.split("\n\n")[0]
+    assert stop.value.code == 0 and usage.rstrip().endswith("[SUBCOMMAND] ...")
+    assert main(["catalog", "--dof", "1", "--no-pdf", "--no-sketches", "--out", str(tmp_path / "c")]) == 0
+    assert (tmp_path / "c" / "catalog.json").is_file()
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as stop:
+        main(["catalog", "bogus"])
+    err = capsys.readouterr().err.splitlines()
+    assert stop.value.code == 2 and "invalid choice: 'bogus' (choose from 'query', 'browse')" in err[-1]

@@ -53,7 +53,8 @@ def register(commands) -> None:
     p.add_argument("--atlas", type=int, metavar="M", help="add each entry's atlas summary: its derived mechanisms "
                    "with at most M added wheels, by sign pattern (synthesis atlas; n <= 3)")
     p.set_defaults(func=run_catalog, parser=p)
-    sub = p.add_subparsers(title="sub-commands", metavar="SUBCOMMAND", dest="subcommand", parser_class=type(p))
+    # optional (no sub-command builds a catalog): the brackets say so in the usage line
+    sub = p.add_subparsers(title="sub-commands", metavar="[SUBCOMMAND]", dest="subcommand", parser_class=type(p))
     for add in SUBCOMMANDS.values():
         add(sub)
 
