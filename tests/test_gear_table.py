@@ -25,6 +25,17 @@ def test_the_papers_train_gets_a_table_at_its_module():
     assert not t.safe and any("carries 400 N m" in p for p in t.problems)
 
 
+
+def test_the_latex_footer_sets_the_safety_factors_as_math():
+    """The LaTeX table's footer and problems set S_F,min and S_F 1.35 as $S_{F,\\min}$ and $S_F$, not as text
+    with escaped underscores (report.pdf printed "S_F,min" and "S_F 1.35" literally); the problem lines keep
+    their numbers."""
+    t = gear_table(load_spec(ARM), EQ25)
+    tex = t.to_latex()
+    assert "S\\_" not in tex
+    assert "$S_{F,\\min}$ = 1.4, $S_{H,\\min}$ = 1.0" in tex
+    assert tex.count("($S_F$ ") == len(t.problems) == 8  # 8 of the 9 meshes carry too much at 1 mm
+
 def test_auto_modules_are_safe_where_the_offset_allows():
     t = gear_table(load_spec(ARM), EQ25, module="auto")
     for row in t.rows:

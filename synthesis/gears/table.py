@@ -31,6 +31,7 @@ synthesis.gears.geometry, synthesis.gears.strength : the geometry and load capac
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import sympy
@@ -136,11 +137,20 @@ class GearTable:
 
 
 def _tex(text: str) -> str:
-    """Plain text as LaTeX: the few characters a footer line has."""
+    r"""Plain text as LaTeX: the few characters a footer line has, and the safety factors as math.
+
+    >>> print(_tex("S_F,min = 1.4; line 1: S_F 1.11 < 1.4, 2 kg m^2"))
+    $S_{F,\min}$ = 1.4; line 1: $S_F$ 1.11 $<$ 1.4, 2 kg m$^2$
+    """
     for a, b in (("\\", r"\textbackslash{}"), ("_", r"\_"), ("^", r"\^{}"), ("%", r"\%"), ("&", r"\&"), ("#", r"\#"),
                  ("→", r"$\to$"), ("≥", r"$\ge$"), ("<=", r"$\le$"), ("<", "$<$"), (">", "$>$"), ("m\\^{}2", r"m$^2$")):
         text = text.replace(a, b)
-    return text
+    return re.sub(r"\bS\\_([FH])(,min)?", _safety_factor, text)
+
+
+def _safety_factor(m: re.Match) -> str:
+    """``S\\_F`` as ``$S_F$``, ``S\\_F,min`` as ``$S_{F,\\min}$``."""
+    return f"$S_{{{m[1]},\\min}}$" if m[2] else f"$S_{m[1]}$"
 
 
 def _fits_polygon(meshes: list, offset) -> bool:
