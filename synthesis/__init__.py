@@ -31,6 +31,9 @@ the null vector changes no joint torque but keeps every drive pushing one way
     arm models (planar 2R/3R, the spatial arm of Fig. 5); Lagrange's equations
     and Eq. 13 at a pose (exact or compiled); the end-effector sizing
     (Eq. 26–44) at a pose and over the workspace.
+``chain``, ``urdf``
+    the user's own arm: a serial chain of revolute joints (exact terms, or a
+    compiled model), read from a URDF file.
 ``gears``, ``design``
     tooth numbers that realise a target A (complete specs, ranked) and the
     forward sweep; every pattern searched for its best train for a requirement.
@@ -126,6 +129,9 @@ _EXPORTS = {
     "end_effector_ratings": "effector",
     "rate_drives": "effector",
     "workspace_ratings": "workspace",
+    # the user's own arm: a serial chain, read from URDF
+    "SerialChain": "chain",
+    "read_urdf": "urdf",
     # gear trains and design
     "GearSearch": "gears",
     "GearTrain": "gears",

@@ -206,3 +206,19 @@ def test_simulate_takes_a_urdf_arm():
     assert np.allclose(toml.mass_matrix(q), urdf.mass_matrix(q), atol=1e-12)
     assert np.allclose(toml.bias(q, qd), urdf.bias(q, qd), atol=1e-12)
     assert np.allclose(toml.tip(q), urdf.tip(q), atol=1e-12)
+
+
+def test_the_package_exports_the_urdf_reader_and_the_chain():
+    """`synthesis.read_urdf` and `synthesis.SerialChain` are the module's own (they were reachable only as
+    synthesis.urdf.read_urdf and synthesis.chain.SerialChain); reading the spatial arm's URDF through the
+    package gives the chain whose mass matrix equals the TOML table's at a random pose."""
+    import synthesis
+    from synthesis.chain import SerialChain
+
+    assert synthesis.read_urdf is read_urdf and synthesis.SerialChain is SerialChain
+    assert {"read_urdf", "SerialChain"} <= set(synthesis.__all__)
+    chain = synthesis.read_urdf(EXAMPLES / "spatial-arm.urdf")
+    assert isinstance(chain, synthesis.SerialChain)
+    q = np.random.default_rng(2).uniform(-1.4, 1.4, 3)
+    toml = numeric_model(load_spec(EXAMPLES / "spatial-arm.toml").arm_model)
+    assert np.allclose(numeric_model(chain).mass_matrix(q), toml.mass_matrix(q), rtol=0, atol=1e-12)
