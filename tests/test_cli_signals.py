@@ -88,8 +88,10 @@ def earlier_output(target: Path, folder: bool, users: bool) -> None:
 def signalled_run(argv: list[str], stage: str, sig: int, cwd: Path) -> tuple[int, list[str]]:
     """Run ``synthesis ARGV`` until it pauses at ``stage``, send ``sig``; its status and stderr lines."""
     env = dict(os.environ, SYNTHESIS_PAUSE_AT=stage, COLUMNS="200")
-    proc = subprocess.Popen([sys.executable, "-m", "synthesis", *argv], cwd=cwd, env=env, text=True,
-                            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    # -X faulthandler: a run still alive 120 s after the signal is aborted, and its threads' stacks
+    # are the failure's message
+    proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "synthesis", *argv], cwd=cwd, env=env,
+                            text=True, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         said = []
         while True:
@@ -99,7 +101,12 @@ def signalled_run(argv: list[str], stage: str, sig: int, cwd: Path) -> tuple[int
                 break
             said.append(line)
         proc.send_signal(sig)
-        status = proc.wait(timeout=300)
+        try:
+            status = proc.wait(timeout=120)
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGABRT)
+            proc.wait()
+            pytest.fail(f"still running 120 s after {signal.Signals(sig).name} at {stage}:\n{proc.stderr.read()}")
         rest = proc.stderr.read().splitlines()
     finally:
         proc.kill()
