@@ -84,6 +84,9 @@ SELECTIONS: dict[str, list[str]] = {
         "test_products_of_symbols_print_as_sympys_unevaluated_products")]],
     "enumeration": ["tests/test_enumeration.py", "tests/test_patterns.py", "tests/test_properties_counting.py"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
+    # catalog: entries of 1- and 2-DOF patterns (and eight 3-DOF ones), no catalog build; test_catalog.py's
+    # fast tests build the 2-DOF catalog with its PDF for every mutant, its 3- and 4-DOF checks are slow.
+    "catalog": ["tests/test_mutants_catalog.py", "tests/test_audit_survivors.py::test_catalog_null_vector_first_sign[2]"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
 
