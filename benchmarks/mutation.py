@@ -87,6 +87,11 @@ SELECTIONS: dict[str, list[str]] = {
     # catalog: entries of 1- and 2-DOF patterns (and eight 3-DOF ones), no catalog build; test_catalog.py's
     # fast tests build the 2-DOF catalog with its PDF for every mutant, its 3- and 4-DOF checks are slow.
     "catalog": ["tests/test_mutants_catalog.py", "tests/test_audit_survivors.py::test_catalog_null_vector_first_sign[2]"],
+    # report: the 1-DOF folder without its PDF and plots (recorders stand in for them); the PDF and the
+    # plots themselves are test_report.py's slow tests.
+    "report": ["tests/test_mutants_report.py", *[f"tests/test_report.py::{t}" for t in (
+        "test_legend_of_the_experimental_arm_by_hand", "test_report_data_reproduces_eq_15_to_19_and_25",
+        "test_report_bad_input")]],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
 

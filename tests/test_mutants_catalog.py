@@ -81,7 +81,7 @@ def canonical(inequality: tuple) -> tuple:
 # --- a reader of the catalog's LaTeX (DESIGN §9 names: ρ_{j,s}, Δ, ξ̂_j, τ_j, σ_j) ----------------
 
 _TEX = [
-    (r"\\hat\\xi_\{?(\d+)\}?", r" xi\1 "),
+    (r"\\hat\{?\\xi\}?_\{?(\d+)\}?", r" xi\1 "),
     (r"\\tau_\{?(\d+)\}?", r" tau\1 "),
     (r"\\sigma_\{?(\d+)\}?", r" sigma\1 "),
     (r"\\rho_\{(\d+),(\d+)\}", r" rho\1_\2 "),
