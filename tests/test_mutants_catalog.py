@@ -340,8 +340,8 @@ def test_a_facet_of_unknown_sign_is_bounded_by_min_and_max():
 def test_latex_keys_read_back_to_the_sympy_strings(n, k, names):
     """Every LaTeX key of the 1- and 2-DOF entries (matrices, senses, bounds, expressions), read
     by this file's own LaTeX reader, is the entry's sympy string; the LaTeX has no space TeX would
-    not need (only one between a control word and a letter), and the names' LaTeX needs no
-    entry-specific list.  Catches a ξ̂ or τ misnamed or misnumbered, |Δ| or min/max misprinted, a
+    not need (only one between a control word and a letter), the names' LaTeX needs no
+    entry-specific list, and the "where" lines read back to the definitions.  Catches a ξ̂ or τ misnamed or misnumbered, |Δ| or min/max misprinted, a
     sense product lost from σ(expression), a bmatrix with rows or cells mis-joined, spaces left in."""
     for entry in entries(n, k, names).values():
         e = entry["data"]
@@ -358,6 +358,8 @@ def test_latex_keys_read_back_to_the_sympy_strings(n, k, names):
                 assert not re.search(r"(?<![a-zA-Z]) | (?![a-zA-Z])", tex), tex
         assert e["definitions_latex"] == {}
         assert [name for name, _ in entry["where"]] == [name_latex(sympy.Symbol(x)) for x in e["definitions"]]
+        for (_, lines), text in zip(entry["where"], e["definitions"].values()):
+            assert sympy.expand(read_tex(" ".join(lines)) - plain(text)) == 0, (e["name"], lines)
 
 
 def test_names_latex_agrees_with_the_minors_names():
