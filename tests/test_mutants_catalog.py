@@ -140,7 +140,8 @@ def test_one_dof_entry_is_the_opposed_pair_of_fig_1():
     assert (plain(q["lower"]), plain(q["expression"]), plain(q["upper"])) == (-XI[1], TAU[0], XI[0])
     assert (e["gear_wheels"], e["motors_on_moving_links"]) == (0, 0)
     assert e["failsafe"]["every_torque_reachable"] is True and e["failsafe"]["backlash_control_survives"] == [False, False]
-    assert "backlash control is lost" in e["failsafe"]["note"]
+    assert e["failsafe"]["note"].startswith("Losing any one drive leaves every joint torque reachable")
+    assert e["failsafe"]["note"].endswith("backlash control is lost")
 
 
 # --- 2 DOF, k = 3: Table 1 by hand ----------------------------------------------------------------
@@ -211,11 +212,67 @@ def test_two_dof_entry_names_counts_and_files():
 
 # --- a second method: every 1-, 2- and 3-DOF k = n + 1 entry at random teeth ---------------------
 
+def in_ratios(e: dict):
+    """Read an entry's sympy string in stage ratios (positive symbols): its named minors substituted."""
+    defs = {sympy.Symbol(k): sympy.sympify(v) for k, v in e["definitions"].items() if not k.startswith("rho")}
+
+    def read(text) -> sympy.Expr:
+        x = sympy.sympify(text)
+        while x.free_symbols & defs.keys():
+            x = x.xreplace(defs)
+        return x.xreplace({s: sympy.Symbol(str(s), positive=True) for s in x.free_symbols if str(s).startswith("rho")})
+
+    return read
+
+
+def sign_in_ratios(x: sympy.Expr) -> str:
+    """The sign of a polynomial in positive ratios read off its coefficients: + or − when all share it, else ?."""
+    x = sympy.expand(x)
+    if x == 0:
+        return "0"
+    signs = {sympy.sign(c) for c in sympy.Poly(x, *sorted(x.free_symbols, key=str)).coeffs()} if x.free_symbols else {sympy.sign(x)}
+    return {frozenset({1}): "+", frozenset({-1}): "-"}.get(frozenset(signs), "?")
+
+
+def _check_minimal_form(e: dict) -> None:
+    """The paper's form where it is needed only (Eq. 23): a bound sized by |X| only for an X whose
+    sign the ratios do not decide, σ_j only for a drive whose μ_j sign is unknown, and a plane
+    whose two senses are known written as c·τ itself (scale 1), its bounds free of σ and |·|."""
+    ratios = in_ratios(e)
+    signs = e["null_vector_signs"]
+    for j, (m, stated) in enumerate(zip(e["null_vector"], signs), 1):
+        assert stated == sign_in_ratios(ratios(m)), (e["name"], j)  # known exactly when the ratios decide it
+        assert (e["senses"][j - 1] in ("1", "-1")) == (stated != "?"), (e["name"], j)
+    for q in e["boundary"]:
+        for key in ("lower", "upper"):
+            for a in sympy.sympify(q[key]).atoms(sympy.Abs):
+                assert sign_in_ratios(ratios(a.args[0])) == "?", (e["name"], q["omitted"], q[key])
+        sigmas = {str(s) for s in sympy.sympify(q["expression"]).free_symbols if str(s).startswith("sigma")}
+        assert sigmas <= {f"sigma{j}" for j in q["omitted"] if signs[j - 1] == "?"}, (e["name"], q["omitted"])
+        if all(signs[j - 1] != "?" for j in q["omitted"]):
+            expression = sympy.expand(sympy.sympify(q["expression"]))
+            taus = sympy.symbols(f"tau1:{len(q['normal']) + 1}")
+            assert [expression.coeff(t) for t in taus] == [sympy.sympify(x) for x in q["normal"]], (e["name"], q)
+            assert "Abs" not in q["lower"] + q["upper"] and "sigma" not in q["lower"] + q["upper"]
+
+
+def _check_null_vector_is_statics(e: dict) -> None:
+    """The entry's μ in ratios is synthesis.statics.null_vector of A in ratios: the same signed
+    maximal minors and the same sign rule for the first entry."""
+    from synthesis.statics import null_vector
+
+    ratios = in_ratios(e)
+    R = matrix(e["structure_matrix_ratios"], ratios)
+    assert [sympy.expand(ratios(m)) for m in e["null_vector"]] == [sympy.expand(m) for m in null_vector(R)], e["name"]
+
+
 def _check_by_numbers(e: dict, rnd: random.Random, draws: int) -> None:
     read = reader(e)
     A = matrix(e["structure_matrix"])
     n, k = A.shape
     assert matrix(e["structure_matrix_ratios"], read) == A  # the definitions give back A(N) (Eq. 15)
+    _check_minimal_form(e)
+    _check_null_vector_is_statics(e)
     mu_text = e["null_vector"]
     assert len(e["boundary"]) == k * (k - 1) // 2
     assert [q["omitted"] for q in e["boundary"]] == [list(p) for p in itertools.combinations(range(1, k + 1), 2)]
@@ -251,12 +308,12 @@ def _check_by_numbers(e: dict, rnd: random.Random, draws: int) -> None:
     for j, stated in enumerate(e["null_vector_signs"]):
         if stated != "?":
             assert seen_signs[j] == {1 if stated == "+" else -1}, (e["name"], j)
-    # the first-sign rule (DESIGN §4): μ1 positive, or, its sign up to the teeth, not written negative
-    assert e["null_vector_signs"][0] != "-" and not sympy.sympify(mu_text[0]).could_extract_minus_sign(), e["name"]
+    assert e["null_vector_signs"][0] != "-", e["name"]  # the first-sign rule (DESIGN §4)
 
 
-#: The 3-DOF entries checked: the first of each family and the one whose μ has two known signs apart (g3s-8).
-THREE_DOF = ("g4-1", "g4-5", "g3s-1", "g3s-8", "g3e-1", "g3e-5", "g2s2-1", "g2se-1")
+#: The 3-DOF entries checked: the first of each family, g3s-8 (a named minor D4 of known sign in μ) and
+#: g2se-8 (planes whose drive-i bound is the negative one).
+THREE_DOF = ("g4-1", "g4-5", "g3s-1", "g3s-8", "g3e-1", "g3e-5", "g2s2-1", "g2se-1", "g2se-8")
 
 
 @pytest.mark.parametrize("n, draws, names", [(1, 3, None), (2, 8, None), (3, 1, THREE_DOF)])
@@ -265,8 +322,12 @@ def test_null_vectors_senses_and_bounds_by_numbers(n, draws, names):
     signs and senses are those of the numbers, each plane's normal is orthogonal to the columns it
     keeps, and each bound is the least and the greatest value of its expression over the corner
     images of the drive box in Eq. 17's senses (and holds at random interior drive torques).
-    Catches μ flipped against the first-sign rule, a sign or sense read wrong, a bound of the
-    wrong drive or side, a missing or extra plane and an expression that is not the normal's."""
+    The signs are also read off μ's polynomial in the ratios (stated exactly when its coefficients
+    share a sign), μ in ratios is synthesis.statics.null_vector's (the first-sign rule), and the
+    paper's form (σ, |Δ|) appears only where a sign is unknown.  Catches μ flipped against the
+    first-sign rule, a sign or sense read wrong or said unknown when the ratios decide it, a bound of
+    the wrong drive or side, |D| for a minor of known sign, a missing or extra plane and an expression
+    that is not the normal's."""
     rnd = random.Random(26 + n)
     for entry in entries(n, names=names).values():
         _check_by_numbers(entry["data"], rnd, draws)
@@ -279,14 +340,21 @@ def test_four_drive_facets_and_failsafe_by_numbers(name):
     """2-DOF entries with 4 drives: the null space has k − n = 2 dimensions and no null vector is
     stated; there is one facet pair per distinct column direction (counted from the numbers); each
     facet's bounds are the extremes of its expression over the corner images A·ξ, 0 ≤ ξ ≤ ξ̂ (the
-    basic mechanism's senses); its first normal entry is positive; losing drive j keeps every
+    basic mechanism's senses); its normal is synthesis.domain.hyperplanes' for A in ratios, first
+    entry positive, and min(0, d)/max(0, d) appear only for a d of unknown sign; losing drive j keeps every
     torque when the other columns have rank 2 and keeps backlash control when their null vector has
     no zero entry (sympy's rank and nullspace).  Catches a wrong null-space dimension, facets not
     turned, Σ min(0, d)ξ̂ and Σ max(0, d)ξ̂ swapped or a term dropped, and fail-safe flags or note
     naming the wrong drives."""
+    from synthesis.domain import hyperplanes
+
     e = catalog_entry(next(p for p in admissible_patterns(2, 4) if p.name == name))["data"]
     assert (e["null_space_dimension"], e["null_vector"], e["null_vector_signs"], e["senses"], e["senses_latex"]) == (
         2, None, None, None, None)
+    ratios = in_ratios(e)
+    planes = {spanning: list(c) for c, spanning in hyperplanes(matrix(e["structure_matrix_ratios"], ratios))}
+    assert {tuple(q["spanning"]): [ratios(x) for x in q["normal"]] for q in e["boundary"]} == planes
+    _check_min_max_only_where_unknown(e)
     read = reader(e)
     A = matrix(e["structure_matrix"])
     rnd = random.Random(4)
@@ -314,8 +382,44 @@ def test_four_drive_facets_and_failsafe_by_numbers(name):
     assert e["failsafe"]["backlash_control_survives"] == survives and e["failsafe"]["every_torque_reachable"] is True
     kept = [str(j + 1) for j, s in enumerate(survives) if s]
     note = e["failsafe"]["note"]
-    assert ("backlash control is lost" in note) == (not kept)
+    assert note.startswith("Losing any one drive leaves every joint torque reachable")  # Sec. 7, DESIGN §4
+    assert note.endswith("backlash control is lost") == (not kept)
     assert (f"drive(s) {', '.join(kept)}" in note) == bool(kept)
+
+
+def _check_min_max_only_where_unknown(e: dict) -> None:
+    ratios = in_ratios(e)
+    for q in e["boundary"]:
+        for key in ("lower", "upper"):
+            for m in sympy.sympify(q[key]).atoms(sympy.Min, sympy.Max):
+                assert sign_in_ratios(ratios(m.args[1] if m.args[0] == 0 else m.args[0])) == "?", (e["name"], q[key])
+
+
+def test_three_dof_five_drive_facets_by_numbers():
+    """g3s2-13, 3 DOF with 5 drives (a facet normal whose first entry is the minor −Δ of unknown sign,
+    named minors of known sign among the coefficients): at random teeth each facet's bounds are the
+    extremes of its expression over the 2⁵ corner images A·ξ, every spanning column is orthogonal to
+    its normal, min/max appear only for a coefficient of unknown sign, and the first normal entry is
+    positive where the ratios decide its sign.  Catches a facet not turned or turned twice, the known
+    signs of named minors ignored (min(0, d) for a d of known sign), and a bound term dropped."""
+    e = catalog_entry(next(p for p in admissible_patterns(3, 5) if p.name == "g3s2-13"))["data"]
+    ratios, read = in_ratios(e), reader(e)
+    _check_min_max_only_where_unknown(e)
+    A = matrix(e["structure_matrix"])
+    rnd = random.Random(35)
+    teeth = random_teeth(A.free_symbols, rnd)
+    An = A.xreplace(teeth)
+    limits = [sympy.Integer(rnd.randint(1, 9)) for _ in range(5)]
+    images = corners(An, limits)
+    for q in e["boundary"]:
+        first = next(ratios(x) for x in q["normal"] if x != "0")
+        assert sign_in_ratios(first) in ("+", "?"), q
+        c = sympy.Matrix([read(x).xreplace(teeth) for x in q["normal"]])
+        assert all((c.T * An[:, s - 1])[0] == 0 for s in q["spanning"])
+        expression = read(q["expression"]).xreplace(teeth)
+        at = [expression.xreplace(dict(zip(TAU, t))) for t in images]
+        xi = dict(zip(XI[:4], limits)) | {sympy.Symbol("xi5"): limits[4]}
+        assert (read(q["lower"]).xreplace(teeth | xi), read(q["upper"]).xreplace(teeth | xi)) == (min(at), max(at))
 
 
 def test_a_facet_of_unknown_sign_is_bounded_by_min_and_max():
@@ -336,11 +440,31 @@ def test_a_facet_of_unknown_sign_is_bounded_by_min_and_max():
 
 # --- the LaTeX keys, read back ----------------------------------------------------------------
 
-@pytest.mark.parametrize("n, k, names", [(1, None, None), (2, None, None), (2, 4, ("g4-1", "g2s2-2"))])
+def _parentheses_hold_sums(tex: str) -> bool:
+    """Each ( … ) of a formula (other than min/max's) encloses a sum at its own level, and no factor 1
+    stands before one: the parentheses a reader needs and no more."""
+    for start in [m.end() for m in re.finditer(r"(?<!\\min)(?<!\\max)(?<!\\left)(?<!\^\{)\(", tex)]:
+        depth, i = 1, start
+        while depth:
+            depth += {"(": 1, ")": -1}.get(tex[i], 0)
+            i += 1
+        inner, level = tex[start:i - 1], 0
+        split = False
+        for pos, ch in enumerate(inner):
+            level += {"(": 1, ")": -1, "{": 1, "}": -1}.get(ch, 0)
+            split |= level == 0 and pos > 0 and ch in "+-"
+        if not split or re.search(r"(?<![\w{}])1$", tex[:start - 1]):
+            return False
+    return True
+
+
+@pytest.mark.parametrize("n, k, names", [(1, None, None), (2, None, None), (2, 4, ("g4-1", "g2s2-2")),
+                                         (3, None, ("g2s2-1", "g3s-8"))])
 def test_latex_keys_read_back_to_the_sympy_strings(n, k, names):
     """Every LaTeX key of the 1- and 2-DOF entries (matrices, senses, bounds, expressions), read
     by this file's own LaTeX reader, is the entry's sympy string; the LaTeX has no space TeX would
-    not need (only one between a control word and a letter), the names' LaTeX needs no
+    not need (only one between a control word and a letter), parentheses only around sums (σ1σ2(… + …),
+    never σ1σ2(Δ1 τ1) or 1(…)), the names' LaTeX needs no
     entry-specific list, and the "where" lines read back to the definitions.  Catches a ξ̂ or τ misnamed or misnumbered, |Δ| or min/max misprinted, a
     sense product lost from σ(expression), a bmatrix with rows or cells mis-joined, spaces left in."""
     for entry in entries(n, k, names).values():
@@ -356,6 +480,7 @@ def test_latex_keys_read_back_to_the_sympy_strings(n, k, names):
                 tex = q[f"{key}_latex"]
                 assert sympy.expand(read_tex(tex) - plain(q[key])) == 0, (e["name"], key, tex)
                 assert not re.search(r"(?<![a-zA-Z]) | (?![a-zA-Z])", tex), tex
+                assert _parentheses_hold_sums(tex), tex
         assert e["definitions_latex"] == {}
         assert [name for name, _ in entry["where"]] == [name_latex(sympy.Symbol(x)) for x in e["definitions"]]
         for (_, lines), text in zip(entry["where"], e["definitions"].values()):
@@ -413,3 +538,82 @@ def test_build_catalog_and_its_companions_are_reached_through_the_module():
         assert getattr(catalog, name) is getattr(catalog_build, name)
     with pytest.raises(AttributeError, match="no attribute 'nothing_here'"):
         catalog.nothing_here  # noqa: B018
+
+
+# --- the sign and orientation helpers, by hand ----------------------------------------------------
+
+def test_sign_of_a_product_by_hand():
+    """The sign of a product of numbers, positive symbols and named minors of known sign (the rule
+    the catalog's signs and bounds are read with): −2·a·D1 with D1 < 0 is +, D1² is +, a/D1 is −,
+    −2√2·a is − (two number factors), 0 is 0, a − b is unknown, −a − b is − (every term negative),
+    σ1 (no sign) is unknown.  Catches an exponent multiplied instead of raised, the first number's
+    sign overwritten, the named signs ignored, 0 misprinted, and a polynomial's sign read from its
+    symbols instead of its coefficients or from only one term."""
+    a, b = sympy.symbols("a b", positive=True)
+    D1, sigma1 = sympy.symbols("D1 sigma1")
+    known = {D1: -1}
+    assert [catalog._sign(x, known) for x in (-2 * a * D1, D1 ** 2, a / D1, -2 * sympy.sqrt(2) * a)] == ["+", "+", "-", "-"]
+    assert catalog._sign(sympy.Integer(0)) == "0" and catalog._sign(sympy.Integer(-3), known) == "-"
+    assert [catalog._sign(x) for x in (a - b, -a - b, a * (a - 2 * b), sigma1, -sigma1 * a)] == ["?", "-", "?", "?", "?"]
+    assert catalog._sign(-a - b, {}) == "-" and catalog._sign(2 * a * b, None) == "+"
+
+
+def test_tight_keeps_only_the_spaces_tex_needs():
+    r"""TeX ends a control word at the first non-letter, so a space is needed only between a control
+    word and a letter (``\cdot N`` or ``\cdot x``, else ``\cdotN``); every other space goes.  By hand:
+    ``\cdot N_{1} + \Delta_{2} \cdot x`` → ``\cdot N_{1}+\Delta_{2}\cdot x``.  Catches the letter
+    classes cut to lower or upper case only."""
+    assert catalog._tight(r"\cdot N_{1} + \Delta_{2} \cdot x") == r"\cdot N_{1}+\Delta_{2}\cdot x"
+    assert catalog._tight(r"a B  \Delta C") == r"a B\Delta C"
+
+
+def test_facet_orientation_does_not_depend_on_the_orientation_given():
+    """A normal and its negative are one facet: the catalog's first-sign rule turns both the same way
+    (flip·c is the same for c and −c), whether the first entry's sign is known (ρ), a ± named minor of
+    unknown sign told from its polynomial (D1 of g3-1, 2 DOF), or a product of a ratio and such a
+    minor (read from its expansion); a name of known sign is turned by that sign.  Catches a rule that
+    never turns, always turns, turns by a factor other than ±1, reads the wrong name or ignores the
+    known signs."""
+    from synthesis.construction import basic_mechanism
+    from synthesis.kinematics import structure_matrix, structure_matrix_ratios
+    from synthesis.minors import minor_form
+
+    pattern = next(p for p in admissible_patterns(2) if p.name == "g3-1")
+    m = basic_mechanism(pattern)
+    form = minor_form(structure_matrix_ratios(m, structure_matrix(m)))
+    names = sorted(form.minors, key=str)
+    rho = sympy.Symbol("rho1_1", positive=True)
+    for first in (rho, -2 * rho, names[0], -names[0], rho * names[0], -rho * names[-1]):
+        for normal in ((first, sympy.Integer(1)), (sympy.Integer(0), first, -rho)):
+            turned = [catalog._first_sign(normal, form, form.signs) * x for x in normal]
+            negated = [catalog._first_sign(tuple(-x for x in normal), form, form.signs) * -x for x in normal]
+            assert turned == negated and catalog._first_sign(normal, form, form.signs) in (1, -1), normal
+    assert [catalog._first_sign((x,), form, form.signs) for x in (rho, -rho)] == [1, -1]
+    # a name of known sign is turned by that sign, whatever its polynomial reads (D1 = ρ2 − ρ3 here)
+    assert [catalog._first_sign((names[0],), form, {names[0]: s}) for s in (-1, 1)] == [-1, 1]
+
+
+def test_four_dof_null_vector_turned_by_its_polynomial():
+    """4-DOF pattern 3.1.1.0-44, whose raw first null-vector entry is the minor D1 = M1_12 − M1_13 of
+    unknown sign: its μ is synthesis.statics.null_vector of A in ratios exactly (the same first-sign
+    rule, which here turns μ), and A·μ = 0 at random teeth.  Catches the turn skipped or doubled when
+    the first sign is read from a minor's polynomial."""
+    e = catalog_entry(next(p for p in admissible_patterns(4) if p.name == "3.1.1.0-44"))["data"]
+    _check_null_vector_is_statics(e)
+    read = reader(e)
+    A = matrix(e["structure_matrix"])
+    teeth = random_teeth(A.free_symbols, random.Random(44))
+    assert A.xreplace(teeth) * sympy.Matrix([read(m).xreplace(teeth) for m in e["null_vector"]]) == sympy.zeros(4, 1)
+
+
+def test_entries_do_not_share_their_lists():
+    """Two entries of one pattern are separate values: changing one's boundary lists leaves the other
+    as it was (the memoised inequalities are copied out).  Catches the memoised lists handed out
+    themselves, so that one caller's edit shows in every later entry."""
+    pattern = next(p for p in admissible_patterns(2) if p.name == "g3-1")
+    first = catalog_entry(pattern)["data"]
+    expected = [dict(q, normal=list(q["normal"]), omitted=list(q["omitted"])) for q in first["boundary"]]
+    for q in first["boundary"]:
+        q["normal"].append("edited")
+        q["omitted"].append(99)
+    assert catalog_entry(pattern)["data"]["boundary"] == expected
