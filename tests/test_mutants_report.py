@@ -44,12 +44,6 @@ TAU = sympy.symbols("tau1:4")
 XI = sympy.symbols("xi1:5")
 
 
-@pytest.fixture(scope="module")
-def arm():
-    """The experimental arm's report data (Eq. 16–19, 25 and the end-effector ratings), once a module."""
-    return report_data(load_spec(EXAMPLE))
-
-
 def numbers(text: str, definitions: dict, values: dict) -> sympy.Expr:
     """A report string by name, its definitions substituted until none is left, then ``values`` put in."""
     defs = {sympy.Symbol(k): sympy.sympify(v) for k, v in definitions.items()}
@@ -86,9 +80,12 @@ def test_one_dof_report_folder_by_hand(tmp_path):
     −ρ1,1 ξ̂₁ ≤ τ₁ ≤ ρ2,1 ξ̂₂), ξ̂ = (2, 3) (Eq. 25); losing either drive keeps τ reachable and
     loses backlash control.  The folder holds the graph (the DOT of synthesis.diagrams), the
     sketch, the drawing, the three texts and no plot (n = 1, k = 2) and no PDF (pdf=False).
+    The sizing and the gear table appear as synthesis.sizing and synthesis.gears.table print them,
+    the drawing and the sketch carry the spec's name, the sketch its tooth numbers.
     Catches a wrong or unflipped matrix or null vector, a bound of the wrong drive, the sizing
-    not handed the required torques, a plot drawn for 1 DOF, report.json missing a key or holding
-    another stage's value, the fail-safe table's yes/no swapped or its drives misnamed."""
+    not handed the required torques or left out of a text, a plot drawn for 1 DOF, report.json
+    missing a key or holding another stage's value, the fail-safe table's yes/no swapped or its
+    drives misnamed, a drawing titled by the pattern and a sketch without teeth."""
     spec_path = tmp_path / "one.toml"
     spec_path.write_text(ONE_DOF)
     out = build_report(spec_path, tmp_path / "r", pdf=False)
@@ -99,7 +96,9 @@ def test_one_dof_report_folder_by_hand(tmp_path):
     spec = load_spec(spec_path)
     assert (out / "mechanism.dot").read_text() == to_dot(spec.mechanism, spec.teeth, name="one-DOF train (Fig. 1)")
     assert (out / "mechanism.pdf").read_bytes().startswith(b"%PDF") and b"<svg" in (out / "mechanism.svg").read_bytes()
-    assert "one-DOF train (Fig. 1)" in (out / "sketch.svg").read_text() and "<svg" in (out / "drawing.svg").read_text()
+    sketch = (out / "sketch.svg").read_text()
+    assert "one-DOF train (Fig. 1)" in sketch and ">N1=20<" in sketch and ">N4=60<" in sketch  # teeth shown
+    assert "<svg" in (out / "drawing.svg").read_text() and "one-DOF train (Fig. 1)" in (out / "drawing.svg").read_text()
 
     got = json.loads((out / "report.json").read_text())
     assert got["title"] == "one-DOF train (Fig. 1)" and got["redefined_drives"] == [2]
@@ -128,6 +127,13 @@ def test_one_dof_report_folder_by_hand(tmp_path):
         assert sympy.Matrix(expected) in matrices
     assert sympy.Matrix([[-rho[0], -rho[1]]]) in matrices and sympy.Matrix([[-rho[0], rho[1]]]) in matrices
     assert "Eq.~17" in tex
+    # the sizing and the gear table as their own modules print them, in both texts
+    from synthesis.gears.table import gear_table
+
+    sizing = size_actuators(analyze(sympy.Matrix([[-3, 2]])), list(spec.required.torques))
+    table = gear_table(spec, [2, 3])
+    assert sizing.to_text() in md and table.to_text() in md
+    assert sizing.to_latex() in tex and table.to_latex() in tex
 
 
 def _bmatrices(tex: str) -> list[str]:
@@ -181,11 +187,22 @@ EQ19 = [(-sympy.Rational(1024, 25) * XI[1], TAU[0], sympy.Rational(1024, 25) * X
         (-sympy.Rational(1024, 25) * XI[1], TAU[0] - 8 * TAU[1], 192 * XI[2])]
 
 
-def test_ratio_domain_of_the_experimental_arm_is_eq_19(arm):
+def test_experimental_arm_report_data():
+    """The experimental arm's report data (one report_data: the checks share it), in three parts below:
+    the ratio domain is Eq. 19, report.json holds the stages' results, the LaTeX keys read back."""
+    arm = report_data(load_spec(EXAMPLE))
+    _ratio_domain_is_eq_19(arm)
+    _report_json_is_the_stages(arm)
+    _latex_keys_read_back(arm)
+
+
+def _ratio_domain_is_eq_19(arm):
     """The closed form by named ratios (Eq. 22–24), its ratios put back at the arm's teeth, is
     Eq. 19 up to a positive factor, facet by facet in drive order (omitting 1,2; 1,3; 2,3), and its
-    first τ coefficient is positive at the design (Eq. 19's form).  Catches a plane turned the wrong
-    way (bounds swapped and negated), a bound of the wrong drive, the wrong ratio values."""
+    first τ coefficient is positive at the design (Eq. 19's form); the ClosedForm handed on has
+    those three planes.  Catches a plane turned the wrong way (bounds swapped and negated), a bound
+    of the wrong drive, the wrong ratio values, the closed form left out."""
+    assert [p.omitted for p in arm["closed_form"]] == [(1, 2), (1, 3), (2, 3)]
     values = {sympy.Symbol(r["ratio"]): sympy.sympify(r["value"]) for r in arm["ratio_legend"]}
     teeth = {sympy.Symbol(str(w)): v for w, v in load_spec(EXAMPLE).teeth.items()}
     rows = arm["ratio_domain"]
@@ -204,7 +221,7 @@ def matrix_at(rows, values) -> sympy.Matrix:
     return sympy.Matrix([[sympy.sympify(x).xreplace(values) for x in row] for row in rows])
 
 
-def test_arm_report_json_parses_to_the_stages_results(arm):
+def _report_json_is_the_stages(arm):
     """report.json of the experimental arm, through json: the senses (drive 2 redefined), the
     domain as synthesis.domain gives it for Eq. 17's A, the closed form's planes as the rows of
     ratio_domain, the sizing for the box [100, 50] as synthesis.sizing gives it (Eq. 25: ξ̂ =
@@ -226,7 +243,7 @@ def test_arm_report_json_parses_to_the_stages_results(arm):
     assert got["title"] == "experimental 2-DOF arm (Fig. 3)"
 
 
-def test_arm_latex_keys_read_back(arm):
+def _latex_keys_read_back(arm):
     """The arm's matrices in LaTeX (A(N), A, Eq. 17's A, A in ratios in both senses) read back by a
     reader of this test suite to the exact strings beside them; the senses sentence is LaTeX's
     (Eq.~17, capital M); the facets' LaTeX reads back to their strings.  Catches a matrix printed
@@ -342,19 +359,118 @@ def test_two_dof_folder_draws_both_plots_of_eq_17s_matrix(tmp_path, monkeypatch)
     assert "domain.png" in tex and "actuators.png" in tex and not (out / "report.pdf").exists()
 
 
-@pytest.mark.parametrize("pdf, installed, compiled", [(True, True, True), (True, False, False), (False, True, False)])
+@pytest.mark.parametrize("pdf, installed, compiled", [(True, True, True), (True, False, False), (False, True, False),
+                                                    (None, True, True)])
 def test_pdf_is_compiled_only_when_asked_and_pdflatex_is_there(tmp_path, monkeypatch, pdf, installed, compiled):
-    """report.tex is compiled (and the to-scale drawing turned into PDF for it) exactly when
-    pdf=True and pdflatex is on the machine; pdflatex and the SVG conversion are replaced by
-    recorders (the real compilation is test_report.py's slow test).  Catches the two conditions
-    joined by "or", the PDF asked for when pdflatex is missing and the drawing's PDF never made."""
+    """report.tex is compiled (and the to-scale drawing turned into PDF for it, and placed in the
+    .tex) exactly when pdf is asked (the default) and pdflatex is on the machine; pdflatex and the
+    SVG conversion are replaced by recorders (the real compilation is test_report.py's slow test).
+    Catches the two conditions joined by "or", the PDF asked for when pdflatex is missing or looked
+    up under another name, pdf off by default, and the drawing's PDF made but left out of the .tex."""
     import shutil
 
     seen = []
-    monkeypatch.setattr(shutil, "which", lambda name: f"/usr/bin/{name}" if installed else None)
+    monkeypatch.setattr(shutil, "which", lambda name: "/usr/bin/pdflatex" if installed and name == "pdflatex" else None)
     monkeypatch.setattr(report, "compile_latex", lambda path, **kw: seen.append(("tex", Path(path).name)))
     monkeypatch.setattr(report, "svg_to_pdf", lambda svg, out: seen.append(("svg", Path(svg).name, Path(out).name)) or True)
     spec = tmp_path / "one.toml"
     spec.write_text(ONE_DOF)
-    build_report(spec, tmp_path / "r", pdf=pdf)
+    out = build_report(spec, tmp_path / "r") if pdf is None else build_report(spec, tmp_path / "r", pdf=pdf)
     assert seen == ([("svg", "drawing.svg", "drawing.pdf"), ("tex", "report.tex")] if compiled else [])
+    assert ("{drawing.pdf}" in (out / "report.tex").read_text()) == compiled
+
+
+def test_report_without_requirements_has_no_sizing_gear_table_or_drawing(tmp_path):
+    """A spec with tooth numbers and nothing to size (no [requirements]): the report derives A, μ
+    and the domain but has no sizing, no ratings, no gear table and no drawing, in report.json
+    (null), in both texts and in the folder.  Its name (not ASCII) is written as it is, UTF-8.
+    Catches the sizing's text asked of nothing, a drawing looked for that was never made, keys
+    missing from the templates' context, and escaped JSON text."""
+    spec = tmp_path / "plain.toml"
+    spec.write_text('name = "Zahnräder à deux — g2s-2"\n' + G2S2.split("[requirements]")[0])
+    out = build_report(spec, tmp_path / "r", pdf=False)
+    names = sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+    assert names == ["mechanism.dot", "mechanism.pdf", "mechanism.svg", "report.json", "report.md", "report.tex",
+                     "sketch.svg"]
+    text = (out / "report.json").read_text(encoding="utf-8")
+    assert '"Zahnräder à deux — g2s-2"' in text
+    got = json.loads(text)
+    assert (got["sizing"], got["ratings"], got["drawing_findings"]) == (None, None, None)
+    assert got["redefined_drives"] == [2] and report_json(report_data(load_spec(spec)))["sizing"] is None
+    md, tex = (out / "report.md").read_text(), (out / "report.tex").read_text()
+    assert "Actuator sizing" not in md and "Gear table" not in md and "drawing.svg" not in md
+    # A = [[1, 1, 0], [−2, 0, 1]] by hand: μ = (1, −1, 2), drive 2 turned to μ = (1, 1, 2)
+    assert "drawing.pdf" not in tex and "Null vector: [1, -1, 2]." in md and "Null vector: [1, 1, 2]." in md
+
+
+def test_user_templates_replace_the_shipped_ones(tmp_path):
+    """A templates folder given to build_report overrides report.md and report.tex with the same
+    context (a hand-written template naming the title and Eq. 16's matrix).  Catches the folder
+    not handed to the renderer of either text."""
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "report.md").write_text("md << title >>: << numeric >>\n")
+    (mine / "report.tex").write_text("tex << title >>: << null_vector >>\n")
+    spec = tmp_path / "one.toml"
+    spec.write_text(ONE_DOF)
+    out = build_report(spec, tmp_path / "r", templates=mine, pdf=False)
+    assert (out / "report.md").read_text() == "md one-DOF train (Fig. 1): [['-3', '-2']]\n"
+    assert (out / "report.tex").read_text() == "tex one-DOF train (Fig. 1): ['2', '-3']\n"
+
+
+def test_three_dof_folder_draws_the_domain_but_no_actuator_box(tmp_path, monkeypatch):
+    """A sized 3-DOF spec (g3e-5, four drives): the domain plot is drawn (n = 2 or 3), the actuator box
+    is not (it needs k = 3).  The plotting is replaced by recorders.  Catches the domain plot limited
+    to other DOF."""
+    drawn = []
+    monkeypatch.setattr(report, "plot_domain", lambda A, limits, box: drawn.append("domain") or "D")
+    monkeypatch.setattr(report, "plot_actuator_box", lambda A, limits: drawn.append("actuators") or "B")
+    monkeypatch.setattr(report, "figure_bytes", lambda figure, fmt: f"{figure}.{fmt}".encode())
+    spec = tmp_path / "three.toml"
+    spec.write_text('pattern = "g3e-5"\n[teeth]\n' + "".join(f"N{i} = {t}\n" for i, t in enumerate([20, 50, 30, 45, 25, 60], 1))
+                    + "[requirements]\nbox = [1, 1, 1]\n")
+    out = build_report(spec, tmp_path / "r", pdf=False)
+    assert drawn == ["domain", "domain"] and (out / "domain.svg").exists() and not (out / "actuators.svg").exists()
+
+
+def test_arm_folder_writes_the_end_effector_derivation(tmp_path, monkeypatch):
+    """The experimental arm with its [arm] and pose: report.tex holds the end-effector derivation
+    (Eq. 26–44) as synthesis.effector.derivation_latex writes it for the ratings of
+    synthesis.effector.end_effector_ratings at the pose, and report.json those ratings.  The plots
+    are replaced by recorders.  Catches the derivation left out or written for other ratings."""
+    from synthesis.dynamics import terms_at_pose
+    from synthesis.effector import derivation_latex, end_effector_ratings
+
+    monkeypatch.setattr(report, "plot_domain", lambda *a: "D")
+    monkeypatch.setattr(report, "plot_actuator_box", lambda *a: "B")
+    monkeypatch.setattr(report, "figure_bytes", lambda figure, fmt: b"")
+    out = build_report(EXAMPLE, tmp_path / "r", pdf=False)
+    spec = load_spec(EXAMPLE)
+    analysis = spec.analysis.sign_normalized()
+    ratings = end_effector_ratings(analysis, terms_at_pose(spec.arm_model, list(spec.required.pose)),
+                                   spec.required.accel, spec.required.vel)
+    assert derivation_latex(ratings) in (out / "report.tex").read_text()
+    assert json.loads((out / "report.json").read_text())["ratings"] == json.loads(json.dumps(ratings.to_dict()))
+
+
+def test_arm_without_a_pose_has_no_ratings():
+    """The experimental arm's spec with its [arm] but no pose, accel or vel: the report sizes the
+    drives (Eq. 25) and gives no end-effector ratings.  Catches ratings attempted when either the
+    arm or the pose is missing."""
+    text = EXAMPLE.read_text()
+    for key in ('pose = ["pi/6", "pi/2"]', "accel = 2", "vel = 0.5"):
+        text = text.replace(key, "")
+    data = report_data(spec_from_text(text, "s.toml"))
+    assert data["ratings"] is None and data["limits"] == [sympy.Rational(625, 64), sympy.Rational(3125, 256),
+                                                          sympy.Rational(125, 48)]
+
+
+def test_legend_lists_every_simple_idler():
+    """Two simple idlers on line 1 of g2s-2 (teeth N1, idlers N2 and N3, output N4): by hand the idlers'
+    teeth cancel, ρ1,1 = N4/N1 = 20/15 = 4/3, and the legend names both idlers, in LaTeX N_{2}, N_{3}.
+    Catches the idlers' LaTeX joined wrong or printed from the wrong symbol."""
+    text = ('pattern = "g2s-2"\n[[line]]\ndrive = 1\nidlers = [{ link = 1, kind = "simple" }, { link = 1, kind = "simple" }]\n'
+            "[teeth]\nN1 = 15\nN2 = 60\nN3 = 40\nN4 = 20\n")
+    (row,) = report_data(spec_from_text(text))["ratio_legend"]
+    assert (row["ratio"], row["teeth"], row["value"], row["idlers"]) == ("rho1_1", "N4/N1", "4/3", ["N2", "N3"])
+    assert row["idlers_latex"] == "N_{2}, N_{3}"
