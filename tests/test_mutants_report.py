@@ -80,7 +80,8 @@ def test_one_dof_report_folder_by_hand(tmp_path):
     −ρ1,1 ξ̂₁ ≤ τ₁ ≤ ρ2,1 ξ̂₂), ξ̂ = (2, 3) (Eq. 25); losing either drive keeps τ reachable and
     loses backlash control.  The folder holds the graph (the DOT of synthesis.diagrams), the
     sketch, the drawing, the three texts and no plot (n = 1, k = 2) and no PDF (pdf=False).
-    The sizing and the gear table appear as synthesis.sizing and synthesis.gears.table print them,
+    report.json is laid out as every JSON file of the toolkit (two-space indent, UTF-8, a final
+    newline).  The sizing and the gear table appear as synthesis.sizing and synthesis.gears.table print them,
     the drawing and the sketch carry the spec's name, the sketch its tooth numbers.
     Catches a wrong or unflipped matrix or null vector, a bound of the wrong drive, the sizing
     not handed the required torques or left out of a text, a plot drawn for 1 DOF, report.json
@@ -100,7 +101,9 @@ def test_one_dof_report_folder_by_hand(tmp_path):
     assert "one-DOF train (Fig. 1)" in sketch and ">N1=20<" in sketch and ">N4=60<" in sketch  # teeth shown
     assert "<svg" in (out / "drawing.svg").read_text() and "one-DOF train (Fig. 1)" in (out / "drawing.svg").read_text()
 
-    got = json.loads((out / "report.json").read_text())
+    text = (out / "report.json").read_text()
+    got = json.loads(text)
+    assert text == json.dumps(got, indent=2, ensure_ascii=False) + "\n"  # laid out as the toolkit's JSON files
     assert got["title"] == "one-DOF train (Fig. 1)" and got["redefined_drives"] == [2]
     assert got["senses"] == "motor senses: redefined for drive 2, so that the null vector is positive (Eq. 17)"
     (q,) = got["domain"]["inequalities"]
@@ -149,7 +152,8 @@ def test_report_data_of_one_dof_against_the_lower_level_api():
     synthesis.sizing for the box [6], the legend's values N2/N1 = 3 and N4/N3 = 2, no end-effector
     ratings (no [arm]), the title from the spec's name, the fail-safe of every drive.  Catches a
     key holding the unnormalised analysis, the limits not the sizing's, a legend value in the
-    wrong teeth and the flipped drives or singular drives misreported."""
+    wrong teeth, the flipped drives or singular drives misreported, and the fail-safe domains
+    worked out without the sized limits."""
     spec = spec_from_text(ONE_DOF, "one.toml")
     data = report_data(spec)
     analysis = analyze(sympy.Matrix([[-3, -2]])).sign_normalized()
@@ -165,6 +169,11 @@ def test_report_data_of_one_dof_against_the_lower_level_api():
     assert data["ratings"] is None
     assert [(x.drive, x.drives, x.every_torque_reachable, x.backlash_control) for x in data["failsafe"]] == [
         (1, (2,), True, False), (2, (1,), True, False)]
+    from synthesis.failsafe import failsafe
+
+    # the lost-drive domains at the sized limits: with drive 1 lost, τ1 = 2ξ2 spans [−2ξ̂2, 2ξ̂2] = [−6, 6]
+    assert [str(q.upper) for x in data["failsafe"] for q in x.domain.inequalities] == [
+        str(q.upper) for x in failsafe(analysis, [2, 3]) for q in x.domain.inequalities] == ["6", "6"]
     legend = [(r["ratio"], r["teeth"], r["value"], r["teeth_latex"], r["value_latex"]) for r in data["ratio_legend"]]
     assert legend == [("rho1_1", "N2/N1", "3", "\\frac{N_{2}}{N_{1}}", "3"), ("rho2_1", "N4/N3", "2", "\\frac{N_{4}}{N_{3}}", "2")]
     assert data["normalized_ratios"] == [["-rho1_1", "rho2_1"]]
@@ -277,7 +286,8 @@ def test_ratio_domain_rows_are_the_extremes_over_the_drive_box(rows, values):
     coefficient is positive there, and its lower and upper bounds are the least and greatest value
     of its expression over the corner images A·ξ of the box 0 ≤ ξ ≤ ξ̂ (brute force over 2^k
     corners, ξ̂ = (2, 3, 5, 7)), A in the senses of its null vector at the design (sympy's null space),
-    with every LaTeX key beside its value.  Catches a plane not turned,
+    with every LaTeX key beside its value, every coefficient a single term (a minor that is a sum
+    written by its name).  Catches the bounds or the expression in full instead of by name, a plane not turned,
     turned twice (bounds not swapped), the turn read at a zero entry, a bound of unknown sign
     taken with the wrong sign at the design, and LaTeX of another key."""
     A = sympy.Matrix(rows)
@@ -302,6 +312,9 @@ def test_ratio_domain_rows_are_the_extremes_over_the_drive_box(rows, values):
         assert (expand(row["lower"]), expand(row["upper"])) == (min(seen), max(seen)), row
         for key in ("lower", "expression", "upper"):
             assert sympy.expand(read_tex(row[f"{key}_latex"]) - _plain(row[key])) == 0
+            x = sympy.expand(row[key])  # by named minors (Eq. 22–24): each coefficient one term, no sum of ratios
+            for s in x.free_symbols & (set(XI) | set(TAU) | {sympy.Symbol(f"xi{j}", positive=True) for j in range(1, 5)}):
+                assert len(sympy.Add.make_args(sympy.expand(x.coeff(s)))) == 1, (row["omitted"], key, x)
 
 
 def _expand(x: sympy.Expr, definitions: dict) -> sympy.Expr:
@@ -401,20 +414,21 @@ def test_report_without_requirements_has_no_sizing_gear_table_or_drawing(tmp_pat
     assert "Actuator sizing" not in md and "Gear table" not in md and "drawing.svg" not in md
     # A = [[1, 1, 0], [−2, 0, 1]] by hand: μ = (1, −1, 2), drive 2 turned to μ = (1, 1, 2)
     assert "drawing.pdf" not in tex and "Null vector: [1, -1, 2]." in md and "Null vector: [1, 1, 2]." in md
+    assert "| 1 | 2, 3 | yes | no |" in md and "| 3 | 1, 2 | yes | no |" in md  # the drives left, in order
 
 
 def test_user_templates_replace_the_shipped_ones(tmp_path):
     """A templates folder given to build_report overrides report.md and report.tex with the same
-    context (a hand-written template naming the title and Eq. 16's matrix).  Catches the folder
-    not handed to the renderer of either text."""
+    context (a hand-written template naming the title, Eq. 16's matrix and the gear table).  Catches
+    the folder not handed to the renderer of either text and the gear table missing from the context."""
     mine = tmp_path / "mine"
     mine.mkdir()
-    (mine / "report.md").write_text("md << title >>: << numeric >>\n")
+    (mine / "report.md").write_text("md << title >>: << numeric >> << gear_table.to_text() == gear_table_text >>\n")
     (mine / "report.tex").write_text("tex << title >>: << null_vector >>\n")
     spec = tmp_path / "one.toml"
     spec.write_text(ONE_DOF)
     out = build_report(spec, tmp_path / "r", templates=mine, pdf=False)
-    assert (out / "report.md").read_text() == "md one-DOF train (Fig. 1): [['-3', '-2']]\n"
+    assert (out / "report.md").read_text() == "md one-DOF train (Fig. 1): [['-3', '-2']] True\n"
     assert (out / "report.tex").read_text() == "tex one-DOF train (Fig. 1): ['2', '-3']\n"
 
 
