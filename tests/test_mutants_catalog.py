@@ -277,13 +277,15 @@ def _check_by_numbers(e: dict, rnd: random.Random, draws: int) -> None:
     assert len(e["boundary"]) == k * (k - 1) // 2
     assert [q["omitted"] for q in e["boundary"]] == [list(p) for p in itertools.combinations(range(1, k + 1), 2)]
     seen_signs: list[set] = [set() for _ in range(k)]
+    symbols = sorted(A.free_symbols | set().union(*(read(m).free_symbols for m in mu_text)), key=str)
     for _ in range(draws):
-        teeth = random_teeth(A.free_symbols | set().union(*(read(m).free_symbols for m in mu_text)), rnd)
-        An = A.xreplace(teeth)
-        mu = sympy.Matrix([read(m).xreplace(teeth) for m in mu_text])
-        assert An * mu == sympy.zeros(n, 1) and mu != sympy.zeros(k, 1)
-        if 0 in mu:
-            continue
+        for _ in range(50):  # teeth at which no μ_j vanishes (equal ratios make a minor 0): each draw counts
+            teeth = random_teeth(symbols, rnd)
+            An = A.xreplace(teeth)
+            mu = sympy.Matrix([read(m).xreplace(teeth) for m in mu_text])
+            assert An * mu == sympy.zeros(n, 1) and mu != sympy.zeros(k, 1)
+            if 0 not in mu:
+                break
         senses = [sympy.sign(m) for m in mu]
         for j, s in enumerate(senses):
             seen_signs[j].add(s)
@@ -358,7 +360,7 @@ def test_four_drive_facets_and_failsafe_by_numbers(name):
     read = reader(e)
     A = matrix(e["structure_matrix"])
     rnd = random.Random(4)
-    teeth = random_teeth(A.free_symbols, rnd)
+    teeth = random_teeth(sorted(A.free_symbols, key=str), rnd)
     An = A.xreplace(teeth)
     directions = {tuple(An[:, s] / next(x for x in An[:, s] if x != 0)) for s in range(4)}
     assert len(e["boundary"]) == len(directions)
@@ -407,7 +409,7 @@ def test_three_dof_five_drive_facets_by_numbers():
     _check_min_max_only_where_unknown(e)
     A = matrix(e["structure_matrix"])
     rnd = random.Random(35)
-    teeth = random_teeth(A.free_symbols, rnd)
+    teeth = random_teeth(sorted(A.free_symbols, key=str), rnd)
     An = A.xreplace(teeth)
     limits = [sympy.Integer(rnd.randint(1, 9)) for _ in range(5)]
     images = corners(An, limits)
@@ -602,7 +604,7 @@ def test_four_dof_null_vector_turned_by_its_polynomial():
     _check_null_vector_is_statics(e)
     read = reader(e)
     A = matrix(e["structure_matrix"])
-    teeth = random_teeth(A.free_symbols, random.Random(44))
+    teeth = random_teeth(sorted(A.free_symbols, key=str), random.Random(44))
     assert A.xreplace(teeth) * sympy.Matrix([read(m).xreplace(teeth) for m in e["null_vector"]]) == sympy.zeros(4, 1)
 
 
