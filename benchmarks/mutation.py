@@ -83,6 +83,9 @@ SELECTIONS: dict[str, list[str]] = {
         "test_natural_order_reads_back_and_each_product_is_sorted", "test_sums_of_monomials_keep_sympys_term_order",
         "test_products_of_symbols_print_as_sympys_unevaluated_products")]],
     "enumeration": ["tests/test_enumeration.py", "tests/test_patterns.py", "tests/test_properties_counting.py"],
+    # simulate/*: one file at a time, the non-slow tests (short horizons, one-DOF trains)
+    "simulate/plant": ["tests/test_simulate.py", *[f"tests/test_audit_survivors.py::{t}" for t in (
+        "test_line_model_reflects_damping_by_ratio_squared", "test_line_model_equals_mesh_model_on_one_mesh_lines")]],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
@@ -252,7 +255,7 @@ def run_module(module: str, *, max_children: int, equivalent: dict[str, str], pr
     # the commit the scratch copy starts from (plus any uncommitted edits)
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     names = [] if previous is None else rerun_names(module, previous)
-    with tempfile.TemporaryDirectory(prefix=f"mutation-{module}-") as tmp:
+    with tempfile.TemporaryDirectory(prefix=f"mutation-{module.replace('/', '-')}-") as tmp:
         work = Path(tmp)
         scratch_copy(work)
         with open(work / "tests" / "conftest.py", "a") as conftest:
