@@ -84,7 +84,7 @@ SELECTIONS: dict[str, list[str]] = {
         "test_products_of_symbols_print_as_sympys_unevaluated_products")]],
     "enumeration": ["tests/test_enumeration.py", "tests/test_patterns.py", "tests/test_properties_counting.py"],
     # simulate/*: one file at a time, the non-slow tests (short horizons, one-DOF trains)
-    "simulate/plant": ["tests/test_simulate.py", *[f"tests/test_audit_survivors.py::{t}" for t in (
+    "simulate/plant": ["tests/test_mutants_simulate.py", "tests/test_simulate.py", *[f"tests/test_audit_survivors.py::{t}" for t in (
         "test_line_model_reflects_damping_by_ratio_squared", "test_line_model_equals_mesh_model_on_one_mesh_lines")]],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
