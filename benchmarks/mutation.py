@@ -86,6 +86,7 @@ SELECTIONS: dict[str, list[str]] = {
     # simulate/*: one file at a time, the non-slow tests (short horizons, one-DOF trains)
     "simulate/plant": ["tests/test_mutants_simulate.py", "tests/test_simulate.py", *[f"tests/test_audit_survivors.py::{t}" for t in (
         "test_line_model_reflects_damping_by_ratio_squared", "test_line_model_equals_mesh_model_on_one_mesh_lines")]],
+    "simulate/control": ["tests/test_mutants_simulate.py", "tests/test_simulate.py", "tests/test_properties_allocation.py"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]

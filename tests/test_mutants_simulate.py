@@ -13,6 +13,7 @@ chosen times by hand, the allocation against a brute force or
 from __future__ import annotations
 
 import itertools
+import re
 
 import numpy as np
 import pytest
@@ -38,6 +39,7 @@ from synthesis.simulate.plant import (
     line_ratios,
     numeric_model,
 )
+from synthesis.simulate.trajectory import Trajectory, bidirectional_moves
 
 
 def two_dof_body(M=((2.0, 0.5), (0.5, 1.0)), h=(0.3, -0.2)) -> NumericArm:
@@ -62,10 +64,10 @@ def test_parameters_refuse_what_is_not_a_finite_non_negative_number():
     check that lets any of them through (a test of one field only would miss the loop over the others)."""
     for name in ("backlash", "stiffness", "damping", "motor_inertia", "preload", "kp", "kd", "line_damping"):
         for bad in (-1.0, float("nan"), float("inf"), True, "1"):
-            with pytest.raises(InputError, match=f"parameter {name} must be a finite number >= 0"):
+            with pytest.raises(InputError, match=f"^parameter {name} must be a finite number >= 0, got {re.escape(repr(bad))}$"):
                 Parameters(**{name: bad})
     for name in ("stiffness", "motor_inertia"):
-        with pytest.raises(InputError, match="stiffness and motor_inertia must be positive"):
+        with pytest.raises(InputError, match="^parameters stiffness and motor_inertia must be positive$"):
             Parameters(**{name: 0})
     zero = Parameters(backlash=0, damping=0, preload=0, kp=0, kd=0, line_damping=0)
     assert (zero.backlash, zero.damping, zero.preload) == (0, 0, 0)
@@ -104,9 +106,9 @@ def test_line_model_reflects_every_parameter_through_the_column_ratio():
 
 def test_line_model_refuses_a_wrong_shape_and_a_zero_column():
     """A 1-row A on a 2-DOF body, and a column of zeros (a drive that moves nothing), are input errors."""
-    with pytest.raises(InputError, match="structure matrix has 1 joints but the arm has 2"):
+    with pytest.raises(InputError, match="^the structure matrix has 1 joints but the arm has 2$"):
         line_model([[1, 2]], two_dof_body())
-    with pytest.raises(InputError, match="column of the structure matrix is zero"):
+    with pytest.raises(InputError, match="^a column of the structure matrix is zero: that drive moves nothing$"):
         line_model([[1, 0], [2, 0]], two_dof_body())
 
 
@@ -223,7 +225,7 @@ def test_the_follower_and_the_default_arm():
         [(R(3, 10), R(3, 2), R(3, 20), (R(9, 800),)), (R(1, 4), 1, R(1, 8), (R(1, 192),))]
     assert arm.kind == "planar" and tuple(arm.gravity) == (0, 0)
     for dof in (1, 3):
-        with pytest.raises(InputError, match=f"default arms for 1 and 2 joints, not {dof}"):
+        with pytest.raises(InputError, match=rf"^simulation has default arms for 1 and 2 joints, not {dof}: give the spec an \[arm\] table$"):
             default_arm(dof)
 
 
@@ -282,7 +284,7 @@ def test_motor_senses_flip_exactly_the_named_drives_into_a_positive_null_vector(
 
 def test_motor_senses_refuse_a_matrix_whose_null_vectors_all_have_a_zero():
     """Drive 1 of [[1, 0, 0, 0], [0, 1, 1, 1]] is on no null vector (τ₁ = ξ₁ alone): no preload can load it."""
-    with pytest.raises(InputError, match="no null vector of the structure matrix is free of zeros"):
+    with pytest.raises(InputError, match="^no null vector of the structure matrix is free of zeros: the drives cannot all be preloaded$"):
         motor_senses([[1, 0, 0, 0], [0, 1, 1, 1]])
 
 
@@ -317,7 +319,7 @@ def test_least_norm_allocation_is_the_quadratic_programmes_answer_from_any_start
 
 def test_least_norm_allocation_refuses_an_unreachable_torque():
     """With every drive pushing joint 1 the positive way (A = [[1, 1, 1]]) and ξ ≥ 0, τ₁ = −1 has no allocation."""
-    with pytest.raises(InputError, match="no drive torques at or above the preload"):
+    with pytest.raises(InputError, match="^no drive torques at or above the preload produce this joint torque$"):
         least_norm_allocation(np.array([[1.0, 1.0, 1.0]]), np.array([-1.0]), np.zeros(3))
 
 
@@ -396,7 +398,7 @@ def test_a_lost_drive_that_leaves_a_zero_in_every_null_vector_is_refused():
     """[[1, 0, −1, −1], [0, 1, −1, 0]] (μ = (2, 1, 1, 1) > 0) losing drive 2: the others' null vector (1, 0, 1)
     by hand has a zero, so drive 4 cannot be preloaded.  Catches the zero test dropped."""
     c = redundant_controller([[1, 0, -1, -1], [0, 1, -1, 0]])
-    with pytest.raises(InputError, match=r"with drive\(s\) \[2\] lost no bias loads every remaining drive"):
+    with pytest.raises(InputError, match=r"^with drive\(s\) \[2\] lost no bias loads every remaining drive$"):
         c.senses((1,))
     assert c.senses((3,)).tolist() == [1.0, 1.0, 1.0, 0.0]
 
@@ -420,7 +422,7 @@ def test_the_redundant_controller_carries_the_exact_pseudo_inverse_null_vector_a
 
 def test_the_redundant_controller_needs_k_at_least_n_plus_1():
     """A square A (k = n) has no preload: refused with the sizes in the message."""
-    with pytest.raises(InputError, match=r"k >= n \+ 1; this structure matrix has n = 2, k = 2"):
+    with pytest.raises(InputError, match=r"^redundant drives need k >= n \+ 1; this structure matrix has n = 2, k = 2$"):
         redundant_controller([[1, 0], [0, 1]])
 
 
@@ -431,3 +433,69 @@ def test_the_conventional_controller_is_one_bidirectional_drive_per_joint():
     assert c.A.tolist() == np.eye(3).tolist() and c.preload.tolist() == [0.0] * 3 and c.line_gain.tolist() == [0.0] * 3
     np.testing.assert_allclose(c.allocate([3.0, -1.0, 0.5]), [3.0, -1.0, 0.5])
     assert c.senses().tolist() == [1.0, 1.0, 1.0]
+
+
+def _quintic(t: float, a: float, b: float, T: float):
+    """θ_d and its first four derivatives for s = 10u³ − 15u⁴ + 6u⁵, u = t/T (by hand)."""
+    u = t / T
+    return (a + (b - a) * (10 * u**3 - 15 * u**4 + 6 * u**5), (b - a) * (30 * u**2 - 60 * u**3 + 30 * u**4) / T,
+            (b - a) * (60 * u - 180 * u**2 + 120 * u**3) / T**2, (b - a) * (60 - 360 * u + 360 * u**2) / T**3,
+            (b - a) * (-360 + 720 * u) / T**4)
+
+
+@pytest.mark.parametrize("lost_at", [None, 0.02, 0.005])
+def test_the_drive_law_by_hand_on_a_one_dof_train(lost_at):
+    """A = [[−2, 3]] on a body of I = 0.05 kg·m², a 0.2 rad quintic in 0.1 s, at t = 10.1 ms (accelerating): by hand
+    u = θ̈_d + kd ė + kp e, τ = I u; drive 1 sits at its preload 0.5/2 and drive 2 carries f₂ = (τ + 0.5)/3, so the
+    plan has ḟ_p,2 = I θ⃛_d/3, f̈_p,2 = I θ⁗_d/3 (drive 1's plan is constant); then ξ_j = f_j + J_j(A_j u +
+    f̈_p,j/K_j) − c_j(δ̇_j − ḟ_p,j/K_j) with J_j = J/r_j², K_j = K/r_j², c_j = (2ζ√(KJ) − C)/r_j².  With drive 1
+    lost (from 5 ms) drive 2 alone carries τ = (I + J)u (the idle motor's J/4 through A₁² = 4 rides on the arm) and
+    its plan is (I + J)θ̈_d/3; drive 1 delivers 0.  A loss at 20 ms changes nothing yet.  Catches a sign of
+    either gain, the feedforward of the motor inertia or of the planned deflection dropped or turned, the plan's
+    rates taken at the wrong time, the line damping on the total deflection rate, and a loss that comes early,
+    late or not at all.  The tolerance is the plan's finite differences (below)."""
+    I, K, J, C, zeta = 0.05, 200.0, 0.1, 0.5, 0.7
+    p = Parameters(backlash=1e-3, stiffness=K, damping=C, motor_inertia=J, preload=0.5, kp=400.0, kd=40.0,
+                   line_damping=zeta)
+    model = line_model([[-2, 3]], constant_inertia(I), p)
+    control = redundant_controller([[-2, 3]], p)
+    trajectory = Trajectory(((0.0,), (0.2,)), move_time=0.1, dwell=0.05)
+    drive = drive_law(model, control, trajectory, lose_drive=None if lost_at is None else (1, lost_at))
+    t = 0.0101
+    ref, rate, acc, jerk, snap = _quintic(t, 0.0, 0.2, 0.1)
+    theta, omega = ref + 1e-3, rate - 0.02
+    A, r = np.array([-2.0, 3.0]), np.array([2.0, 3.0])
+    ddelta = np.array([0.03, -0.01])
+    y = np.array([theta, omega, 0.0, 0.0, *(A * omega + ddelta)])
+    u = acc + 40.0 * (rate - omega) + 400.0 * (ref - theta)
+    Jj, Kj = J / r**2, K / r**2
+    c = (2 * zeta * np.sqrt(K * J) - C) / r**2
+    if lost_at is not None and t >= lost_at:
+        carried = I + Jj[0] * 4
+        f = np.array([0.0, carried * u / 3])
+        plan_rate, plan_acc = np.array([0.0, carried * jerk / 3]), np.array([0.0, carried * snap / 3])
+    else:
+        f = np.array([0.25, (I * u + 0.5) / 3])
+        plan_rate, plan_acc = np.array([0.0, I * jerk / 3]), np.array([0.0, I * snap / 3])
+    xi = f + Jj * (A * u + plan_acc / Kj) - c * (ddelta - plan_rate / Kj)
+    if lost_at is not None and t >= lost_at:
+        xi[0] = 0.0
+    got = drive(t, y, np.array([[I]]), np.zeros(1))
+    # the plan is differentiated by central differences every 0.2 ms and interpolated: its rate is off by
+    # h²/6·f⃛_p + h²/8·f⃛_p ≈ 3e-3 N·m/s (f⃛_p = (I + J)·θ⁽⁵⁾/3, θ⁽⁵⁾ = 720·0.2/T⁵), i.e. 1e-4 N·m in ξ
+    np.testing.assert_allclose(got, xi, rtol=0, atol=5e-4)
+    assert np.abs(Jj * plan_acc / Kj).max() > 0.1 * np.abs(xi).max()  # the plan's terms matter here
+    assert np.abs(c * plan_rate / Kj).max() > 0.1 * np.abs(xi).max()
+
+
+def test_after_the_last_move_the_drive_law_holds_the_goal():
+    """Long after the trajectory ends (t = 1 s, the reference 0.15 s long), on the goal at rest with the lines
+    at rest: u = 0, the plan is still (its rates 0), so each line gets exactly its preload (0.5 N·m at the
+    arm: 0.25 and 1/6 at the motors).  Catches the plan's table read beyond its end (an index error) or its
+    last rates not zero."""
+    p = Parameters(stiffness=200.0, motor_inertia=0.1)
+    model = line_model([[-2, 3]], constant_inertia(0.05), p)
+    control = redundant_controller([[-2, 3]], p)
+    drive = drive_law(model, control, Trajectory(((0.0,), (0.2,)), move_time=0.1, dwell=0.05))
+    y = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(drive(1.0, y, np.array([[0.05]]), np.zeros(1)), [0.25, 1 / 6], rtol=1e-9)
