@@ -12,6 +12,7 @@ chosen times by hand, the allocation against a brute force or
 
 from __future__ import annotations
 
+import importlib
 import itertools
 import re
 
@@ -21,6 +22,7 @@ import sympy
 from scipy.optimize import linprog, minimize
 
 from synthesis.io import InputError
+from synthesis.spec import spec_from_text
 from synthesis.simulate.control import (
     conventional_controller,
     drive_law,
@@ -28,6 +30,8 @@ from synthesis.simulate.control import (
     motor_senses,
     redundant_controller,
 )
+from synthesis.simulate.integrate import equilibrium, integrate
+from synthesis.simulate.meshes import MeshParameters, mesh_energy, mesh_model, mesh_train
 from synthesis.simulate.plant import (
     NumericArm,
     Parameters,
@@ -499,3 +503,389 @@ def test_after_the_last_move_the_drive_law_holds_the_goal():
     drive = drive_law(model, control, Trajectory(((0.0,), (0.2,)), move_time=0.1, dwell=0.05))
     y = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
     np.testing.assert_allclose(drive(1.0, y, np.array([[0.05]]), np.zeros(1)), [0.25, 1 / 6], rtol=1e-9)
+
+
+# --- meshes ---------------------------------------------------------------------------------------
+# Fig. 1's train with drive 1 through two reductions: motor M1.2 (pinion N1 = 10) turns the gear body M1.1
+# (N2 = 20), whose pinion N3 = 10 turns the follower L1 (N4 = 30); motor M2.1 (N5 = 10) turns L1 (N6 = 20).
+# Every body turns on the ground L0, every mesh is external.  By hand: rigid teeth give g = −3θ, φ₁ = −2g = 6θ,
+# φ₂ = −2θ, so A = [[6, −2]], r = (6, 2).  A mesh's arm-side deflection is the motor-side slip it allows,
+# divided by r_j:  δ₁ = (φ₁ + 2g)/6 (N1-N2),  δ₂ = −2(g + 3θ)/6 (N3-N4, the slip of M1.1 seen at the motor),
+# δ₃ = (φ₂ + 2θ)/2 (N5-N6).
+TWO_REDUCTIONS = ('pattern = "g2-1"\n[[line]]\ndrive = 1\nreductions = 2\n[[line]]\ndrive = 2\nreductions = 1\n'
+                  '[teeth]\nN1 = 10\nN2 = 20\nN3 = 10\nN4 = 30\nN5 = 10\nN6 = 20')
+# δ = W x, x = (θ, φ₁, φ₂, g), from the slips above
+W_BY_HAND = np.array([[0, 1 / 6, 0, 1 / 3], [-1, 0, 0, -1 / 3], [1, 0, 1 / 2, 0]])
+
+
+def _two_reductions():
+    spec = spec_from_text(TWO_REDUCTIONS)
+    return mesh_train(spec.mechanism, spec.teeth)
+
+
+def test_the_mesh_train_of_two_reductions_by_hand():
+    """Names (driving wheel first), lines, bodies, the gear coordinates (motors first), the circuit forms
+    N_q ω_q + N_p ω_p of external meshes (N1-N2: 20g + 10φ₁, N3-N4: 30θ + 10g, N5-N6: 20θ + 10φ₂), their
+    coupling D_g⁻¹ (a unit of one form with the arm held and the other meshes rigid: N1-N2 turns M1.2 by 1/10;
+    N3-N4 turns M1.1 by 1/10 and so M1.2 by −1/5; N5-N6 turns M2.1 by 1/10) and A = [[6, −2]].  Catches meshes
+    named or assigned to the wrong line, the motors not first among the gears, and B taken without its sign."""
+    train = _two_reductions()
+    assert train.dof == 1 and train.drives == 2
+    assert train.names == ("N1-N2", "N3-N4", "N5-N6") and train.lines == (0, 0, 1)
+    assert train.bodies == (("M1.2", "M1.1"), ("M1.1", "L1"), ("M2.1", "L1"))
+    assert train.gears == ("M1.2", "M2.1", "M1.1")
+    assert train.circuits == sympy.Matrix([[0, 10, 0, 20], [30, 0, 0, 10], [20, 0, 10, 0]])
+    R = sympy.Rational
+    assert train.coupling == sympy.Matrix([[R(1, 10), R(-1, 5), 0], [0, 0, R(1, 10)], [0, R(1, 10), 0]])
+    assert train.structure_matrix() == sympy.Matrix([[6, -2]])
+
+
+def test_mesh_train_refuses_missing_teeth_and_a_line_without_a_mesh():
+    """A missing N6 (named, in the message's order) and g2s-2, whose drive 2 turns L1 directly, are refused."""
+    spec = spec_from_text(TWO_REDUCTIONS)
+    teeth = {k: v for k, v in spec.teeth.items() if str(k) not in ("N6", "N2")}
+    with pytest.raises(InputError, match="^per-mesh backlash needs every tooth number; missing N2, N6$"):
+        mesh_train(spec.mechanism, teeth)
+    direct = spec_from_text('pattern = "g2s-2"\n[teeth]\nN1 = 64\nN2 = 16\n')
+    with pytest.raises(InputError, match=r"^per-mesh backlash: line 2's motor turns L1 directly, with no mesh to "
+                                         r"model \(give the line a reduction\)$"):
+        mesh_train(direct.mechanism, direct.teeth)
+
+
+def test_the_mesh_model_of_two_reductions_by_hand():
+    """Weights W (δ = W x) from the slips by hand; the default split b_m = b/M_j, K_m = M_j K, C_m = M_j C over the
+    M = (2, 1) meshes of each line; the gear body M1.1 (turned ½ as fast as its motor: ρ = 2) of inertia
+    I (ρ/r)² = 1e-4/9; at the motors J/r², and for the controller (J + I)/r² on line 1, the lumped r Σ b_m,
+    (Σ 1/K_m)⁻¹/r², (Σ 1/C_m)⁻¹/r².  The state y = (θ, θ̇, φ, φ̇, g, ġ) puts x at 0, 2, 3, 6 and ẋ at 1, 4, 5, 7;
+    each line's output mesh is its last (N3-N4, N5-N6).  Catches a weight not divided by r_j or not from D_g⁻¹,
+    the split the wrong way round, the gear inertia reflected by ρ or r alone, a gear body left out of the
+    controller's inertia, and the lumped numbers summed instead of in series."""
+    train = _two_reductions()
+    p = Parameters(backlash=1e-3, stiffness=2000.0, damping=2.0, motor_inertia=0.01)
+    m = mesh_model(train, [[6, -2]], constant_inertia(), p, MeshParameters(gear_inertia=1e-4))
+    np.testing.assert_allclose(m.weights, W_BY_HAND, atol=1e-15)
+    np.testing.assert_allclose(m.mesh_backlash, [5e-4, 5e-4, 1e-3])
+    np.testing.assert_allclose(m.mesh_stiffness, [4000, 4000, 2000])
+    np.testing.assert_allclose(m.mesh_damping, [4, 4, 2])
+    np.testing.assert_allclose(m.gear_inertia, [1e-4 / 9])
+    r = np.array([6.0, 2.0])
+    np.testing.assert_allclose(m.motor_inertia, 0.01 / r**2)
+    np.testing.assert_allclose(m.inertia, [(0.01 + 1e-4) / 36, 0.01 / 4])
+    np.testing.assert_allclose(m.backlash, r * [1e-3, 1e-3])
+    np.testing.assert_allclose(m.stiffness, [2000 / 36, 2000 / 4])
+    np.testing.assert_allclose(m.damping, [2 / 36, 2 / 4])
+    assert m.positions.tolist() == [0, 2, 3, 6] and m.velocities.tolist() == [1, 4, 5, 7]
+    assert m.output_meshes.tolist() == [1, 2] and m.element_lines == (0, 0, 1)
+    assert m.gaps.tolist() == m.mesh_backlash.tolist() and m.arm_scale.tolist() == [1.0, 1.0, 1.0]
+    assert m.ratio_floats().tolist() == [6.0, 2.0] and m.A.tolist() == [[6.0, -2.0]]
+    assert m.structure_matrix == sympy.Matrix([[6, -2]]) and m.ratios == (6, 2)
+    P, V = m.deflection_matrix, m.rate_matrix
+    np.testing.assert_allclose(P[:, [0, 2, 3, 6]], W_BY_HAND, atol=1e-15)
+    np.testing.assert_allclose(V[:, [1, 4, 5, 7]], W_BY_HAND, atol=1e-15)
+    assert not P[:, [1, 4, 5, 7]].any() and not V[:, [0, 2, 3, 6]].any()
+
+
+def test_a_flipped_motor_sense_flips_its_meshes_deflections():
+    """A = [[−6, −2]] (drive 1's sense redefined, as the controller may): φ₁' = −φ₁, so line 1's meshes deflect
+    the other way, δ₁' = (φ₁' − 2g)/6 = −δ₁ and δ₂' = −δ₂ at the same physical state, line 2's unchanged.  A
+    column that is not the mechanism's up to its sign (−3 for −2) is refused.  Catches the senses ignored
+    or applied to the wrong coordinates."""
+    train = _two_reductions()
+    flipped = mesh_model(train, [[-6, -2]], constant_inertia())
+    # in x' = (θ, φ₁', φ₂, g): δ₁' = (φ₁' − 2g)/6, δ₂' = (g + 3θ)/3, δ₃ = (φ₂ + 2θ)/2
+    np.testing.assert_allclose(flipped.weights, [[0, 1 / 6, 0, -1 / 3], [1, 0, 0, 1 / 3], [1, 0, 1 / 2, 0]],
+                               atol=1e-15)
+    assert flipped.A.tolist() == [[-6.0, -2.0]]
+    with pytest.raises(InputError, match=r"^per-mesh backlash: column 2 of the structure matrix is not the "
+                                         r"mechanism's$"):
+        mesh_model(train, [[6, -3]], constant_inertia())
+    with pytest.raises(InputError, match="^the structure matrix has 1 joints but the arm has 2$"):
+        mesh_model(train, [[6, -2]], NumericArm(2, lambda q: np.eye(2), lambda q, qd: np.zeros(2)))
+    with pytest.raises(InputError, match="^parameter mesh_stiffness must be positive$"):
+        mesh_model(train, [[6, -2]], constant_inertia(), meshes=MeshParameters(stiffness={"N3-N4": 0}))
+
+
+def _mesh_state():
+    """A state y = (θ, θ̇, φ₁, φ₂, φ̇₁, φ̇₂, g, ġ) of the two-reduction train with every mesh out of its play."""
+    theta, g = 0.01, -0.03 + 0.004
+    phi1, phi2 = -2 * g + 0.02, -2 * theta - 0.006
+    return np.array([theta, 0.4, phi1, phi2, 0.9, -1.1, g, -1.3])
+
+
+def test_the_mesh_models_equations_of_motion_by_hand():
+    """ẏ from the hand weights: δ = W x, δ̇ = W ẋ, f_m the dead-zone contact of each mesh written out, the meshes'
+    generalised forces Q = −Wᵀf (virtual work of their springs and dampers), then I θ̈ = Q_θ − h,
+    J_j φ̈_j = ξ_j + Q_φ,j, I_X g̈ = Q_g.  The line torques are the output meshes' f (N3-N4, N5-N6) divided by r
+    and the deflections r_j Σ δ_m, which equal φ_j − (Aᵀθ)_j (Eq. 1 of the module).  Catches a force applied
+    with the wrong sign or to the wrong body, the motor torque subtracted, the gear body's inertia not its own,
+    and a line's torque read from a mesh that does not turn the arm."""
+    train = _two_reductions()
+    p = Parameters(backlash=1e-3, stiffness=2000.0, damping=2.0, motor_inertia=0.01)
+    m = mesh_model(train, [[6, -2]], constant_inertia(0.05), p, MeshParameters(gear_inertia=1e-4))
+    y = _mesh_state()
+    x, xd = y[[0, 2, 3, 6]], y[[1, 4, 5, 7]]
+    delta, rate = W_BY_HAND @ x, W_BY_HAND @ xd
+    b, K, C = [5e-4, 5e-4, 1e-3], [4000, 4000, 2000], [4, 4, 2]
+    f = np.array([contact(delta[i], rate[i], b[i], K[i], C[i]) for i in range(3)])
+    assert (f != 0).all()
+    Q = -W_BY_HAND.T @ f
+    xi, h = np.array([0.3, -0.2]), np.array([0.1])
+    acc = [(Q[0] - h[0]) / 0.05, (xi[0] + Q[1]) / (0.01 / 36), (xi[1] + Q[2]) / (0.01 / 4), Q[3] / (1e-4 / 9)]
+    want = np.array([xd[0], acc[0], xd[1], xd[2], acc[1], acc[2], xd[3], acc[3]])
+    np.testing.assert_allclose(m.derivative(y, xi, np.array([[0.05]]), h), want, rtol=1e-10)
+    torques, deflections = m.line_torques(y)
+    np.testing.assert_allclose(torques, [f[1] / 6, f[2] / 2], rtol=1e-12)
+    np.testing.assert_allclose(deflections, [y[2] - 6 * y[0], y[3] + 2 * y[0]], rtol=1e-12)
+    np.testing.assert_allclose(m.contact_torques(y)[0], f, rtol=1e-12)
+    # states as columns: each column as the single state
+    many = np.column_stack([y, 0.5 * y])
+    np.testing.assert_allclose(m.line_torques(many)[0][:, 1], m.line_torques(0.5 * y)[0], rtol=1e-12)
+    np.testing.assert_allclose(m.line_torques(many)[1][:, 1], m.line_torques(0.5 * y)[1], rtol=1e-12)
+
+
+@pytest.mark.parametrize("xi", [[1 / 6, 1 / 2], [-0.2, 0.3]])
+def test_the_mesh_models_rest_state_carries_r_xi_in_every_mesh_of_the_line(xi):
+    """Held at θ = 0.05 with ξ (either sign): at rest, each mesh of line j carries F_j = r_j ξ_j at the arm side
+    (0.5 N·m for the first ξ), the arm's load A ξ balanced by h, so the derivative is zero; each mesh deflected
+    to its flank plus F_j/K_m (by hand from the default split).  Catches the flank on the wrong side, F not
+    reflected by r, and the gear coordinates not solved from the meshes."""
+    train = _two_reductions()
+    m = mesh_model(train, [[6, -2]], constant_inertia(0.05))
+    xi = np.array(xi)
+    y = m.rest_state([0.05], xi)
+    F = np.array([6 * xi[0], 6 * xi[0], 2 * xi[1]])
+    b, K = np.array([5e-4, 5e-4, 1e-3]), np.array([4000, 4000, 2000])
+    np.testing.assert_allclose(W_BY_HAND @ y[[0, 2, 3, 6]], np.sign(F) * b / 2 + F / K, rtol=1e-12)
+    np.testing.assert_allclose(m.contact_torques(y)[0], F, rtol=1e-9)
+    assert y[0] == 0.05 and not y[[1, 4, 5, 7]].any()
+    h = np.array([6 * xi[0] - 2 * xi[1]])
+    assert np.abs(m.derivative(y, xi, np.array([[0.05]]), h)).max() < 1e-8
+
+
+def test_the_mesh_energy_by_hand():
+    """½Iθ̇² + ½Σ J_j φ̇_j² + ½ I_X ġ² + ½Σ K_m (|δ_m| − b_m/2)²₊ on two states, the second with mesh N1-N2 inside
+    its play.  Catches the gear body's kinetic energy left out, the spring energy inside the play, a missing ½."""
+    train = _two_reductions()
+    m = mesh_model(train, [[6, -2]], constant_inertia(0.05))
+    y1 = _mesh_state()
+    y2 = y1.copy()
+    y2[2] = -2 * y2[6] + 0.001  # δ₁ = 0.001/6 < b₁/2 = 2.5e-4
+    want = []
+    for y in (y1, y2):
+        delta = W_BY_HAND @ y[[0, 2, 3, 6]]
+        spring = np.maximum(np.abs(delta) - np.array([5e-4, 5e-4, 1e-3]) / 2, 0)
+        want.append(0.5 * 0.05 * y[1] ** 2 + 0.5 * (0.01 / 36 * y[4] ** 2 + 0.01 / 4 * y[5] ** 2)
+                    + 0.5 * 1e-4 / 9 * y[7] ** 2 + 0.5 * (np.array([4000, 4000, 2000]) * spring**2).sum())
+    np.testing.assert_allclose(mesh_energy(m, np.column_stack([y1, y2])), want, rtol=1e-12)
+    np.testing.assert_allclose(mesh_energy(m, y1), want[:1], rtol=1e-12)
+
+
+def test_mesh_parameters_override_by_name_and_in_series():
+    """One number for every mesh, a dict over the default split, and a zero damping on one mesh of a line: the
+    lumped line damping is then 0 (a damper in series with none transmits none), the other line's stays
+    (Σ 1/C_m)⁻¹/r².  Stiffness overrides lump in series: 1/(1/1000 + 1/4000)/36.  Catches a dict override
+    applied to the wrong mesh, the scalar ignored, and the zero-damping rule turned."""
+    train = _two_reductions()
+    m = mesh_model(train, [[6, -2]], constant_inertia(),
+                   meshes=MeshParameters(backlash=2e-4, stiffness={"N1-N2": 1000.0}, damping={"N3-N4": 0.0}))
+    np.testing.assert_allclose(m.mesh_backlash, [2e-4] * 3)
+    np.testing.assert_allclose(m.mesh_stiffness, [1000, 4000, 2000])
+    np.testing.assert_allclose(m.mesh_damping, [4, 0, 2])
+    np.testing.assert_allclose(m.stiffness, [1 / (1 / 1000 + 1 / 4000) / 36, 2000 / 4])
+    np.testing.assert_allclose(m.damping, [0.0, 2 / 4])
+    np.testing.assert_allclose(m.backlash, [6 * 4e-4, 2 * 2e-4])
+
+
+def test_mesh_parameters_refuse_bad_numbers_and_unknown_meshes():
+    """Negative, NaN, boolean or text values (scalar or in a dict), a zero gear inertia, and an override naming no
+    mesh are refused with the parameter's name; check returns the parameters themselves."""
+    for name in ("backlash", "stiffness", "damping", "gear_inertia"):
+        for bad in (-1.0, float("nan"), True, "1"):
+            for value in ((bad,) if name == "gear_inertia" else (bad, {"N1-N2": bad})):
+                with pytest.raises(InputError, match=rf"^parameter mesh_{name} must be finite numbers >= 0, got "
+                                                     rf"{re.escape(repr(bad))}$"):
+                    MeshParameters(**{name: value})
+    with pytest.raises(InputError, match="^parameter gear_inertia must be positive: a massless gear body has no "
+                                         "dynamics$"):
+        MeshParameters(gear_inertia=0)
+    meshes = ("N1-N2", "N3-N4")
+    for name in ("backlash", "stiffness", "damping"):
+        with pytest.raises(InputError, match=f"^mesh_{name}: no mesh 'N7-N8'; the meshes are N1-N2, N3-N4$"):
+            MeshParameters(**{name: {"N7-N8": 1.0}}).check(meshes)
+    ok = MeshParameters(damping={"N3-N4": 1.0})
+    assert ok.check(meshes) is ok
+    assert ok.values("damping", meshes, np.array([5.0, 6.0])).tolist() == [5.0, 1.0]
+    assert ok.values("stiffness", meshes, np.array([5.0, 6.0])).tolist() == [5.0, 6.0]
+    assert MeshParameters(backlash=3).values("backlash", meshes, np.zeros(2)).tolist() == [3.0, 3.0]
+
+
+# --- trajectory -----------------------------------------------------------------------------------
+
+def _derivative(f, t: float, h: float = 1e-6) -> np.ndarray:
+    """The central difference (f(t + h) − f(t − h))/2h."""
+    return (f(t + h) - f(t - h)) / (2 * h)
+
+
+def test_the_reference_by_hand_and_by_finite_differences():
+    """Three waypoints in 2-D, moves of T = 0.5 s and dwells of 0.25 s.  By hand: at the quarter of move 1
+    (u = ¼) s = 10/64 − 15/256 + 6/1024 = 0.103515625, ṡ = (30/16 − 60/64 + 30/256)/T, s̈ = (15 − 11.25 + 1.875)/T²;
+    at the middle of move 2 (u = ½) the midpoint at 1.875 (b − a)/T and no acceleration; at rest on a waypoint in
+    each dwell, before the start and after the end.  Velocity and acceleration are the central differences of
+    position and velocity inside both moves.  Catches the wrong segment (a move taken from the previous or next
+    waypoints), a dwell that moves, u not clamped, a coefficient of the quintic or of its derivatives changed."""
+    w = ((0.0, 1.0), (2.0, -1.0), (1.0, 3.0))
+    t = Trajectory(w, move_time=0.5, dwell=0.25)
+    a, b, c = (np.array(x) for x in w)
+    q, v, acc = t.reference(0.125)
+    np.testing.assert_allclose(q, a + (b - a) * 0.103515625, rtol=1e-12)
+    np.testing.assert_allclose(v, (b - a) * (30 / 16 - 60 / 64 + 30 / 256) / 0.5, rtol=1e-12)
+    np.testing.assert_allclose(acc, (b - a) * (15 - 11.25 + 1.875) / 0.25, rtol=1e-12)
+    q, v, acc = t.reference(0.75 + 0.25)
+    np.testing.assert_allclose(q, (b + c) / 2, rtol=1e-12)
+    np.testing.assert_allclose(v, 1.875 * (c - b) / 0.5, rtol=1e-12)
+    np.testing.assert_allclose(acc, 0.0, atol=1e-12)
+    for time, point in ((-1.0, a), (0.0, a), (0.5, b), (0.6, b), (0.75, b), (1.25, c), (1.4, c), (1.5, c), (9.0, c)):
+        q, v, acc = t.reference(time)
+        np.testing.assert_allclose(q, point, atol=1e-12)
+        np.testing.assert_allclose(v, 0.0, atol=1e-12)
+        np.testing.assert_allclose(acc, 0.0, atol=1e-12)
+    for time in (0.07, 0.31, 0.45, 0.83, 1.02, 1.2):
+        np.testing.assert_allclose(_derivative(lambda s: t.reference(s)[0], time), t.reference(time)[1],
+                                   rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(_derivative(lambda s: t.reference(s)[1], time), t.reference(time)[2],
+                                   rtol=1e-6, atol=1e-5)
+
+
+def test_duration_arrivals_and_the_bidirectional_moves_by_hand():
+    """bidirectional_moves((0, 1), (0.5, 0.5), 2) is start, then (goal, mirror, goal, start) twice with the mirror
+    2·goal − start = (1, 0): nine waypoints, 8 (T + dwell) long; the goal is reached at the ends of moves 1, 3,
+    5, 7.  Catches a mirror of start − goal, a cycle count off by one, a duration without the dwells, and
+    arrivals counted from the start (index 0) or at the start of their dwell."""
+    t = bidirectional_moves((0, 1), (0.5, 0.5), 2, move_time=0.3, dwell=0.2)
+    cycle = ((0.5, 0.5), (1.0, 0.0), (0.5, 0.5), (0.0, 1.0))
+    assert t.waypoints == ((0.0, 1.0),) + cycle * 2
+    assert (t.move_time, t.dwell) == (0.3, 0.2) and t.duration == pytest.approx(4.0)
+    np.testing.assert_allclose(t.arrivals((0.5, 0.5)), [0.5, 1.5, 2.5, 3.5])
+    np.testing.assert_allclose(t.arrivals((0.0, 1.0)), [2.0, 4.0])
+    assert t.points.tolist() == [list(p) for p in t.waypoints]
+    assert bidirectional_moves([0.0], [1.0]).waypoints == ((0.0,),) + ((1.0,), (2.0,), (1.0,), (0.0,)) * 2
+    default = Trajectory(((0.0,), (1.0,)))
+    assert (default.move_time, default.dwell) == (0.4, 0.3)
+    again = bidirectional_moves([0.0], [1.0], 1)
+    assert (again.move_time, again.dwell) == (0.4, 0.3)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: Trajectory(((0.0,),)), "a trajectory needs two or more waypoints of one length"),
+    (lambda: Trajectory(((0.0,), (1.0, 2.0))), "a trajectory needs two or more waypoints of one length"),
+    (lambda: Trajectory(((0.0,), (float("nan"),))), "the trajectory's waypoints must be finite numbers"),
+    (lambda: Trajectory(((0.0,), (float("inf"),))), "the trajectory's waypoints must be finite numbers"),
+    (lambda: Trajectory(((0.0,), (1.0,)), move_time=0.0), "move_time must be positive and dwell not negative, both finite"),
+    (lambda: Trajectory(((0.0,), (1.0,)), move_time=float("inf")),
+     "move_time must be positive and dwell not negative, both finite"),
+    (lambda: Trajectory(((0.0,), (1.0,)), dwell=-0.1), "move_time must be positive and dwell not negative, both finite"),
+    (lambda: Trajectory(((0.0,), (1.0,)), dwell=float("inf")),
+     "move_time must be positive and dwell not negative, both finite"),
+    (lambda: Trajectory(((0.0,), (1.0,)), move_time=200.0, dwell=100.5),
+     "the trajectory lasts 300.5 s; at most 300 s are simulated (fewer cycles, or shorter moves and dwells)"),
+    (lambda: bidirectional_moves([0.0], [1.0, 2.0]), "start and goal need the same length, and cycles must be at least 1"),
+    (lambda: bidirectional_moves([0.0], [1.0], 0), "start and goal need the same length, and cycles must be at least 1"),
+    (lambda: bidirectional_moves([0.0], [1.0], 1001, move_time=0.01, dwell=0),
+     "at most 1000 cycles are simulated, got 1001"),
+])
+def test_bad_trajectories_are_refused(make, message):
+    """Each refusal with its whole message; the limits themselves pass (below).  Catches a bound moved or an
+    inequality turned (a zero dwell refused, a zero move time accepted)."""
+    with pytest.raises(InputError, match=f"^{re.escape(message)}$"):
+        make()
+
+
+def test_the_limits_themselves_are_accepted():
+    """A zero dwell, exactly 300 s, and 1000 cycles (4000 moves of 0.05 s: 200 s) are accepted."""
+    assert Trajectory(((0.0,), (1.0,)), move_time=1.0, dwell=0.0).duration == 1.0
+    assert Trajectory(((0.0,), (1.0,)), move_time=200.0, dwell=100.0).duration == 300.0
+    assert len(bidirectional_moves([0.0], [1.0], 1000, move_time=0.05, dwell=0.0).waypoints) == 4001
+
+
+# --- integrate ------------------------------------------------------------------------------------
+# One line of ratio 2 (A = [[2]]) between a follower I = 0.05 and a motor: at the motor K_m = K/4, C_m = C/4,
+# J_m = J/4.  By hand, with z = φ − 2θ and f = K_m z + C_m ż:  I θ̈ = 2f, J_m φ̈ = ξ − f, so
+# z̈ + (1/J_m + 4/I)(K_m z + C_m ż) = ξ/J_m (a damped oscillator about z* = ξ/(J_m K_m (1/J_m + 4/I))) and
+# I θ + 2 J_m φ = ξ t² (from rest at the origin).
+
+
+def _oscillator(t, z0: float, xi: float, I=0.05, K=500.0, C=0.5, J=0.0025):
+    """θ(t), φ(t) of the one-line model without play from θ = 0, φ = z0 at rest, ξ held (closed form)."""
+    a = 1 / J + 4 / I
+    w0, zeta = np.sqrt(K * a), C * a / (2 * np.sqrt(K * a))
+    wd, zs = w0 * np.sqrt(1 - zeta**2), xi / (J * K * a)
+    z = zs + (z0 - zs) * np.exp(-zeta * w0 * t) * (np.cos(wd * t) + zeta * w0 / wd * np.sin(wd * t))
+    momentum = xi * t**2 + 2 * J * z0  # I θ + 2 J φ
+    theta = (momentum - 2 * J * z) / (I + 4 * J)
+    return theta, z + 2 * theta
+
+
+@pytest.mark.parametrize("xi", [0.0, 0.3])
+def test_the_free_and_the_driven_response_of_a_line_without_play(xi):
+    """No play (b = 0): no flank, no event, and the states at the samples (and at an extra time ``at``) are the
+    closed form above to 1e-6 of the amplitude.  Catches the drive not applied (ξ = 0.3), the tolerances or the
+    step bound of the integrator loosened (an error far above 1e-6), samples not joined with ``at``, and a
+    spring without play given flanks."""
+    p = Parameters(backlash=0.0, stiffness=2000.0, damping=2.0, motor_inertia=0.01)
+    model = line_model([[2]], constant_inertia(0.05), p)
+    z0 = 2e-3
+    r = integrate(model, [0.0, 0.0, z0, 0.0], 0.02, lambda t, y, M, h: np.array([xi]), samples=11, at=(0.0137,))
+    assert r.times.tolist() == sorted(np.linspace(0, 0.02, 11).tolist() + [0.0137])
+    theta, phi = _oscillator(r.times, z0, xi)
+    np.testing.assert_allclose(r.states[0], theta, rtol=0, atol=1e-6 * z0)
+    np.testing.assert_allclose(r.states[2], phi, rtol=0, atol=1e-6 * z0)
+    assert r.losses == ((),) and r.regains == ((),) and r.impact_velocities == ((),)
+    assert r.evaluations >= 6 * 20  # steps of 1 ms at most (RK45: six evaluations a step)
+
+
+def test_equilibrium_is_the_models_rest_state():
+    """equilibrium(model, θ, ξ) is the model's own rest state (lumped here): φ = Aᵀθ + sign(ξ) b/2 + ξ/K by hand."""
+    model = line_model([[2]], constant_inertia(0.05), Parameters(backlash=1e-3, stiffness=2000.0))
+    y = equilibrium(model, [0.1], np.array([0.5]))
+    np.testing.assert_allclose(y, [0.1, 0.0, 0.2 + 1e-3 + 0.5 / 500, 0.0], rtol=1e-12)
+
+
+def test_a_struck_and_left_flank_of_a_two_to_one_line():
+    """Undamped, play b = 2 mrad at the arm (4 mrad at the motor), follower at 1 rad/s, motor at rest in
+    mid-play: δ = φ − 2θ = −2t reaches the lower flank −b_m/2 at t = 1 ms, struck at |δ̇|/r = 1 rad/s at the arm;
+    the contact lasts half a period π/ω₀ (ω₀² = K_m(1/J_m + 4/I), 6.4 ms), the two separate at the same speed (no
+    damping), cross the play b_m at 2 rad/s of δ̇ (2 ms) and strike the upper flank, again at 1 rad/s.  Catches
+    a loss taken for a regain (the sign of rate·side), the impact speed not reflected to the arm (2 rad/s), and
+    the events of one flank given to the other element or unsorted."""
+    p = Parameters(backlash=2e-3, stiffness=2000.0, damping=0.0, motor_inertia=0.01)
+    model = line_model([[2]], constant_inertia(0.05), p)
+    r = integrate(model, [0.0, 1.0, 0.0, 0.0], 0.012, samples=3)
+    w0 = np.sqrt(500.0 * (1 / 0.0025 + 4 / 0.05))
+    (regains,), (losses,), (impacts,) = r.regains, r.losses, r.impact_velocities
+    assert len(regains) == 2 and len(losses) == 1 and len(impacts) == 2
+    assert regains[0] == pytest.approx(1e-3, rel=1e-6)
+    assert losses[0] == pytest.approx(1e-3 + np.pi / w0, rel=1e-4)
+    # after the contact the relative speed is 2 rad/s (restitution 1), across b_m = 4 mrad
+    assert regains[1] == pytest.approx(losses[0] + 2e-3, rel=1e-4)
+    np.testing.assert_allclose(impacts, [1.0, 1.0], rtol=1e-4)
+
+
+def test_progress_is_told_every_500_evaluations_and_at_the_end():
+    """progress(t) every PROGRESS_EVERY = 500 right-hand-side evaluations (documented), then once with t_end: as
+    many calls as evaluations // 500 + 1, the times rising to t_end.  Catches the count off by one, progress
+    not told the end, and times not the simulated ones."""
+    model = line_model([[2]], constant_inertia(0.05), Parameters(backlash=0.0))
+    seen = []
+    r = integrate(model, [0.0, 0.0, 1e-3, 0.0], 0.2, samples=3, progress=seen.append)
+    assert len(seen) == r.evaluations // 500 + 1 and r.evaluations > 1000
+    assert seen[-1] == 0.2 and seen == sorted(seen) and 0 < seen[0] < 0.2
+
+
+def test_an_integration_that_needs_too_many_evaluations_stops(monkeypatch):
+    """With the bound lowered to 100 evaluations a 0.2 s run (some 1200) stops with the bound in the message."""
+    module = importlib.import_module("synthesis.simulate.integrate")  # the package's name is the function
+    monkeypatch.setattr(module, "MAX_EVALUATIONS", 100)
+    model = line_model([[2]], constant_inertia(0.05), Parameters(backlash=0.0))
+    with pytest.raises(RuntimeError, match=r"^the integration needs more than 100 evaluations \(the model is too "
+                                           r"stiff or the motion too long\), stopped at t = [0-9.e-]+ s$"):
+        integrate(model, [0.0, 0.0, 1e-3, 0.0], 0.2, samples=3)
