@@ -67,6 +67,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import sympy
+from scipy.optimize import linprog
 
 from ..analysis import sense_matrix
 from ..io import InputError
@@ -187,12 +188,10 @@ class Controller:
             sigma = np.zeros(self.A.shape[1])
             sigma[keep] = 1.0
             if lost and not self.bidirectional and len(keep) > self.A.shape[0]:
-                _, _, vt = np.linalg.svd(self.A[:, keep])
-                v = vt[self.A.shape[0]:].T @ (1.0 / np.arange(1, len(keep) - self.A.shape[0] + 1))
-                if np.abs(v).min() < 1e-9 * np.abs(v).max():
+                fewest = _fewest_redefined(self.A[:, keep])
+                if fewest is None:
                     raise InputError(f"with drive(s) {[j + 1 for j in lost]} lost no bias loads every remaining drive")
-                v = v if (v > 0).sum() >= (v < 0).sum() else -v
-                sigma[keep] = np.sign(v)
+                sigma[keep] = fewest
             self._senses[lost] = sigma
         return self._senses[lost]
 
@@ -224,6 +223,30 @@ class Controller:
         xi_s, self._warm[lost] = least_norm_allocation(A, tau, self.preload[keep], self._warm.get(lost))
         xi[keep] = xi_s * sigma
         return xi
+
+
+def _fewest_redefined(A: np.ndarray) -> np.ndarray | None:
+    """σ = ±1 redefining the fewest columns of A so that Aσ has a positive null vector, or None.
+
+    The choices are tried by the number of drives they redefine (at most
+    half: the others are the same choices with every sense turned), each
+    decided by a linear programme: Aσ μ = 0 with μ ≥ 1 feasible (scale any
+    positive null vector).
+
+    >>> [_fewest_redefined(np.array([row])).tolist() for row in ([-4.0, -2.0, 3.0], [4.0, 2.0, 3.0])]
+    [[1.0, 1.0, 1.0], [-1.0, 1.0, 1.0]]
+    >>> _fewest_redefined(np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0]])) is None  # drive 1 alone on joint 1
+    True
+    """
+    n, k = A.shape
+    for count in range(k // 2 + 1):
+        for redefined in itertools.combinations(range(k), count):
+            sigma = np.ones(k)
+            sigma[list(redefined)] = -1.0
+            found = linprog(np.zeros(k), A_eq=A * sigma, b_eq=np.zeros(n), bounds=[(1, None)] * k, method="highs")
+            if found.status == 0:
+                return sigma
+    return None
 
 
 def _null_vector(A: np.ndarray) -> np.ndarray:
