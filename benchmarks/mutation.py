@@ -87,6 +87,11 @@ SELECTIONS: dict[str, list[str]] = {
     "simulate/plant": ["tests/test_mutants_simulate.py", "tests/test_simulate.py", *[f"tests/test_audit_survivors.py::{t}" for t in (
         "test_line_model_reflects_damping_by_ratio_squared", "test_line_model_equals_mesh_model_on_one_mesh_lines")]],
     "simulate/control": ["tests/test_mutants_simulate.py", "tests/test_simulate.py", "tests/test_properties_allocation.py"],
+    "simulate/meshes": ["tests/test_mutants_simulate.py", "tests/test_simulate.py",
+                        "tests/test_audit_survivors.py::test_line_model_equals_mesh_model_on_one_mesh_lines"],
+    "simulate/trajectory": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
+    "simulate/integrate": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
+    "simulate/simulation": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
