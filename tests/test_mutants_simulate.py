@@ -33,6 +33,7 @@ from synthesis.simulate.control import (
 from synthesis.simulate.integrate import Response, equilibrium, integrate
 from synthesis.simulate.meshes import MeshParameters, mesh_energy, mesh_model, mesh_train
 from synthesis.simulate.plant import (
+    Model,
     NumericArm,
     Parameters,
     constant_inertia,
@@ -275,11 +276,12 @@ def _positive_null_vector(A: np.ndarray) -> np.ndarray | None:
 
 
 @pytest.mark.parametrize("A", [[[1, 1, 0, 0], [0, 1, 1, 1]], [[3, 2, -4, 0], [-3, 8, 0, 10]], [[2, 3]],
-                               [[1, 1, 0], [1, 0, -2]]])
+                               [[1, 1, 0], [1, 0, -2]], [[2, 2, -3, 0], [0, 0, 1, -1]]])
 def test_motor_senses_flip_exactly_the_named_drives_into_a_positive_null_vector(A):
     """The returned A is the given one with the named columns negated (nothing else changed), and an LP finds a
     null vector μ ≥ 1 of it.  Catches a flip of the wrong drives, 0-based drive numbers, and a k > n + 1 matrix
-    returned unflipped (its null vectors all have a negative entry)."""
+    returned unflipped (its null vectors all have a negative entry); the last matrix's null vector (1/2, 1, 1, 1)
+    has an entry below 1, which a test of "< 1" for "< 0" would flip."""
     A = sympy.Matrix(A)
     got, flipped = motor_senses(A)
     signs = [-1 if j + 1 in flipped else 1 for j in range(A.cols)]
@@ -288,9 +290,14 @@ def test_motor_senses_flip_exactly_the_named_drives_into_a_positive_null_vector(
 
 
 def test_motor_senses_refuse_a_matrix_whose_null_vectors_all_have_a_zero():
-    """Drive 1 of [[1, 0, 0, 0], [0, 1, 1, 1]] is on no null vector (τ₁ = ξ₁ alone): no preload can load it."""
-    with pytest.raises(InputError, match="^no null vector of the structure matrix is free of zeros: the drives cannot all be preloaded$"):
+    """Drive 1 of [[1, 0, 0, 0], [0, 1, 1, 1]] is on no null vector (τ₁ = ξ₁ alone): no preload can load it.  For
+    k = n + 1 ([[1, 0, 0], [0, 1, 1]]) the refusal is Eq. 17's (statics.normalize_signs), naming the drive: a
+    k = n + 1 matrix sent down the k > n + 1 route would give the other message."""
+    with pytest.raises(InputError, match="^no null vector of the structure matrix is free of zeros: the drives "
+                                         "cannot all be preloaded$"):
         motor_senses([[1, 0, 0, 0], [0, 1, 1, 1]])
+    with pytest.raises(InputError, match="^null vector entry 1 is zero: drive 1 cannot be kept unidirectional$"):
+        motor_senses([[1, 0, 0], [0, 1, 1]])
 
 
 def _least_norm_by_enumeration_free(A: np.ndarray, tau: np.ndarray, low: np.ndarray) -> np.ndarray:
@@ -415,9 +422,9 @@ def test_the_redundant_controller_carries_the_exact_pseudo_inverse_null_vector_a
     p = Parameters(kp=300.0, kd=30.0)
     c = redundant_controller([[1, -1, 0], [1, 0, -2]], p)
     A = np.array([[1.0, -1, 0], [1, 0, -2]])
-    assert c.name == "redundant" and not c.bidirectional and (c.kp, c.kd) == (300.0, 30.0)
+    assert c.name == "redundant" and c.bidirectional is False and (c.kp, c.kd) == (300.0, 30.0)
     np.testing.assert_allclose(A @ c.pseudo_inverse, np.eye(2), atol=1e-12)
-    assert np.allclose(A @ c.null_vector, 0) and (c.null_vector > 0).all()
+    assert np.allclose(A @ c.null_vector, 0) and (c.null_vector > 0).all() and c.null_vector.dtype == np.float64
     r = np.array([1.0, 1.0, 2.0])
     np.testing.assert_allclose(c.line_gain, (2 * 0.7 * np.sqrt(2000 * 0.01) - 2) / r**2)
     weak = redundant_controller([[1, -1, 0], [1, 0, -2]], Parameters(line_damping=0.1))
@@ -434,7 +441,8 @@ def test_the_redundant_controller_needs_k_at_least_n_plus_1():
 def test_the_conventional_controller_is_one_bidirectional_drive_per_joint():
     """A = I, ξ = τ (both signs), no preload, no line damping, the parameters' gains."""
     c = conventional_controller(3, Parameters(kp=100.0, kd=20.0))
-    assert c.name == "conventional" and c.bidirectional and (c.kp, c.kd) == (100.0, 20.0)
+    assert c.name == "conventional" and c.bidirectional is True and (c.kp, c.kd) == (100.0, 20.0)
+    assert c.pseudo_inverse.tolist() == np.eye(3).tolist()
     assert c.A.tolist() == np.eye(3).tolist() and c.preload.tolist() == [0.0] * 3 and c.line_gain.tolist() == [0.0] * 3
     np.testing.assert_allclose(c.allocate([3.0, -1.0, 0.5]), [3.0, -1.0, 0.5])
     assert c.senses().tolist() == [1.0, 1.0, 1.0]
@@ -448,63 +456,108 @@ def _quintic(t: float, a: float, b: float, T: float):
             (b - a) * (-360 + 720 * u) / T**4)
 
 
-@pytest.mark.parametrize("lost_at", [None, 0.02, 0.005])
-def test_the_drive_law_by_hand_on_a_one_dof_train(lost_at):
-    """A = [[−2, 3]] on a body of I = 0.05 kg·m², a 0.2 rad quintic in 0.1 s, at t = 10.1 ms (accelerating): by hand
-    u = θ̈_d + kd ė + kp e, τ = I u; drive 1 sits at its preload 0.5/2 and drive 2 carries f₂ = (τ + 0.5)/3, so the
-    plan has ḟ_p,2 = I θ⃛_d/3, f̈_p,2 = I θ⁗_d/3 (drive 1's plan is constant); then ξ_j = f_j + J_j(A_j u +
-    f̈_p,j/K_j) − c_j(δ̇_j − ḟ_p,j/K_j) with J_j = J/r_j², K_j = K/r_j², c_j = (2ζ√(KJ) − C)/r_j².  With drive 1
-    lost (from 5 ms) drive 2 alone carries τ = (I + J)u (the idle motor's J/4 through A₁² = 4 rides on the arm) and
-    its plan is (I + J)θ̈_d/3; drive 1 delivers 0.  A loss at 20 ms changes nothing yet.  Catches a sign of
-    either gain, the feedforward of the motor inertia or of the planned deflection dropped or turned, the plan's
-    rates taken at the wrong time, the line damping on the total deflection rate, and a loss that comes early,
-    late or not at all.  The tolerance is the plan's finite differences (below)."""
-    I, K, J, C, zeta = 0.05, 200.0, 0.1, 0.5, 0.7
-    p = Parameters(backlash=1e-3, stiffness=K, damping=C, motor_inertia=J, preload=0.5, kp=400.0, kd=40.0,
-                   line_damping=zeta)
-    model = line_model([[-2, 3]], constant_inertia(I), p)
-    control = redundant_controller([[-2, 3]], p)
+# The drive law's body: M(q) = I(1 + q), h(q, q̇) = c₁q + c₂q̇ (so that the plan's τ_p = M(θ_d)θ̈_d + h(θ_d, θ̇_d)
+# reads the reference's position, rate and acceleration), on A = [[−2, 3]] (r = 2, 3; ξ_min = 0.5 at the arm).
+I0, C1, C2 = 0.05, -2.0, 0.3
+DRIVE_PARAMETERS = Parameters(backlash=1e-3, stiffness=200.0, damping=0.5, motor_inertia=0.1, preload=0.5, kp=400.0,
+                              kd=40.0, line_damping=0.7)
+
+
+def _drive_body() -> NumericArm:
+    return NumericArm(1, lambda q: np.array([[I0 * (1 + q[0])]]), lambda q, qd: np.array([C1 * q[0] + C2 * qd[0]]))
+
+
+def _drive_by_hand(t, lost_at, *, move_time=0.1, dwell=0.05, goal=0.2, error=1e-3, rate_error=-0.02,
+                   ddelta=(0.03, -0.01)):
+    """The drive law (module docstring of control) at one state, every term by hand; returns (y, M, h, ξ)."""
+    p, A, r = DRIVE_PARAMETERS, np.array([-2.0, 3.0]), np.array([2.0, 3.0])
+    T = move_time
+    ref, rate, acc, jerk, snap = _quintic(min(t, T), 0.0, goal, T) if t < T else (goal, 0.0, 0.0, 0.0, 0.0)
+    theta, omega = ref + error, rate + rate_error
+    y = np.array([theta, omega, 0.0, 0.0, *(A * omega + np.array(ddelta))])
+    M, h = I0 * (1 + theta), C1 * theta + C2 * omega
+    u = acc + p.kd * (rate - omega) + p.kp * (ref - theta)
+    Jj, Kj = p.motor_inertia / r**2, p.stiffness / r**2
+    c = (2 * p.line_damping * np.sqrt(p.stiffness * p.motor_inertia) - p.damping) / r**2
+    lost = lost_at is not None and t >= lost_at
+    carried = Jj[0] * 4 if lost else 0.0  # the idle motor's J₁ through A₁² = 4 rides on the arm
+    tau = (M + carried) * u + h
+    # the plan τ_p(t) = (M(θ_d) + carried)θ̈_d + c₁θ_d + c₂θ̇_d and its first two derivatives
+    tau_p = (I0 * (1 + ref) + carried) * acc + C1 * ref + C2 * rate
+    dtau_p = I0 * rate * acc + (I0 * (1 + ref) + carried) * jerk + C1 * rate + C2 * acc
+    ddtau_p = I0 * (acc**2 + 2 * rate * jerk) + (I0 * (1 + ref) + carried) * snap + C1 * acc + C2 * jerk
+    if lost:  # drive 2 alone: f₂ = τ/3
+        f, slope = np.array([0.0, tau / 3]), np.array([0.0, 1 / 3])
+    elif tau_p > 0:  # drive 1 at its preload 0.5/2, drive 2 carries f₂ = (τ + 2·0.25)/3
+        assert tau > 0
+        f, slope = np.array([0.25, (tau + 0.5) / 3]), np.array([0.0, 1 / 3])
+    else:  # drive 2 at its preload 0.5/3, drive 1 carries f₁ = (3·(1/6) − τ)/2
+        assert tau < 0
+        f, slope = np.array([(0.5 - tau) / 2, 1 / 6]), np.array([-1 / 2, 0.0])
+    plan_rate, plan_acc = slope * dtau_p, slope * ddtau_p
+    xi = f + Jj * (A * u + plan_acc / Kj) - c * (np.array(ddelta) - plan_rate / Kj)
+    if lost:
+        xi[0] = 0.0
+    return y, np.array([[M]]), np.array([h]), xi, (Jj * plan_acc / Kj, c * plan_rate / Kj)
+
+
+@pytest.mark.parametrize("t, lost_at", [(0.0101, None), (0.0101, 0.02), (0.0101, 0.005), (0.0101, 0.0101),
+                                        (0.08, None), (0.08, 0.005)])
+def test_the_drive_law_by_hand_on_a_one_dof_train(t, lost_at):
+    """A = [[−2, 3]] on the body above, a 0.2 rad quintic in 0.1 s, at 10.1 ms (accelerating: drive 1 held at its
+    preload, drive 2 carrying) and at 80 ms (decelerating: the other way round), the state off the reference:
+    by hand u = θ̈_d + kd ė + kp e, τ = M u + h, the least-bias line torques f, the plan's rates ḟ_p, f̈_p from
+    τ_p = M(θ_d)θ̈_d + h(θ_d, θ̇_d) through the same allocation, then ξ_j = f_j + J_j(A_j u + f̈_p,j/K_j) −
+    c_j(δ̇_j − ḟ_p,j/K_j) with J_j = J/r_j², K_j = K/r_j², c_j = (2ζ√(KJ) − C)/r_j².  With drive 1 lost (from
+    5 ms, or from exactly the time asked) drive 2 alone carries τ = (M + J)u + h and the plan after the loss
+    is (M(θ_d) + J)θ̈_d + h, allocated without drive 1; drive 1 delivers 0.  A loss at 20 ms changes nothing at
+    10.1 ms.  Catches a sign of either gain, of h in the law or in the plan, the plan's M or h read at the
+    wrong arguments, the feedforward of the motor inertia or of the planned deflection dropped or turned, the
+    line damping on the total deflection rate, a plan after the loss allocated with every drive, and a loss
+    that comes a moment late, early or not at all.  The tolerance is the plan's finite differences (below)."""
+    model = line_model([[-2, 3]], _drive_body(), DRIVE_PARAMETERS)
+    control = redundant_controller([[-2, 3]], DRIVE_PARAMETERS)
     trajectory = Trajectory(((0.0,), (0.2,)), move_time=0.1, dwell=0.05)
     drive = drive_law(model, control, trajectory, lose_drive=None if lost_at is None else (1, lost_at))
-    t = 0.0101
-    ref, rate, acc, jerk, snap = _quintic(t, 0.0, 0.2, 0.1)
-    theta, omega = ref + 1e-3, rate - 0.02
-    A, r = np.array([-2.0, 3.0]), np.array([2.0, 3.0])
-    ddelta = np.array([0.03, -0.01])
-    y = np.array([theta, omega, 0.0, 0.0, *(A * omega + ddelta)])
-    u = acc + 40.0 * (rate - omega) + 400.0 * (ref - theta)
-    Jj, Kj = J / r**2, K / r**2
-    c = (2 * zeta * np.sqrt(K * J) - C) / r**2
-    if lost_at is not None and t >= lost_at:
-        carried = I + Jj[0] * 4
-        f = np.array([0.0, carried * u / 3])
-        plan_rate, plan_acc = np.array([0.0, carried * jerk / 3]), np.array([0.0, carried * snap / 3])
-    else:
-        f = np.array([0.25, (I * u + 0.5) / 3])
-        plan_rate, plan_acc = np.array([0.0, I * jerk / 3]), np.array([0.0, I * snap / 3])
-    xi = f + Jj * (A * u + plan_acc / Kj) - c * (ddelta - plan_rate / Kj)
-    if lost_at is not None and t >= lost_at:
-        xi[0] = 0.0
-    got = drive(t, y, np.array([[I]]), np.zeros(1))
-    # the plan is differentiated by central differences every 0.2 ms and interpolated: its rate is off by
-    # h²/6·f⃛_p + h²/8·f⃛_p ≈ 3e-3 N·m/s (f⃛_p = (I + J)·θ⁽⁵⁾/3, θ⁽⁵⁾ = 720·0.2/T⁵), i.e. 1e-4 N·m in ξ
-    np.testing.assert_allclose(got, xi, rtol=0, atol=5e-4)
-    assert np.abs(Jj * plan_acc / Kj).max() > 0.1 * np.abs(xi).max()  # the plan's terms matter here
-    assert np.abs(c * plan_rate / Kj).max() > 0.1 * np.abs(xi).max()
+    y, M, h, xi, (inertia_term, damping_term) = _drive_by_hand(t, lost_at)
+    # the plan is differentiated by central differences every 0.2 ms and interpolated linearly: its rate is
+    # off by about (h²/6 + h²/8)·f⃛_p ≈ 3e-3 N·m/s here, 1e-4 N·m in ξ
+    np.testing.assert_allclose(drive(t, y, M, h), xi, rtol=0, atol=5e-4)
+    assert np.abs(inertia_term).max() > 0.05 * np.abs(xi).max()  # the plan's terms matter here
+    assert np.abs(damping_term).max() > 0.05 * np.abs(xi).max()
 
 
-def test_after_the_last_move_the_drive_law_holds_the_goal():
-    """Long after the trajectory ends (t = 1 s, the reference 0.15 s long), on the goal at rest with the lines
-    at rest: u = 0, the plan is still (its rates 0), so each line gets exactly its preload (0.5 N·m at the
-    arm: 0.25 and 1/6 at the motors).  Catches the plan's table read beyond its end (an index error) or its
-    last rates not zero."""
-    p = Parameters(stiffness=200.0, motor_inertia=0.1)
-    model = line_model([[-2, 3]], constant_inertia(0.05), p)
-    control = redundant_controller([[-2, 3]], p)
-    drive = drive_law(model, control, Trajectory(((0.0,), (0.2,)), move_time=0.1, dwell=0.05))
+def test_the_drive_law_at_the_end_of_a_move_without_dwell():
+    """With no dwell the reference stops at the end of the move, 0.1 s: 0.5 ms before it (inside the plan's last
+    three steps) the law is still the hand law above, and long after it (1 s), at rest on the goal, the plan is
+    still (its rates 0): ξ is the least-bias allocation of the held load h = c₁θ = −0.4 N·m, (0.45, 1/6).
+    Catches a plan tabulated short of the trajectory's end, and the plan read one entry before its last after
+    the end (where the kink of the stopping reference lives in the differences)."""
+    model = line_model([[-2, 3]], _drive_body(), DRIVE_PARAMETERS)
+    control = redundant_controller([[-2, 3]], DRIVE_PARAMETERS)
+    drive = drive_law(model, control, Trajectory(((0.0,), (0.2,)), move_time=0.1, dwell=0.0))
+    y, M, h, xi, _ = _drive_by_hand(0.0995, None, dwell=0.0)
+    np.testing.assert_allclose(drive(0.0995, y, M, h), xi, rtol=0, atol=5e-4)
     y = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
-    np.testing.assert_allclose(drive(1.0, y, np.array([[0.05]]), np.zeros(1)), [0.25, 1 / 6], rtol=1e-9)
+    # to 1e-3 N·m: the plan's grid straddles the stop, so its one-sided differences at the table's end leave
+    # 2e-4 N·m (one entry earlier they hold the stop's kink: some 200 N·m)
+    np.testing.assert_allclose(drive(1.0, y, np.array([[I0 * 1.2]]), np.array([C1 * 0.2])), [0.45, 1 / 6], atol=1e-3)
 
+
+def test_the_drive_law_reads_the_per_mesh_state_as_the_lumped_one():
+    """The drive law on the two-reduction mesh model at a state with gear bodies equals the law on a lumped
+    model with that model's lumped numbers at the same θ, θ̇, φ, φ̇ (the law reads nothing else).  Catches the
+    motor rates read past their block of y (into the gear bodies')."""
+    train = _two_reductions()
+    meshes = mesh_model(train, [[6, -2]], _drive_body(), DRIVE_PARAMETERS)
+    lumped = Model(meshes.arm, meshes.structure_matrix, meshes.ratios, meshes.A, meshes.backlash, meshes.stiffness,
+                   meshes.damping, meshes.inertia)
+    control = redundant_controller([[6, -2]], DRIVE_PARAMETERS)
+    trajectory = Trajectory(((0.0,), (0.2,)), move_time=0.1, dwell=0.05)
+    y = _mesh_state()
+    M, h = np.array([[I0 * (1 + y[0])]]), np.array([C1 * y[0] + C2 * y[1]])
+    got = drive_law(meshes, control, trajectory)(0.03, y, M, h)
+    np.testing.assert_allclose(got, drive_law(lumped, control, trajectory)(0.03, y[:6], M, h), rtol=1e-12)
 
 # --- meshes ---------------------------------------------------------------------------------------
 # Fig. 1's train with drive 1 through two reductions: motor M1.2 (pinion N1 = 10) turns the gear body M1.1
@@ -1189,3 +1242,16 @@ def test_after_a_loss_of_one_of_n_plus_3_drives_the_senses_redefine_the_fewest(A
     assert sigma[lost] == 0
     assert _positive_null_vector(c.A[:, keep] * sigma[keep]) is not None
     assert (sigma[keep] < 0).sum() == min(sum(s < 0 for s in signs) for signs in choices)
+
+
+def test_exact_torques_are_allocated_as_their_floats():
+    """τ given as sympy rationals (the project's exact numbers) is allocated as its floats by each route: one
+    bidirectional drive per joint, k = n + 1 and k = n + 2.  Catches τ not converted to floats (an object array
+    that numpy's solvers refuse)."""
+    R = sympy.Rational
+    for c, tau in ((conventional_controller(2), [R(3), R(-1, 2)]),
+                   (redundant_controller([[1, -1, 0], [1, 0, -2]]), [R(3), R(-1, 2)]),
+                   (redundant_controller(K4_A), [R(6), R(-2)])):
+        got = c.allocate(tau)
+        assert got.dtype == np.float64
+        np.testing.assert_allclose(got, c.allocate([float(x) for x in tau]), rtol=1e-15)
