@@ -92,6 +92,7 @@ SELECTIONS: dict[str, list[str]] = {
     "simulate/trajectory": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
     "simulate/integrate": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
     "simulate/simulation": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
+    "simulate/plot": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]

@@ -1255,3 +1255,39 @@ def test_exact_torques_are_allocated_as_their_floats():
         got = c.allocate(tau)
         assert got.dtype == np.float64
         np.testing.assert_allclose(got, c.allocate([float(x) for x in tau]), rtol=1e-15)
+
+
+# --- plot -----------------------------------------------------------------------------------------
+
+def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_outside():
+    """Two hand simulations: the top axes (log scale) carry one curve per controller, max_j |e_j| at each sample;
+    the bottom axes one curve per line, f_j at the arm, and the zero line; the legends sit right of the axes
+    (their left edge beyond x = 1 in axes coordinates) so they cover no curve; θ_d is a mathtext subscript.
+    Catches the error's max taken over time instead of the joints, a line or a label missing, a legend inside
+    the axes, and a linear error scale."""
+    import matplotlib
+
+    from synthesis.simulate.plot import plot_simulations
+
+    a, b = _hand_simulation(), _hand_simulation("conventional")
+    fig = plot_simulations([a, b])
+    top, bottom = fig.axes
+    assert top.get_yscale() == "log" and bottom.get_yscale() == "linear"
+    assert [ln.get_label() for ln in top.get_lines()] == ["redundant", "conventional"]
+    np.testing.assert_allclose(top.get_lines()[0].get_ydata(), np.abs(a.tracking_error).max(0))
+    np.testing.assert_allclose(top.get_lines()[0].get_xdata(), a.response.times)
+    curves = [ln for ln in bottom.get_lines() if not ln.get_label().startswith("_")]
+    assert [ln.get_label() for ln in curves] == ["redundant, line 1", "redundant, line 2", "conventional, line 1",
+                                                 "conventional, line 2"]
+    np.testing.assert_allclose(curves[1].get_ydata(), a.line_torques[1])
+    zero = [ln for ln in bottom.get_lines() if ln.get_label().startswith("_")]
+    assert len(zero) == 1 and list(zero[0].get_ydata()) == [0.0, 0.0]
+    assert top.get_ylabel() == r"max $|\theta_d - \theta|$ (rad)" and bottom.get_xlabel() == r"$t$ (s)"
+    assert bottom.get_ylabel() == r"line torque at the arm (N$\cdot$m)"
+    fig.canvas.draw()
+    for ax in (top, bottom):
+        box = ax.get_legend().get_window_extent().transformed(ax.transAxes.inverted())
+        assert box.x0 > 1.0 and box.y1 <= 1.0 + 1e-6
+    assert bottom.get_legend().get_texts()[0].get_fontsize() < top.get_legend().get_texts()[0].get_fontsize()
+    assert top.get_shared_x_axes().joined(top, bottom)
+    matplotlib.pyplot.close(fig)
