@@ -1291,3 +1291,13 @@ def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_o
     assert bottom.get_legend().get_texts()[0].get_fontsize() < top.get_legend().get_texts()[0].get_fontsize()
     assert top.get_shared_x_axes().joined(top, bottom)
     matplotlib.pyplot.close(fig)
+
+
+def test_a_failed_integration_is_an_error():
+    """A drive torque that becomes infinite at 2 ms leaves RK45 no step that meets its tolerance: solve_ivp fails
+    (status −1), and integrate says so instead of returning the states it has.  Catches the failure passed over."""
+    model = line_model([[2]], constant_inertia(0.05), Parameters(backlash=0.0))
+    with pytest.raises(RuntimeError, match="^the integration failed: Required step size is less than spacing"):
+        with np.errstate(invalid="ignore"):
+            integrate(model, [0.0, 0.0, 1e-3, 0.0], 0.01, lambda t, y, M, h: np.array([np.inf if t > 0.002 else 0.0]),
+                      samples=3)
