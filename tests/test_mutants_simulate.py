@@ -15,6 +15,7 @@ from __future__ import annotations
 import importlib
 import itertools
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -1301,3 +1302,66 @@ def test_a_failed_integration_is_an_error():
         with np.errstate(invalid="ignore"):
             integrate(model, [0.0, 0.0, 1e-3, 0.0], 0.01, lambda t, y, M, h: np.array([np.inf if t > 0.002 else 0.0]),
                       samples=3)
+
+
+def _experimental():
+    from synthesis.spec import load_spec
+
+    spec = load_spec(Path(__file__).parents[1] / "examples" / "experimental-arm.toml")
+    return spec, mesh_train(spec.mechanism, spec.teeth)
+
+
+def test_the_experimental_arms_senses_are_read_column_by_column():
+    """The experimental arm's A = [[1024/25, 1024/25, 0], [128/25, 0, −24]] with drive 3's sense turned: column 3
+    is (0, 24), whose sense shows only in its second entry, so the model's line 3 deflects the other way (its
+    meshes' weights negated) and the others keep theirs; a zero column is refused as not the mechanism's.
+    Catches the sense read from a zero entry (refusing the matrix) and a missing default for a zero column."""
+    spec, train = _experimental()
+    A = spec.numeric_structure_matrix()
+    arm = two_dof_body()
+    plain = mesh_model(train, A, arm)
+    turned = mesh_model(train, A * sympy.diag(1, 1, -1), arm)
+    lines = np.array(train.lines)
+    signs = np.where(lines == 2, -1.0, 1.0)
+    # φ₃ is a coordinate of its own: the line-3 meshes' forms read −φ₃ where they read φ₃ (and vice versa)
+    columns = np.ones(plain.weights.shape[1])
+    columns[2 + 2] = -1.0  # x = (θ₁, θ₂, φ₁, φ₂, φ₃, g...)
+    np.testing.assert_allclose(turned.weights, signs[:, None] * plain.weights * columns, atol=1e-12)
+    with pytest.raises(InputError, match="^per-mesh backlash: column 3 of the structure matrix is not the "
+                                         "mechanism's$"):
+        mesh_model(train, A * sympy.diag(1, 1, 0), arm)
+
+
+def test_missing_teeth_are_named_in_the_order_of_their_numbers():
+    """Without N2 and N10 the message names N2 before N10 (by number, not as text, where "N10" < "N2")."""
+    spec, _ = _experimental()
+    teeth = {k: v for k, v in spec.teeth.items() if str(k) not in ("N2", "N10")}
+    with pytest.raises(InputError, match="^per-mesh backlash needs every tooth number; missing N2, N10$"):
+        mesh_train(spec.mechanism, teeth)
+
+
+def test_the_mesh_model_takes_exact_numbers_and_an_undamped_mesh_quietly():
+    """θ, ξ and states as sympy rationals give the floats' rest state and energy, as floats; a default given as
+    integers comes back as floats; a line with an undamped mesh has no damping, computed without a division
+    by zero (no warning), and a line whose meshes are all damped below 1 N·m·s/rad keeps its series damping
+    (0.5 on N5-N6: 0.5/r² = 1/8).  Catches the conversions to floats dropped and the zero-damping guard
+    turned (or loosened to C ≥ 0, or C > 1)."""
+    import warnings
+
+    R = sympy.Rational
+    train = _two_reductions()
+    m = mesh_model(train, [[6, -2]], constant_inertia(0.05))
+    exact = m.rest_state([R(1, 20)], [R(1, 6), R(1, 2)])
+    assert exact.dtype == np.float64
+    np.testing.assert_allclose(exact, m.rest_state([0.05], [1 / 6, 1 / 2]), rtol=1e-15)
+    states = [[R(i + 1, 9) * (-1) ** (i + j) for j in range(2)] for i in range(8)]
+    e = mesh_energy(m, states)
+    assert e.dtype == np.float64
+    np.testing.assert_allclose(e, mesh_energy(m, np.array(states, dtype=float)), rtol=1e-15)
+    got = MeshParameters().values("damping", ("N1-N2", "N3-N4"), [5, 6])
+    assert got.dtype == np.float64 and got.tolist() == [5.0, 6.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        quiet = mesh_model(train, [[6, -2]], constant_inertia(), meshes=MeshParameters(damping={"N3-N4": 0.0,
+                                                                                                "N5-N6": 0.5}))
+    np.testing.assert_allclose(quiet.damping, [0.0, 0.5 / 4])
