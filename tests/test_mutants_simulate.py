@@ -774,6 +774,69 @@ def test_mesh_parameters_refuse_bad_numbers_and_unknown_meshes():
     assert MeshParameters(backlash=3).values("backlash", meshes, np.zeros(2)).tolist() == [3.0, 3.0]
 
 
+def _experimental():
+    from synthesis.spec import load_spec
+
+    spec = load_spec(Path(__file__).parents[1] / "examples" / "experimental-arm.toml")
+    return spec, mesh_train(spec.mechanism, spec.teeth)
+
+
+def test_the_experimental_arms_senses_are_read_column_by_column():
+    """The experimental arm's A = [[1024/25, 1024/25, 0], [128/25, 0, −24]] with drive 3's sense turned: column 3
+    is (0, 24), whose sense shows only in its second entry, so the model's line 3 deflects the other way (its
+    meshes' weights negated) and the others keep theirs; a zero column is refused as not the mechanism's.
+    Catches the sense read from a zero entry (refusing the matrix) and a missing default for a zero column."""
+    spec, train = _experimental()
+    A = spec.numeric_structure_matrix()
+    arm = two_dof_body()
+    plain = mesh_model(train, A, arm)
+    turned = mesh_model(train, A * sympy.diag(1, 1, -1), arm)
+    lines = np.array(train.lines)
+    signs = np.where(lines == 2, -1.0, 1.0)
+    # φ₃ is a coordinate of its own: the line-3 meshes' forms read −φ₃ where they read φ₃ (and vice versa)
+    columns = np.ones(plain.weights.shape[1])
+    columns[2 + 2] = -1.0  # x = (θ₁, θ₂, φ₁, φ₂, φ₃, g...)
+    np.testing.assert_allclose(turned.weights, signs[:, None] * plain.weights * columns, atol=1e-12)
+    with pytest.raises(InputError, match="^per-mesh backlash: column 3 of the structure matrix is not the "
+                                         "mechanism's$"):
+        mesh_model(train, A * sympy.diag(1, 1, 0), arm)
+
+
+def test_missing_teeth_are_named_in_the_order_of_their_numbers():
+    """Without N2 and N10 the message names N2 before N10 (by number, not as text, where "N10" < "N2")."""
+    spec, _ = _experimental()
+    teeth = {k: v for k, v in spec.teeth.items() if str(k) not in ("N2", "N10")}
+    with pytest.raises(InputError, match="^per-mesh backlash needs every tooth number; missing N2, N10$"):
+        mesh_train(spec.mechanism, teeth)
+
+
+def test_the_mesh_model_takes_exact_numbers_and_an_undamped_mesh_quietly():
+    """θ, ξ and states as sympy rationals give the floats' rest state and energy, as floats; a default given as
+    integers comes back as floats; a line with an undamped mesh has no damping, computed without a division
+    by zero (no warning), and a line whose meshes are all damped below 1 N·m·s/rad keeps its series damping
+    (0.5 on N5-N6: 0.5/r² = 1/8).  Catches the conversions to floats dropped and the zero-damping guard
+    turned (or loosened to C ≥ 0, or C > 1)."""
+    import warnings
+
+    R = sympy.Rational
+    train = _two_reductions()
+    m = mesh_model(train, [[6, -2]], constant_inertia(0.05))
+    exact = m.rest_state([R(1, 20)], [R(1, 6), R(1, 2)])
+    assert exact.dtype == np.float64
+    np.testing.assert_allclose(exact, m.rest_state([0.05], [1 / 6, 1 / 2]), rtol=1e-15)
+    states = [[R(i + 1, 9) * (-1) ** (i + j) for j in range(2)] for i in range(8)]
+    e = mesh_energy(m, states)
+    assert e.dtype == np.float64
+    np.testing.assert_allclose(e, mesh_energy(m, np.array(states, dtype=float)), rtol=1e-15)
+    got = MeshParameters().values("damping", ("N1-N2", "N3-N4"), [5, 6])
+    assert got.dtype == np.float64 and got.tolist() == [5.0, 6.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        quiet = mesh_model(train, [[6, -2]], constant_inertia(), meshes=MeshParameters(damping={"N3-N4": 0.0,
+                                                                                                "N5-N6": 0.5}))
+    np.testing.assert_allclose(quiet.damping, [0.0, 0.5 / 4])
+
+
 # --- trajectory -----------------------------------------------------------------------------------
 
 def _derivative(f, t: float, h: float = 1e-6) -> np.ndarray:
@@ -983,64 +1046,382 @@ def test_a_failed_integration_is_an_error():
                       samples=3)
 
 
-def _experimental():
-    from synthesis.spec import load_spec
+# --- simulation -----------------------------------------------------------------------------------
+# Simulations assembled from responses written by hand (no integration): what each measure must be is
+# counted or computed from those numbers here.
 
-    spec = load_spec(Path(__file__).parents[1] / "examples" / "experimental-arm.toml")
-    return spec, mesh_train(spec.mechanism, spec.teeth)
-
-
-def test_the_experimental_arms_senses_are_read_column_by_column():
-    """The experimental arm's A = [[1024/25, 1024/25, 0], [128/25, 0, −24]] with drive 3's sense turned: column 3
-    is (0, 24), whose sense shows only in its second entry, so the model's line 3 deflects the other way (its
-    meshes' weights negated) and the others keep theirs; a zero column is refused as not the mechanism's.
-    Catches the sense read from a zero entry (refusing the matrix) and a missing default for a zero column."""
-    spec, train = _experimental()
-    A = spec.numeric_structure_matrix()
-    arm = two_dof_body()
-    plain = mesh_model(train, A, arm)
-    turned = mesh_model(train, A * sympy.diag(1, 1, -1), arm)
-    lines = np.array(train.lines)
-    signs = np.where(lines == 2, -1.0, 1.0)
-    # φ₃ is a coordinate of its own: the line-3 meshes' forms read −φ₃ where they read φ₃ (and vice versa)
-    columns = np.ones(plain.weights.shape[1])
-    columns[2 + 2] = -1.0  # x = (θ₁, θ₂, φ₁, φ₂, φ₃, g...)
-    np.testing.assert_allclose(turned.weights, signs[:, None] * plain.weights * columns, atol=1e-12)
-    with pytest.raises(InputError, match="^per-mesh backlash: column 3 of the structure matrix is not the "
-                                         "mechanism's$"):
-        mesh_model(train, A * sympy.diag(1, 1, 0), arm)
+def _hand_simulation(controller="redundant", *, losses=((0.2, 1.2), ()), lost_drive=(1, 1.0), senses=(0.0, 1.0),
+                     table=False, ends=((0.2001,), (0.1998,), (0.2000,))):
+    model = line_model([[-2, 3]], constant_inertia(), Parameters(backlash=1e-3))
+    times = np.array([0.0, 0.5, 1.0, 1.5, 2.0])
+    response = Response(times, np.zeros((6, 5)), losses, ((0.1, 1.1), (0.3,)), ((0.5, 0.7), (0.2,)), 10)
+    err = np.array([[1e-4, -3e-4, 2e-4, 0.0, -1e-4]])
+    torques = np.array([[0.5, 1.0, -0.25, 0.75, 0.5], [0.5, 2.0, 0.5, 0.5, 1.5]])
+    return Simulation(controller, model, response, err, torques, np.array(ends), None, lost_drive, table, senses)
 
 
-def test_missing_teeth_are_named_in_the_order_of_their_numbers():
-    """Without N2 and N10 the message names N2 before N10 (by number, not as text, where "N10" < "N2")."""
-    spec, _ = _experimental()
-    teeth = {k: v for k, v in spec.teeth.items() if str(k) not in ("N2", "N10")}
-    with pytest.raises(InputError, match="^per-mesh backlash needs every tooth number; missing N2, N10$"):
-        mesh_train(spec.mechanism, teeth)
+def test_a_simulations_measures_from_its_response():
+    """Counted from the hand response: losses per line (2, 0), from t = 1 on (1, 0); impacts per line; the spread
+    of the end positions 3e-4; drive 1 lost at 1 s with line 2 never losing contact: control kept.  The JSON: max
+    |error| 3e-4 and the rms √(15e-8/5), each line's losses, largest impact (0 with none) and torque range, the
+    lost drive's block.  Catches a count over the wrong lines, losses before the loss counted after it, the
+    spread taken as max alone, the rms without its root or mean, and max for min in a range."""
+    s = _hand_simulation()
+    assert s.contact_losses == (2, 0) and s.losses_after(1.0) == (1, 0) and s.losses_after(1.3) == (0, 0)
+    assert s.impact_velocities == ((0.5, 0.7), (0.2,))
+    np.testing.assert_allclose(s.repeatability, [3e-4], rtol=1e-9)
+    assert s.tip_repeatability is None and not s.per_mesh and s.mesh_contact_losses is None
+    assert s.structure_matrix == sympy.Matrix([[-2, 3]])
+    assert s.redefined_senses == () and s.backlash_control_kept is True
+    d = s.to_dict()
+    assert d["controller"] == "redundant" and d["structure_matrix"] == [["-2", "3"]]
+    assert d["max_tracking_error"] == [3e-4]
+    assert d["rms_tracking_error"] == [float(f"{np.sqrt(15e-8 / 5):.6g}")]
+    assert d["lines"] == [{"line": 1, "contact_losses": 2, "max_impact_velocity": 0.7, "torque_range": [-0.25, 1.0]},
+                          {"line": 2, "contact_losses": 0, "max_impact_velocity": 0.2, "torque_range": [0.5, 2.0]}]
+    assert d["end_positions"] == [[0.2001], [0.1998], [0.2]] and d["repeatability"] == [0.0003]
+    assert d["tip_end_positions"] is None and d["tip_repeatability"] is None
+    assert d["lost_drive"] == {"drive": 1, "time": 1.0, "contact_losses_after": [1, 0], "redefined_senses": [],
+                               "backlash_control_kept": True, "failsafe_backlash_control": False}
+    assert "contact_losses_per_mesh" not in d
+    text = s.to_text().splitlines()
+    assert text[0] == "redundant: max tracking error [0.0003] rad, repeatability [0.0003] rad"
+    assert text[1] == "  line 1: 2 contact losses, max impact velocity 0.7 rad/s, torque -0.25 .. 1 N m"
+    assert text[2] == "  line 2: 0 contact losses, max impact velocity 0.2 rad/s, torque 0.5 .. 2 N m"
+    assert text[3] == ("  drive 1 lost at 1 s: backlash control kept (fail-safe table: lost), contact losses "
+                       "after [1, 0]")
+    assert len(text) == 4 and s.to_text().endswith("\n")
 
 
-def test_the_mesh_model_takes_exact_numbers_and_an_undamped_mesh_quietly():
-    """θ, ξ and states as sympy rationals give the floats' rest state and energy, as floats; a default given as
-    integers comes back as floats; a line with an undamped mesh has no damping, computed without a division
-    by zero (no warning), and a line whose meshes are all damped below 1 N·m·s/rad keeps its series damping
-    (0.5 on N5-N6: 0.5/r² = 1/8).  Catches the conversions to floats dropped and the zero-damping guard
-    turned (or loosened to C ≥ 0, or C > 1)."""
-    import warnings
+@pytest.mark.parametrize("losses, senses, kept", [
+    (((), (1.1,)), (0.0, -1.0), True),          # a redefined line crosses its play once: allowed
+    (((), (1.1, 1.5)), (0.0, -1.0), False),     # twice: lost
+    (((), (1.1,)), (0.0, 1.0), False),          # once without a redefined sense: lost
+    (((), (0.5,)), (0.0, 1.0), True),           # before the loss: not counted
+    (((1.1, 1.2), ()), (0.0, 1.0), True),       # the lost drive's own line: not counted
+])
+def test_backlash_control_after_a_lost_drive(losses, senses, kept):
+    """Backlash control is kept when no remaining line loses contact after the loss, one loss allowed on a line
+    whose sense was redefined (it crosses to its new flank once).  Catches the allowance given to every line or
+    none, losses before the loss counted, and the lost drive's line counted; without a loss the verdict is None."""
+    s = _hand_simulation(losses=losses, senses=senses)
+    assert s.redefined_senses == ((2,) if senses[1] < 0 else ())
+    assert s.backlash_control_kept is kept
+    assert s.to_dict()["lost_drive"]["redefined_senses"] == list(s.redefined_senses)
+    shown = "kept" if kept else "lost"
+    assert f"backlash control {shown} (fail-safe table: kept)" in _hand_simulation(
+        losses=losses, senses=senses, table=True).to_text()
+    plain = _hand_simulation(lost_drive=None, senses=())
+    assert plain.backlash_control_kept is None and plain.redefined_senses == () and plain.to_dict()["lost_drive"] is None
+    assert "lost at" not in plain.to_text()
 
-    R = sympy.Rational
+
+def test_a_per_mesh_simulations_measures_and_mesh_summary():
+    """The two-reduction train's per-mesh model with hand losses and impacts per mesh: per line the sums over
+    its meshes (line 1: meshes 1 and 2), impacts gathered the same way; the mesh summary gives each mesh's
+    numbers, losses, largest impact and its torque range over the states (the hand contact torques of two
+    states).  Catches meshes summed into the wrong line, the summary's fields from the wrong mesh, and the
+    per-mesh lines missing from the text."""
     train = _two_reductions()
-    m = mesh_model(train, [[6, -2]], constant_inertia(0.05))
-    exact = m.rest_state([R(1, 20)], [R(1, 6), R(1, 2)])
-    assert exact.dtype == np.float64
-    np.testing.assert_allclose(exact, m.rest_state([0.05], [1 / 6, 1 / 2]), rtol=1e-15)
-    states = [[R(i + 1, 9) * (-1) ** (i + j) for j in range(2)] for i in range(8)]
-    e = mesh_energy(m, states)
-    assert e.dtype == np.float64
-    np.testing.assert_allclose(e, mesh_energy(m, np.array(states, dtype=float)), rtol=1e-15)
-    got = MeshParameters().values("damping", ("N1-N2", "N3-N4"), [5, 6])
-    assert got.dtype == np.float64 and got.tolist() == [5.0, 6.0]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        quiet = mesh_model(train, [[6, -2]], constant_inertia(), meshes=MeshParameters(damping={"N3-N4": 0.0,
-                                                                                                "N5-N6": 0.5}))
-    np.testing.assert_allclose(quiet.damping, [0.0, 0.5 / 4])
+    model = mesh_model(train, [[6, -2]], constant_inertia(0.05))
+    y1 = _mesh_state()
+    states = np.column_stack([y1, -y1])
+    response = Response(np.array([0.0, 1.0]), states, ((0.1,), (0.2, 0.3), ()), ((0.05,), (), (0.4,)),
+                        ((0.5,), (), (0.9,)), 4)
+    s = Simulation("redundant", model, response, np.zeros((1, 2)), np.zeros((2, 2)), np.array([[0.1], [0.1]]))
+    assert s.per_mesh and s.contact_losses == (3, 0) and s.mesh_contact_losses == (1, 2, 0)
+    assert s.impact_velocities == ((0.5,), (0.9,))
+    b, K, C = [5e-4, 5e-4, 1e-3], [4000, 4000, 2000], [4, 4, 2]
+    f = np.array([[contact(d, v, b[i], K[i], C[i]) for d, v in zip(W_BY_HAND[i] @ states[[0, 2, 3, 6]],
+                                                                    W_BY_HAND[i] @ states[[1, 4, 5, 7]])]
+                  for i in range(3)])
+    summary = s.mesh_summary()
+    assert [m["mesh"] for m in summary] == ["N1-N2", "N3-N4", "N5-N6"] and [m["line"] for m in summary] == [1, 1, 2]
+    assert [m["bodies"] for m in summary] == [["M1.2", "M1.1"], ["M1.1", "L1"], ["M2.1", "L1"]]
+    assert [(m["backlash"], m["stiffness"], m["damping"]) for m in summary] == list(zip(b, K, C))
+    assert [m["contact_losses"] for m in summary] == [1, 2, 0]
+    assert [m["max_impact_velocity"] for m in summary] == [0.5, 0.0, 0.9]
+    for m, fm in zip(summary, f):
+        assert m["torque_range"] == pytest.approx([fm.min(), fm.max()], rel=1e-5)
+    assert s.to_dict()["contact_losses_per_mesh"] == summary
+    text = s.to_text().splitlines()
+    assert text[3] == (f"    mesh N1-N2 (line 1, M1.2-M1.1): 1 contact losses, max impact velocity 0.5 rad/s, "
+                       f"torque {summary[0]['torque_range'][0]:g} .. {summary[0]['torque_range'][1]:g} N m")
+    assert len(text) == 6
+
+
+def test_a_comparisons_ratios_and_summary():
+    """Conventional spreads (4e-4, 0) over redundant (1e-4, 0): ratio 4 and None where the redundant spread is 0;
+    the conventional line 2 never lost contact, so it is kept loaded and its ratio is not shown; in units of the
+    backlash 1e-3: 0.4 and 0.1.  Catches the ratio upside down, kept-loaded lines counted from 0 or from the
+    lines that did lose contact, the backlash unit inverted, and the JSON's keys or the text's lines dropped."""
+    def sim(name, ends, losses):
+        s = _hand_simulation(name, losses=losses, lost_drive=None, senses=())
+        model = line_model([[1, 0], [0, 1]], two_dof_body(), Parameters(backlash=1e-3)) if name == "conventional" \
+            else line_model([[-4, 1, 1], [3, -2, 1]], two_dof_body(), Parameters(backlash=1e-3))
+        k = model.A.shape[1]
+        response = Response(s.response.times, np.zeros((4 + 2 * k, 5)), losses, ((),) * k, ((),) * k, 1)
+        return Simulation(name, model, response, np.zeros((2, 5)), np.zeros((k, 5)), np.array(ends))
+    conventional = sim("conventional", [[0.1, 0.2], [0.1004, 0.2]], ((0.5,), ()))
+    redundant = sim("redundant", [[0.1, 0.2], [0.1001, 0.2]], ((), (), ()))
+    t = Trajectory(((0.0, 0.0), (0.1, 0.2)), move_time=0.5, dwell=0.25)
+    c = Comparison(sympy.Matrix([[-4, 1, 1], [3, -2, 1]]), Parameters(backlash=1e-3), t, (conventional, redundant))
+    assert c.repeatability_ratio == [4.0, None]
+    assert c.kept_loaded == [2] and c.repeatability_ratio_where_unloaded == [4.0, None]
+    assert c.repeatability_in_backlash() == {"conventional": [0.4, 0.0], "redundant": [0.1, 0.0]}
+    d = c.to_dict()
+    assert d["structure_matrix"] == [["-4", "1", "1"], ["3", "-2", "1"]]
+    assert d["parameters"]["backlash"] == 1e-3 and d["parameters"]["stiffness"] == 2000.0
+    assert d["trajectory"] == {"waypoints": [[0.0, 0.0], [0.1, 0.2]], "move_time": 0.5, "dwell": 0.25,
+                               "duration": 0.75}
+    assert [s["controller"] for s in d["simulations"]] == ["conventional", "redundant"]
+    assert d["repeatability_ratio"] == [4.0, None] and d["kept_loaded"] == [2]
+    assert d["repeatability_ratio_where_unloaded"] == [4.0, None] and "backlash_model" not in d
+    text = c.to_text()
+    assert text.startswith("1 moves, 0.75 s\nconventional: ")
+    assert "repeatability in backlashes (0.001 rad): conventional [0.4, 0.0]; redundant [0.1, 0.0]\n" in text
+    assert "conventional line 2 never unloaded (kept loaded by gravity): nothing to remove\n" in text
+    assert text.endswith("repeatability conventional / redundant, where the conventional drive lost contact: "
+                         "joint 1: 4.0\n")
+    # one controller: no ratio; none kept loaded without a conventional run
+    alone = Comparison(c.structure_matrix, c.parameters, t, (redundant,))
+    assert alone.repeatability_ratio is None and alone.kept_loaded is None
+    assert alone.repeatability_ratio_where_unloaded is None and "never unloaded" not in alone.to_text()
+    both_lost = sim("conventional", [[0.1, 0.2], [0.1004, 0.2]], ((0.5,), (0.7,)))
+    two = Comparison(c.structure_matrix, c.parameters, t, (both_lost, redundant))
+    assert two.kept_loaded == [] and "never unloaded" not in two.to_text()
+    zero = Comparison(c.structure_matrix, Parameters(backlash=0), t, (conventional, redundant))
+    assert zero.repeatability_in_backlash() == {"conventional": [None, None], "redundant": [None, None]}
+    meshes = Comparison(c.structure_matrix, c.parameters, t, (redundant,), MeshParameters(gear_inertia=2e-4))
+    assert meshes.to_dict()["backlash_model"] == "mesh"
+    assert meshes.to_dict()["mesh_parameters"] == {"gear_inertia": 2e-4}
+    assert meshes.to_text().startswith("1 moves, 0.75 s, backlash in every mesh\n")
+
+
+TRAIN_A = [[-2, -3]]  # Fig. 1, N_F/N_1 = 2, N_F/N_2 = 3 (Eq. 2)
+THERE_AND_BACK = Trajectory(((0.0,), (0.002,), (0.0,)), move_time=0.002, dwell=0.001)
+STILL = Trajectory(((0.0,), (0.0,), (0.0,)), move_time=0.002, dwell=0.001)  # held at rest: a cheap integration
+
+
+def test_simulate_measures_what_its_response_holds():
+    """A 6 ms run of the redundant train: the senses redefined so that an LP finds a positive null vector; the
+    samples are the 4 equal times and the arrival at the goal (3 ms); the tracking error is θ_d − θ with θ_d the
+    quintic by hand; the line torques f_j r_j from the contact written out on the states; the start at rest on
+    the first waypoint with both lines at the preload 0.5 N·m (μ = (3, 2) gives ξ_min,j/μ_j = 1/12 for both);
+    the end position θ at the arrival.  Catches the tracking error's sign, torques not reflected to the arm, the
+    arrival not sampled, and a start off the flanks (contact lost at once)."""
+    s = simulate(TRAIN_A, "redundant", THERE_AND_BACK, samples=4)
+    A = np.array(s.structure_matrix.tolist(), dtype=float)
+    assert np.abs(A).tolist() == [[2.0, 3.0]] and _positive_null_vector(A) is not None
+    times = s.response.times
+    np.testing.assert_allclose(times, [0.0, 0.002, 0.003, 0.004, 0.006], atol=1e-15)
+    theta = s.response.states[0]
+    reference = [_quintic(min(t, 0.002), 0.0, 0.002, 0.002)[0] if t < 0.003
+                 else _quintic(min(t - 0.003, 0.002), 0.002, 0.0, 0.002)[0] for t in times]
+    np.testing.assert_allclose(s.tracking_error[0], np.array(reference) - theta, atol=1e-15)
+    r, p = np.array([2.0, 3.0]), Parameters()
+    delta = s.response.states[2:4] - A.T @ s.response.states[:1]
+    rate = s.response.states[4:6] - A.T @ s.response.states[1:2]
+    f = [[contact(delta[j, i], rate[j, i], p.backlash * r[j], p.stiffness / r[j] ** 2, p.damping / r[j] ** 2)
+          for i in range(5)] for j in range(2)]
+    np.testing.assert_allclose(s.line_torques, np.array(f) * r[:, None], rtol=1e-12)
+    np.testing.assert_allclose(s.line_torques[:, 0], [0.5, 0.5], rtol=1e-9)
+    assert (s.response.states[[1, 4, 5], 0] == 0).all() and s.response.states[0, 0] == 0.0
+    np.testing.assert_allclose(s.end_positions, [[theta[2]]])
+    assert s.tip_end_positions is None and s.lost_drive is None and s.senses_after == ()
+    assert s.controller == "redundant"
+
+
+def test_simulate_a_lost_drive_and_the_conventional_controller():
+    """The train (held at rest) losing drive 1 at 4 ms: the loss and the fail-safe table's verdict (k = n + 1: lost) are kept,
+    drive 2 keeps its sense (σ = (0, 1)).  The conventional controller drives the joint through A = I (one line
+    of ratio 1, no mesh graph even when one is given).  Catches the table's verdict or the senses of the wrong
+    drive, and the conventional run on the redundant matrix."""
+    lost = simulate(TRAIN_A, "redundant", STILL, samples=4, lose_drive=(1, 0.004))
+    assert lost.lost_drive == (1, 0.004) and lost.failsafe_backlash_control is False
+    assert lost.senses_after == (0.0, 1.0)
+    train = mesh_train(spec_from_text(TWO_REDUCTIONS).mechanism, spec_from_text(TWO_REDUCTIONS).teeth)
+    conventional = simulate([[6, -2]], "conventional", STILL, samples=4, meshes=train)
+    assert conventional.structure_matrix == sympy.Matrix([[1]]) and not conventional.per_mesh
+    assert conventional.model.A.tolist() == [[1.0]] and conventional.line_torques.shape == (1, 5)
+    per_mesh = simulate([[6, -2]], "redundant", STILL, samples=4, meshes=train)
+    assert per_mesh.per_mesh and per_mesh.model.train is train
+
+
+def test_simulate_on_the_default_2r_arm_measures_the_tip():
+    """n = 2 without an arm: the default 2R arm (l = 0.3, 0.25 m); the tip's end positions are its forward
+    kinematics at the end positions (by hand), their spread the tip repeatability.  Catches the tip left out or
+    taken at the wrong states."""
+    t = Trajectory(((0.3, 0.5),) * 3, move_time=0.002, dwell=0.001)
+    s = simulate([[1, -1, 0], [0, 1, -1]], "redundant", t, samples=3)
+    q = s.end_positions
+    tip = np.column_stack([0.3 * np.cos(q[:, 0]) + 0.25 * np.cos(q.sum(1)),
+                           0.3 * np.sin(q[:, 0]) + 0.25 * np.sin(q.sum(1))])
+    np.testing.assert_allclose(s.tip_end_positions, tip, rtol=1e-12)
+    np.testing.assert_allclose(s.tip_repeatability, tip.max(0) - tip.min(0), atol=1e-15)
+    assert s.to_dict()["tip_end_positions"] == [[float(f"{x:.6g}") for x in row] for row in tip]
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: simulate([[sympy.Symbol("N1"), 1]], "redundant", THERE_AND_BACK),
+     "simulation needs a numeric structure matrix: give the tooth numbers"),
+    (lambda: simulate([[1]], "redundant", THERE_AND_BACK),
+     "simulation needs k >= n + 1 drives; this structure matrix has n = 1, k = 1"),
+    (lambda: simulate([[1, -1, 0], [0, 1, -1]], "redundant", THERE_AND_BACK),
+     "the trajectory has 1 coordinates, the arm 2 joints"),
+    (lambda: simulate(TRAIN_A, "hybrid", THERE_AND_BACK), "controller must be conventional or redundant, not 'hybrid'"),
+    (lambda: simulate(TRAIN_A, "redundant", THERE_AND_BACK, lose_drive=(3, 0.01)),
+     "--lose-drive: drive 3 is not one of 1..2"),
+    (lambda: simulate(TRAIN_A, "redundant", THERE_AND_BACK, lose_drive=(0, 0.01)),
+     "--lose-drive: drive 0 is not one of 1..2"),
+    (lambda: simulate(TRAIN_A, "conventional", THERE_AND_BACK, lose_drive=(1, 0.01)),
+     "a lost drive is simulated on the redundant controller only"),
+    (lambda: compare(TRAIN_A, THERE_AND_BACK, lose_drive=(3, 0.01)), "--lose-drive: drive 3 is not one of 1..2"),
+    (lambda: compare(TRAIN_A, THERE_AND_BACK, lose_drive=(0, 0.01)), "--lose-drive: drive 0 is not one of 1..2"),
+    (lambda: simulate_spec(spec_from_text(TWO_REDUCTIONS), THERE_AND_BACK, backlash_model="meshes"),
+     "the backlash model is lumped or mesh, not 'meshes'"),
+])
+def test_simulation_refusals(call, message):
+    """Each refusal with its whole message, before anything is integrated."""
+    with pytest.raises(InputError, match=f"^{re.escape(message)}$"):
+        call()
+
+
+def test_compare_runs_each_controller_and_tells_progress_by_name():
+    """Both controllers in the order asked, the lost drive on the redundant one only, progress told each
+    controller's name with times rising to the duration; an unknown mesh in the per-mesh numbers is refused
+    before any run (progress never told).  Catches the controllers' names swapped in progress, the loss given
+    to the conventional run, and the check after the simulations."""
+    seen = []
+    c = compare(TRAIN_A, STILL, samples=3, lose_drive=(2, 0.004), progress=lambda name, t: seen.append((name, t)))
+    assert [s.controller for s in c.simulations] == ["conventional", "redundant"]
+    assert c.simulations[0].lost_drive is None and c.simulations[1].lost_drive == (2, 0.004)
+    assert c.structure_matrix == sympy.Matrix(TRAIN_A) and c.mesh_parameters is None and c.trajectory is STILL
+    assert seen == [("conventional", 0.006), ("redundant", 0.006)]  # fewer than 500 evaluations each: the end only
+    spec = spec_from_text(TWO_REDUCTIONS)
+    seen.clear()
+    with pytest.raises(InputError, match="^mesh_damping: no mesh 'N9-N10'; the meshes are N1-N2, N3-N4, N5-N6$"):
+        compare([[6, -2]], STILL, meshes=mesh_train(spec.mechanism, spec.teeth),
+                mesh_parameters=MeshParameters(damping={"N9-N10": 1.0}), progress=lambda *a: seen.append(a))
+    assert seen == []
+
+
+def test_simulate_spec_and_spec_arm():
+    """A spec's exact A and arm: the two-reduction train (n = 1) is the follower of 0.05 kg·m², with a joint
+    inertia 0.01 added on M (0.06); the mesh model runs through its graph with the mesh numbers kept; a 2-DOF
+    pattern without [arm] gets the default 2R arm (M₂₂ = I₂ + m₂c₂² = 1/192 + 1/64 by hand); an [arm] table of
+    the wrong size is refused.  Catches the joint inertia dropped or replacing the follower's, and the mesh
+    model ignored."""
+    spec = spec_from_text(TWO_REDUCTIONS)
+    assert spec_arm(spec).mass_matrix([0.0]).tolist() == [[0.05]]
+    assert spec_arm(spec, joint_inertia=[0.01]).mass_matrix([0.0]) == pytest.approx(np.array([[0.06]]))
+    c = simulate_spec(spec, STILL, controllers=("redundant",), samples=3, backlash_model="mesh",
+                      mesh_parameters=MeshParameters(gear_inertia=2e-4), joint_inertia=[0.01])
+    s, = c.simulations
+    assert s.per_mesh and c.mesh_parameters == MeshParameters(gear_inertia=2e-4)
+    assert c.structure_matrix == sympy.Matrix([[6, -2]])
+    assert s.model.arm.mass_matrix([0.0]) == pytest.approx(np.array([[0.06]]))
+    assert s.model.gear_inertia == pytest.approx([2e-4 / 9])
+    lumped = simulate_spec(spec, STILL, controllers=("redundant",), samples=3)
+    assert not lumped.simulations[0].per_mesh and lumped.mesh_parameters is None
+
+
+@pytest.mark.parametrize("A, lost", [([[-4, -2, 1, 3]], 2), ([[-1, -1, 2, 2]], 0), ([[-1, 3, 4, 4]], 1),
+                                     ([[4, -1, 2, -4]], 3), ([[-3, 4, -2, -2, -4], [-3, 3, -3, 1, -1]], 0)])
+def test_after_a_loss_of_one_of_n_plus_3_drives_the_senses_redefine_the_fewest(A, lost):
+    """k = n + 3: after a loss the n + 2 others have a plane of null vectors.  The senses must be, as documented,
+    a choice under which an LP finds a positive null vector and that redefines the fewest drives (a brute force
+    over the sense choices here).  One combination of the null space's SVD basis found a positive vector only
+    for some choices: it redefined a drive of [[−4, −2, 1, 3]] that needs none, and refused losses (of
+    [[−1, −1, 2, 2]], say) that a sense choice survives."""
+    c = redundant_controller(A)
+    keep = [j for j in range(c.A.shape[1]) if j != lost]
+    choices = [signs for signs in itertools.product((1, -1), repeat=len(keep))
+               if _positive_null_vector(c.A[:, keep] * np.array(signs)) is not None]
+    assert choices  # this loss can be survived
+    sigma = c.senses((lost,))
+    assert sigma[lost] == 0
+    assert _positive_null_vector(c.A[:, keep] * sigma[keep]) is not None
+    assert (sigma[keep] < 0).sum() == min(sum(s < 0 for s in signs) for signs in choices)
+
+
+def test_exact_torques_are_allocated_as_their_floats():
+    """τ given as sympy rationals (the project's exact numbers) is allocated as its floats by each route: one
+    bidirectional drive per joint, k = n + 1 and k = n + 2.  Catches τ not converted to floats (an object array
+    that numpy's solvers refuse)."""
+    R = sympy.Rational
+    for c, tau in ((conventional_controller(2), [R(3), R(-1, 2)]),
+                   (redundant_controller([[1, -1, 0], [1, 0, -2]]), [R(3), R(-1, 2)]),
+                   (redundant_controller(K4_A), [R(6), R(-2)])):
+        got = c.allocate(tau)
+        assert got.dtype == np.float64
+        np.testing.assert_allclose(got, c.allocate([float(x) for x in tau]), rtol=1e-15)
+
+
+def test_the_summary_rounds_to_six_digits_and_shows_the_tip():
+    """The JSON's floats have 6 significant digits (0.123456789 → 0.123457, 1.23456789e-5 → 1.23457e-05); an arm
+    with a tip shows its end positions and their spread (max − min per coordinate, by hand 0.1 and 0.0002) in
+    the JSON and a line of the text.  Catches more or fewer digits and the tip left out of either."""
+    s = _hand_simulation(lost_drive=None, senses=(), ends=((0.123456789,), (0.1234,), (0.12345,)))
+    tips = np.array([[0.5, 1.23456789e-5], [0.4, 0.0002], [0.45, 0.0001]])
+    s = Simulation(s.controller, s.model, s.response, s.tracking_error, s.line_torques, s.end_positions, tips)
+    d = s.to_dict()
+    assert d["end_positions"] == [[0.123457], [0.1234], [0.12345]]
+    assert d["repeatability"] == [float(f"{0.123456789 - 0.1234:.6g}")]
+    assert d["tip_end_positions"] == [[0.5, 1.23457e-05], [0.4, 0.0002], [0.45, 0.0001]]
+    assert d["tip_repeatability"] == pytest.approx([0.1, 0.0002 - 1.23456789e-5], rel=1e-5)
+    np.testing.assert_allclose(s.tip_repeatability, [0.1, 0.0002 - 1.23456789e-5])
+    assert s.to_text().splitlines()[1] == f"  tip repeatability {d['tip_repeatability']}"
+
+
+def test_a_comparison_names_every_line_kept_loaded():
+    """Two conventional lines that never lost contact are named together ("lines 1, 2"); no ratio is shown where
+    no conventional line lost contact.  Catches the plural dropped and the ratio line shown with nothing in it."""
+    t = Trajectory(((0.0, 0.0), (0.1, 0.2)), move_time=0.5, dwell=0.25)
+    model = line_model([[1, 0], [0, 1]], two_dof_body(), Parameters(backlash=1e-3))
+    response = Response(np.zeros(5), np.zeros((8, 5)), ((), ()), ((), ()), ((), ()), 1)
+    conventional = Simulation("conventional", model, response, np.zeros((2, 5)), np.zeros((2, 5)),
+                              np.array([[0.1, 0.2], [0.1004, 0.2]]))
+    redundant = Simulation("redundant", model, response, np.zeros((2, 5)), np.zeros((2, 5)),
+                           np.array([[0.1, 0.2], [0.1001, 0.2]]))
+    c = Comparison(sympy.eye(2), Parameters(backlash=1e-3), t, (conventional, redundant))
+    assert c.kept_loaded == [1, 2] and c.repeatability_ratio_where_unloaded == [None, None]
+    text = c.to_text()
+    assert "conventional lines 1, 2 never unloaded (kept loaded by gravity): nothing to remove\n" in text
+    assert "where the conventional drive lost contact" not in text
+
+
+# --- plot -----------------------------------------------------------------------------------------
+
+def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_outside():
+    """Two hand simulations: the top axes (log scale) carry one curve per controller, max_j |e_j| at each sample;
+    the bottom axes one curve per line, f_j at the arm, and the zero line; the legends sit right of the axes
+    (their left edge beyond x = 1 in axes coordinates) so they cover no curve; θ_d is a mathtext subscript.
+    Catches the error's max taken over time instead of the joints, a line or a label missing, a legend inside
+    the axes, and a linear error scale."""
+    import matplotlib
+
+    from synthesis.simulate.plot import plot_simulations
+
+    a, b = _hand_simulation(), _hand_simulation("conventional")
+    fig = plot_simulations([a, b])
+    top, bottom = fig.axes
+    assert top.get_yscale() == "log" and bottom.get_yscale() == "linear"
+    assert [ln.get_label() for ln in top.get_lines()] == ["redundant", "conventional"]
+    np.testing.assert_allclose(top.get_lines()[0].get_ydata(), np.abs(a.tracking_error).max(0))
+    np.testing.assert_allclose(top.get_lines()[0].get_xdata(), a.response.times)
+    curves = [ln for ln in bottom.get_lines() if not ln.get_label().startswith("_")]
+    assert [ln.get_label() for ln in curves] == ["redundant, line 1", "redundant, line 2", "conventional, line 1",
+                                                 "conventional, line 2"]
+    np.testing.assert_allclose(curves[1].get_ydata(), a.line_torques[1])
+    zero = [ln for ln in bottom.get_lines() if ln.get_label().startswith("_")]
+    assert len(zero) == 1 and list(zero[0].get_ydata()) == [0.0, 0.0]
+    assert top.get_ylabel() == r"max $|\theta_d - \theta|$ (rad)" and bottom.get_xlabel() == r"$t$ (s)"
+    assert bottom.get_ylabel() == r"line torque at the arm (N$\cdot$m)"
+    fig.canvas.draw()
+    for ax in (top, bottom):
+        box = ax.get_legend().get_window_extent().transformed(ax.transAxes.inverted())
+        assert box.x0 > 1.0 and box.y1 <= 1.0 + 1e-6
+    assert bottom.get_legend().get_texts()[0].get_fontsize() < top.get_legend().get_texts()[0].get_fontsize()
+    assert top.get_shared_x_axes().joined(top, bottom)
+    matplotlib.pyplot.close(fig)
