@@ -1327,13 +1327,15 @@ def test_simulate_spec_and_spec_arm():
 
 
 @pytest.mark.parametrize("A, lost", [([[-4, -2, 1, 3]], 2), ([[-1, -1, 2, 2]], 0), ([[-1, 3, 4, 4]], 1),
-                                     ([[4, -1, 2, -4]], 3), ([[-3, 4, -2, -2, -4], [-3, 3, -3, 1, -1]], 0)])
+                                     ([[4, -1, 2, -4]], 3), ([[-3, 4, -2, -2, -4], [-3, 3, -3, 1, -1]], 0),
+                                     ([[1, 1, 0, 0, -1], [0, 0, 1, 1, -1]], 4)])
 def test_after_a_loss_of_one_of_n_plus_3_drives_the_senses_redefine_the_fewest(A, lost):
     """k = n + 3: after a loss the n + 2 others have a plane of null vectors.  The senses must be, as documented,
     a choice under which an LP finds a positive null vector and that redefines the fewest drives (a brute force
     over the sense choices here).  One combination of the null space's SVD basis found a positive vector only
     for some choices: it redefined a drive of [[−4, −2, 1, 3]] that needs none, and refused losses (of
-    [[−1, −1, 2, 2]], say) that a sense choice survives."""
+    [[−1, −1, 2, 2]], say) that a sense choice survives.  The last case needs two of its four remaining drives
+    redefined (one in each pair on a joint), so a search that stops short of half the drives refuses it."""
     c = redundant_controller(A)
     keep = [j for j in range(c.A.shape[1]) if j != lost]
     choices = [signs for signs in itertools.product((1, -1), repeat=len(keep))
@@ -1343,6 +1345,8 @@ def test_after_a_loss_of_one_of_n_plus_3_drives_the_senses_redefine_the_fewest(A
     assert sigma[lost] == 0
     assert _positive_null_vector(c.A[:, keep] * sigma[keep]) is not None
     assert (sigma[keep] < 0).sum() == min(sum(s < 0 for s in signs) for signs in choices)
+    if len(A) == 2 and len(A[0]) == 5 and lost == 4:
+        assert (sigma[keep] < 0).sum() == 2
 
 
 def test_exact_torques_are_allocated_as_their_floats():
