@@ -1429,3 +1429,30 @@ def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_o
     assert bottom.get_legend().get_texts()[0].get_fontsize() < top.get_legend().get_texts()[0].get_fontsize()
     assert top.get_shared_x_axes().joined(top, bottom)
     matplotlib.pyplot.close(fig)
+
+
+def test_a_run_starts_holding_the_arms_load():
+    """A body under a constant load h = 0.4 N·m held still: the start carries it, so at t = 0 the line torques at
+    the arm are r_j ξ_j of the least-bias ξ with Aξ = h (by hand, A = [[−2, 3]] after the senses: ξ₁ at its
+    preload 0.25, ξ₂ = (0.4 + 0.5)/3, so 0.5 and 0.9 N·m), and the arm does not move (θ within 1e-6 rad).
+    Catches a start that holds −h or nothing."""
+    body = NumericArm(1, lambda q: np.array([[0.05]]), lambda q, qd: np.array([0.4]))
+    s = simulate(TRAIN_A, "redundant", STILL, arm=body, samples=4)
+    A = np.array(s.structure_matrix.tolist(), dtype=float)
+    assert A.tolist() == [[-2.0, 3.0]]
+    np.testing.assert_allclose(s.line_torques[:, 0], [0.5, 0.9], rtol=1e-9)
+    assert np.abs(s.response.states[0]).max() < 1e-6
+
+
+def test_spec_arm_of_a_two_dof_spec():
+    """Without [arm] a 2-DOF spec gets the default 2R arm (M₂₂ = I₂ + m₂c₂² = 1/192 + 1/64 = 1/48 by hand at any
+    q), a joint inertia goes on M's diagonal, its [arm] table is used when given (the experimental arm's link 2:
+    M₂₂ = 0.004 + 0.5·0.15²).  Catches the default or the table ignored and the joint inertia dropped.  (An [arm]
+    of the wrong size never reaches spec_arm: the spec reader refuses it.)"""
+    spec, _ = _experimental()
+    text = (Path(__file__).parents[1] / "examples" / "experimental-arm.toml").read_text()
+    plain = spec_from_text(text.split("[arm]")[0])
+    assert spec_arm(plain).mass_matrix([0.3, 0.5])[1, 1] == pytest.approx(1 / 48)
+    loaded = spec_arm(plain, joint_inertia=[0.01, 0.02]).mass_matrix([0.3, 0.5])
+    np.testing.assert_allclose(loaded - spec_arm(plain).mass_matrix([0.3, 0.5]), np.diag([0.01, 0.02]), atol=1e-12)
+    assert spec_arm(spec).mass_matrix([0.3, 0.5])[1, 1] == pytest.approx(0.004 + 0.5 * 0.15**2)
