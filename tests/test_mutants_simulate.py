@@ -894,6 +894,16 @@ def test_duration_arrivals_and_the_bidirectional_moves_by_hand():
     assert (again.move_time, again.dwell) == (0.4, 0.3)
 
 
+def test_exact_waypoints_are_read_as_their_floats():
+    """Waypoints given as sympy rationals (0 and 1/2) are accepted and give the floats' reference.  Catches the
+    finiteness check made on the numbers as given (numpy cannot test sympy numbers for finiteness)."""
+    exact = Trajectory(((sympy.Integer(0),), (sympy.Rational(1, 2),)), move_time=1.0, dwell=0.5)
+    floats = Trajectory(((0.0,), (0.5,)), move_time=1.0, dwell=0.5)
+    for t in (0.25, 0.5, 1.2):
+        for got, want in zip(exact.reference(t), floats.reference(t)):
+            np.testing.assert_allclose(got, want, rtol=1e-15)
+
+
 @pytest.mark.parametrize("make, message", [
     (lambda: Trajectory(((0.0,),)), "a trajectory needs two or more waypoints of one length"),
     (lambda: Trajectory(((0.0,), (1.0, 2.0))), "a trajectory needs two or more waypoints of one length"),
