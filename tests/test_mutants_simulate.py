@@ -1046,6 +1046,22 @@ def test_the_per_mesh_model_is_integrated_by_lsoda_unless_told_otherwise():
     assert m.integrator == "LSODA" and line_model([[2]], constant_inertia()).integrator == "RK45"
 
 
+def test_steps_of_one_millisecond_at_most_and_the_default_samples():
+    """A follower coasting at 0.1 rad/s inside a play of 1 rad (no contact for 50 ms, a constant derivative that
+    RK45 would cross in a few long steps): the integrator still takes steps of 1 ms at most (documented), so
+    50 steps of six evaluations or more; by default the samples are 1000 equally spaced times; exact sample
+    times ``at`` are read as floats.  Catches the step bound dropped or loosened, another default count, and
+    ``at`` left as sympy numbers."""
+    model = line_model([[1]], constant_inertia(0.05), Parameters(backlash=1.0))
+    r = integrate(model, [0.0, 0.1, 0.0, 0.0], 0.05)
+    assert r.evaluations >= 6 * 50 and r.losses == ((),) and r.regains == ((),)
+    np.testing.assert_allclose(r.times, np.linspace(0, 0.05, 1000))
+    np.testing.assert_allclose(r.states[0], 0.1 * r.times, rtol=1e-9, atol=1e-15)
+    exact = integrate(model, [0, sympy.Rational(1, 10), 0, 0], 0.05, samples=3, at=(sympy.Rational(137, 10000),))
+    assert exact.times.dtype == np.float64 and exact.times.tolist() == [0.0, 0.0137, 0.025, 0.05]
+    np.testing.assert_allclose(exact.states[0], 0.1 * exact.times, rtol=1e-9, atol=1e-15)
+
+
 def test_a_failed_integration_is_an_error():
     """A drive torque that becomes infinite at 2 ms leaves RK45 no step that meets its tolerance: solve_ivp fails
     (status −1), and integrate says so instead of returning the states it has.  Catches the failure passed over."""
