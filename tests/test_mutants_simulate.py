@@ -1125,6 +1125,7 @@ def test_a_simulations_measures_from_its_response():
     (((), (1.1,)), (0.0, 1.0), False),          # once without a redefined sense: lost
     (((), (0.5,)), (0.0, 1.0), True),           # before the loss: not counted
     (((1.1, 1.2), ()), (0.0, 1.0), True),       # the lost drive's own line: not counted
+    (((), (1.0,)), (0.0, 1.0), False),          # at the very time of the loss: counted ("from time T on")
 ])
 def test_backlash_control_after_a_lost_drive(losses, senses, kept):
     """Backlash control is kept when no remaining line loses contact after the loss, one loss allowed on a line
@@ -1203,6 +1204,7 @@ def test_a_comparisons_ratios_and_summary():
     assert [s["controller"] for s in d["simulations"]] == ["conventional", "redundant"]
     assert d["repeatability_ratio"] == [4.0, None] and d["kept_loaded"] == [2]
     assert d["repeatability_ratio_where_unloaded"] == [4.0, None] and "backlash_model" not in d
+    assert d["repeatability_in_backlash"] == {"conventional": [0.4, 0.0], "redundant": [0.1, 0.0]}
     text = c.to_text()
     assert text.startswith("1 moves, 0.75 s\nconventional: ")
     assert "repeatability in backlashes (0.001 rad): conventional [0.4, 0.0]; redundant [0.1, 0.0]\n" in text
@@ -1227,6 +1229,7 @@ def test_a_comparisons_ratios_and_summary():
 TRAIN_A = [[-2, -3]]  # Fig. 1, N_F/N_1 = 2, N_F/N_2 = 3 (Eq. 2)
 THERE_AND_BACK = Trajectory(((0.0,), (0.002,), (0.0,)), move_time=0.002, dwell=0.001)
 STILL = Trajectory(((0.0,), (0.0,), (0.0,)), move_time=0.002, dwell=0.001)  # held at rest: a cheap integration
+STILL_LONG = Trajectory(((0.0,), (0.0,), (0.0,)), move_time=0.002, dwell=0.01)
 
 
 def test_simulate_measures_what_its_response_holds():
@@ -1255,17 +1258,20 @@ def test_simulate_measures_what_its_response_holds():
     assert (s.response.states[[1, 4, 5], 0] == 0).all() and s.response.states[0, 0] == 0.0
     np.testing.assert_allclose(s.end_positions, [[theta[2]]])
     assert s.tip_end_positions is None and s.lost_drive is None and s.senses_after == ()
-    assert s.controller == "redundant"
+    assert s.controller == "redundant" and s.failsafe_backlash_control is None
 
 
 def test_simulate_a_lost_drive_and_the_conventional_controller():
-    """The train (held at rest) losing drive 1 at 4 ms: the loss and the fail-safe table's verdict (k = n + 1: lost) are kept,
-    drive 2 keeps its sense (σ = (0, 1)).  The conventional controller drives the joint through A = I (one line
+    """The train (held at rest) losing drive 1 at 4 ms: the loss and the fail-safe table's verdict (k = n + 1: lost)
+    are kept, drive 2 keeps its sense (σ = (0, 1)), and drive 1 delivers nothing from then on, so its motor
+    leaves its flank.  The conventional controller drives the joint through A = I (one line
     of ratio 1, no mesh graph even when one is given).  Catches the table's verdict or the senses of the wrong
     drive, and the conventional run on the redundant matrix."""
-    lost = simulate(TRAIN_A, "redundant", STILL, samples=4, lose_drive=(1, 0.004))
+    lost = simulate(TRAIN_A, "redundant", STILL_LONG, samples=4, lose_drive=(1, 0.004))
     assert lost.lost_drive == (1, 0.004) and lost.failsafe_backlash_control is False
     assert lost.senses_after == (0.0, 1.0)
+    # the lost motor, no longer pushed, is driven back off its flank by its line's spring: line 1 loses contact
+    assert lost.losses_after(0.004)[0] >= 1 and lost.contact_losses[0] == lost.losses_after(0.004)[0]
     train = mesh_train(spec_from_text(TWO_REDUCTIONS).mechanism, spec_from_text(TWO_REDUCTIONS).teeth)
     conventional = simulate([[6, -2]], "conventional", STILL, samples=4, meshes=train)
     assert conventional.structure_matrix == sympy.Matrix([[1]]) and not conventional.per_mesh
@@ -1319,9 +1325,9 @@ def test_compare_runs_each_controller_and_tells_progress_by_name():
     before any run (progress never told).  Catches the controllers' names swapped in progress, the loss given
     to the conventional run, and the check after the simulations."""
     seen = []
-    c = compare(TRAIN_A, STILL, samples=3, lose_drive=(2, 0.004), progress=lambda name, t: seen.append((name, t)))
+    c = compare(TRAIN_A, STILL, samples=3, lose_drive=(1, 0.004), progress=lambda name, t: seen.append((name, t)))
     assert [s.controller for s in c.simulations] == ["conventional", "redundant"]
-    assert c.simulations[0].lost_drive is None and c.simulations[1].lost_drive == (2, 0.004)
+    assert c.simulations[0].lost_drive is None and c.simulations[1].lost_drive == (1, 0.004)
     assert c.structure_matrix == sympy.Matrix(TRAIN_A) and c.mesh_parameters is None and c.trajectory is STILL
     assert seen == [("conventional", 0.006), ("redundant", 0.006)]  # fewer than 500 evaluations each: the end only
     spec = spec_from_text(TWO_REDUCTIONS)
@@ -1421,6 +1427,78 @@ def test_a_comparison_names_every_line_kept_loaded():
     assert "where the conventional drive lost contact" not in text
 
 
+def test_the_fail_safe_verdict_is_the_lost_drives_own():
+    """[[1, 0, −1, −1], [0, 1, −1, 0]] (μ = (2, 1, 1, 1)) on the default 2R arm, held still, losing drive 4: the
+    others [[1, 0, −1], [0, 1, −1]] have the positive null vector (1, 1, 1) (an LP finds it), so the fail-safe
+    verdict is kept, while losing drive 3 would leave (1, 0, 1) with a zero (not kept).  Catches the verdict read
+    for the wrong drive."""
+    A = [[1, 0, -1, -1], [0, 1, -1, 0]]
+    assert _positive_null_vector(np.array(A, dtype=float)[:, :3]) is not None
+    assert _positive_null_vector(np.array(A, dtype=float)[:, [0, 1, 3]]) is None
+    t = Trajectory(((0.0, 0.0),) * 3, move_time=0.002, dwell=0.001)
+    s = simulate(A, "redundant", t, samples=3, lose_drive=(4, 0.002))
+    assert s.failsafe_backlash_control is True and s.senses_after == (1.0, 1.0, 1.0, 0.0)
+
+
+def test_the_default_sample_count_and_the_parameters_are_passed_on():
+    """simulate, compare and simulate_spec sample 1000 equal times by default (with the arrival at the goal: 1001
+    here), and pass samples, parameters and progress on: 3 samples give 3 times (0, 3 and 6 ms; the arrival is one), the backlash 2 mrad at the arm
+    is 4 and 6 mrad at the train's motors, progress is told each controller's end.  Catches a default of 1001
+    and an argument not passed on."""
+    p = Parameters(backlash=2e-3)
+    assert len(simulate(TRAIN_A, "redundant", STILL).response.times) == 1001
+    assert [len(s.response.times) for s in compare(TRAIN_A, STILL).simulations] == [1001, 1001]
+    spec = spec_from_text(TWO_REDUCTIONS)
+    assert len(simulate_spec(spec, STILL, controllers=("redundant",)).simulations[0].response.times) == 1001
+    c = compare(TRAIN_A, STILL, parameters=p, samples=3, lose_drive=(1, 0.004))
+    assert c.parameters is p and [len(s.response.times) for s in c.simulations] == [3, 3]
+    np.testing.assert_allclose(c.simulations[1].model.backlash, [4e-3, 6e-3])
+    assert c.simulations[1].lost_drive == (1, 0.004)
+    seen = []
+    c = simulate_spec(spec, STILL, parameters=p, samples=3, progress=lambda name, t: seen.append((name, t)))
+    assert seen == [("conventional", 0.006), ("redundant", 0.006)] and c.parameters is p
+    assert [len(s.response.times) for s in c.simulations] == [3, 3]
+    np.testing.assert_allclose(c.simulations[1].model.backlash, [12e-3, 4e-3])
+
+
+def test_a_dynamics_arm_is_compiled_for_the_plant():
+    """An Arm (the dynamics stage's) given to simulate is compiled to its equations: the plant's M at rest is the
+    default 2R's by hand, M₂₂ = I₂ + m₂c₂² = 1/48.  Catches the arm dropped for another."""
+    s = simulate([[1, -1, 0], [0, 1, -1]], "redundant", Trajectory(((0.1, 0.2),) * 3, move_time=0.002, dwell=0.001),
+                 arm=default_arm(2), samples=3)
+    assert s.model.arm.mass_matrix([0.1, 0.2])[1, 1] == pytest.approx(1 / 48)
+
+
+def test_a_urdf_arm_takes_no_joint_inertia():
+    """The spatial arm read from URDF has no joint-side inertia to set: refused with the spec's name."""
+    from synthesis.spec import load_spec
+
+    path = Path(__file__).parents[1] / "examples" / "spatial-arm-urdf.toml"
+    with pytest.raises(InputError, match=f"^{re.escape(str(load_spec(path).source))}: a URDF arm takes no "
+                                         "joint_inertia$"):
+        spec_arm(load_spec(path), joint_inertia=[0.01, 0.01, 0.01])
+
+
+def test_a_line_without_impacts_and_ratios_on_two_joints():
+    """A line that was never struck reports 0 as its largest impact (none, not a default of its own); with both
+    joints' conventional lines unloaded the text gives both ratios, comma-separated.  Catches another default
+    and another separator."""
+    s = _hand_simulation(lost_drive=None, senses=())
+    s = Simulation(s.controller, s.model, Response(s.response.times, s.response.states, s.response.losses,
+                                                  ((0.1,), ()), ((0.5,), ()), 1), s.tracking_error, s.line_torques,
+                   s.end_positions)
+    assert [line["max_impact_velocity"] for line in s.to_dict()["lines"]] == [0.5, 0.0]
+    t = Trajectory(((0.0, 0.0), (0.1, 0.2)), move_time=0.5, dwell=0.25)
+    model = line_model([[1, 0], [0, 1]], two_dof_body(), Parameters(backlash=1e-3))
+    lost = Response(np.zeros(5), np.zeros((8, 5)), ((0.1,), (0.2,)), ((), ()), ((), ()), 1)
+    conventional = Simulation("conventional", model, lost, np.zeros((2, 5)), np.zeros((2, 5)),
+                              np.array([[0.1, 0.2], [0.1004, 0.2002]]))
+    redundant = Simulation("redundant", model, lost, np.zeros((2, 5)), np.zeros((2, 5)),
+                           np.array([[0.1, 0.2], [0.1001, 0.2001]]))
+    c = Comparison(sympy.eye(2), Parameters(backlash=1e-3), t, (conventional, redundant))
+    assert c.to_text().endswith("where the conventional drive lost contact: joint 1: 4.0, joint 2: 2.0\n")
+
+
 # --- plot -----------------------------------------------------------------------------------------
 
 def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_outside():
@@ -1458,15 +1536,17 @@ def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_o
 
 
 def test_a_run_starts_holding_the_arms_load():
-    """A body under a constant load h = 0.4 N·m held still: the start carries it, so at t = 0 the line torques at
-    the arm are r_j ξ_j of the least-bias ξ with Aξ = h (by hand, A = [[−2, 3]] after the senses: ξ₁ at its
-    preload 0.25, ξ₂ = (0.4 + 0.5)/3, so 0.5 and 0.9 N·m), and the arm does not move (θ within 1e-6 rad).
-    Catches a start that holds −h or nothing."""
+    """A body under a constant load h = 0.4 N·m held still, preload 0.8 N·m: the start carries the load, so at t = 0
+    the line torques at the arm are r_j ξ_j of the least-bias ξ with Aξ = h (by hand below), the lines are the
+    parameters' (b = 2 mrad at the arm: r b), and the arm does not move (θ within 1e-6 rad).  Catches a start
+    that holds −h or nothing, and the parameters not given to the controller or to the lines."""
     body = NumericArm(1, lambda q: np.array([[0.05]]), lambda q, qd: np.array([0.4]))
-    s = simulate(TRAIN_A, "redundant", STILL, arm=body, samples=4)
+    s = simulate(TRAIN_A, "redundant", STILL, arm=body, samples=4, parameters=Parameters(preload=0.8, backlash=2e-3))
     A = np.array(s.structure_matrix.tolist(), dtype=float)
     assert A.tolist() == [[-2.0, 3.0]]
-    np.testing.assert_allclose(s.line_torques[:, 0], [0.5, 0.9], rtol=1e-9)
+    # ξ₁ at its preload 0.8/2, ξ₂ = (0.4 + 2·0.4)/3: 0.8 and 1.2 N·m at the arm
+    np.testing.assert_allclose(s.line_torques[:, 0], [0.8, 1.2], rtol=1e-9)
+    np.testing.assert_allclose(s.model.backlash, [4e-3, 6e-3])
     assert np.abs(s.response.states[0]).max() < 1e-6
 
 
