@@ -1503,10 +1503,11 @@ def test_a_line_without_impacts_and_ratios_on_two_joints():
 
 def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_outside():
     """Two hand simulations: the top axes (log scale) carry one curve per controller, max_j |e_j| at each sample;
-    the bottom axes one curve per line, f_j at the arm, and the zero line; the legends sit right of the axes
-    (their left edge beyond x = 1 in axes coordinates) so they cover no curve; θ_d is a mathtext subscript.
-    Catches the error's max taken over time instead of the joints, a line or a label missing, a legend inside
-    the axes, and a linear error scale."""
+    the bottom axes one curve per line, f_j at the arm against time, and a thin black zero line; the legends sit
+    right of the axes, top-aligned with them, so they cover no curve, and inside the figure, so nothing is cut;
+    θ_d is a mathtext subscript.  Catches the error's max taken over time instead of the joints, a curve against
+    its sample index, a line or a label missing, a legend inside the axes or pushed off the figure (no
+    constrained layout, or anchored further out), and a linear error scale."""
     import matplotlib
 
     from synthesis.simulate.plot import plot_simulations
@@ -1522,14 +1523,23 @@ def test_the_figure_draws_the_largest_error_and_each_lines_torque_with_legends_o
     assert [ln.get_label() for ln in curves] == ["redundant, line 1", "redundant, line 2", "conventional, line 1",
                                                  "conventional, line 2"]
     np.testing.assert_allclose(curves[1].get_ydata(), a.line_torques[1])
+    np.testing.assert_allclose(curves[1].get_xdata(), a.response.times)
     zero = [ln for ln in bottom.get_lines() if ln.get_label().startswith("_")]
     assert len(zero) == 1 and list(zero[0].get_ydata()) == [0.0, 0.0]
+    # the zero line is a thin black reference, thinner than the curves
+    assert matplotlib.colors.to_rgb(zero[0].get_color()) == (0.0, 0.0, 0.0)
+    assert zero[0].get_linewidth() < min(ln.get_linewidth() for ln in curves)
     assert top.get_ylabel() == r"max $|\theta_d - \theta|$ (rad)" and bottom.get_xlabel() == r"$t$ (s)"
     assert bottom.get_ylabel() == r"line torque at the arm (N$\cdot$m)"
     fig.canvas.draw()
+    canvas = fig.bbox
     for ax in (top, bottom):
-        box = ax.get_legend().get_window_extent().transformed(ax.transAxes.inverted())
-        assert box.x0 > 1.0 and box.y1 <= 1.0 + 1e-6
+        extent = ax.get_legend().get_window_extent()
+        box = extent.transformed(ax.transAxes.inverted())
+        # beside the axes, its top left corner at the axes' top right (within 5 % of their size: the frame's pad)
+        assert 1.0 < box.x0 < 1.05 and box.y1 == pytest.approx(1.0, abs=0.05)
+        # and inside the figure: not cut at its edge
+        assert canvas.x0 <= extent.x0 and extent.x1 <= canvas.x1 and canvas.y0 <= extent.y0 and extent.y1 <= canvas.y1
     assert bottom.get_legend().get_texts()[0].get_fontsize() < top.get_legend().get_texts()[0].get_fontsize()
     assert top.get_shared_x_axes().joined(top, bottom)
     matplotlib.pyplot.close(fig)
