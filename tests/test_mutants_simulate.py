@@ -1280,6 +1280,15 @@ def test_simulate_a_lost_drive_and_the_conventional_controller():
     assert per_mesh.per_mesh and per_mesh.model.train is train
 
 
+def test_the_conventional_controller_uses_the_parameters_gains():
+    """A fast move (2 ms) leaves a tracking error from the lines' compliance; the feedback acts on it, so with
+    kp = kd = 0 the conventional run ends elsewhere than with the default gains (by more than 1e-9 rad).
+    Catches the conventional controller built with the default gains whatever the parameters say."""
+    runs = [simulate(TRAIN_A, "conventional", THERE_AND_BACK, samples=3, parameters=p).response.states[0]
+            for p in (Parameters(), Parameters(kp=0.0, kd=0.0))]
+    assert np.abs(runs[0] - runs[1]).max() > 1e-9
+
+
 def test_simulate_on_the_default_2r_arm_measures_the_tip():
     """n = 2 without an arm: the default 2R arm (l = 0.3, 0.25 m); the tip's end positions are its forward
     kinematics at the end positions (by hand), their spread the tip repeatability.  Catches the tip left out or
