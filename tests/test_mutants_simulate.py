@@ -1450,15 +1450,20 @@ def test_the_fail_safe_verdict_is_the_lost_drives_own():
 
 
 def test_the_default_sample_count_and_the_parameters_are_passed_on():
-    """simulate, compare and simulate_spec sample 1000 equal times by default (with the arrival at the goal: 1001
-    here), and pass samples, parameters and progress on: 3 samples give 3 times (0, 3 and 6 ms; the arrival is one), the backlash 2 mrad at the arm
+    """simulate, compare and simulate_spec sample 1000 equal times by default, and the arrival at the goal (3 ms,
+    not on that grid; 1001 equal times would put it on theirs), and pass samples, parameters and progress on: 3 samples give 3 times (0, 3 and 6 ms; the arrival is one), the backlash 2 mrad at the arm
     is 4 and 6 mrad at the train's motors, progress is told each controller's end.  Catches a default of 1001
     and an argument not passed on."""
     p = Parameters(backlash=2e-3)
-    assert len(simulate(TRAIN_A, "redundant", STILL).response.times) == 1001
-    assert [len(s.response.times) for s in compare(TRAIN_A, STILL).simulations] == [1001, 1001]
+    grid = np.union1d(np.linspace(0.0, 0.006, 1000), [0.003])
+
+    def default_grid(times):
+        return len(times) == 1001 and np.allclose(times, grid, rtol=0, atol=1e-15)
+
+    assert default_grid(simulate(TRAIN_A, "redundant", STILL).response.times)
+    assert all(default_grid(s.response.times) for s in compare(TRAIN_A, STILL).simulations)
     spec = spec_from_text(TWO_REDUCTIONS)
-    assert len(simulate_spec(spec, STILL, controllers=("redundant",)).simulations[0].response.times) == 1001
+    assert default_grid(simulate_spec(spec, STILL, controllers=("redundant",)).simulations[0].response.times)
     c = compare(TRAIN_A, STILL, parameters=p, samples=3, lose_drive=(1, 0.004))
     assert c.parameters is p and [len(s.response.times) for s in c.simulations] == [3, 3]
     np.testing.assert_allclose(c.simulations[1].model.backlash, [4e-3, 6e-3])
