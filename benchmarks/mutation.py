@@ -85,6 +85,16 @@ SELECTIONS: dict[str, list[str]] = {
         "test_natural_order_reads_back_and_each_product_is_sorted", "test_sums_of_monomials_keep_sympys_term_order",
         "test_products_of_symbols_print_as_sympys_unevaluated_products")]],
     "enumeration": ["tests/test_enumeration.py", "tests/test_patterns.py", "tests/test_properties_counting.py"],
+    # simulate/*: one file at a time, the non-slow tests (short horizons, one-DOF trains)
+    "simulate/plant": ["tests/test_mutants_simulate.py", "tests/test_simulate.py", *[f"tests/test_audit_survivors.py::{t}" for t in (
+        "test_line_model_reflects_damping_by_ratio_squared", "test_line_model_equals_mesh_model_on_one_mesh_lines")]],
+    "simulate/control": ["tests/test_mutants_simulate.py", "tests/test_simulate.py", "tests/test_properties_allocation.py"],
+    "simulate/meshes": ["tests/test_mutants_simulate.py", "tests/test_simulate.py",
+                        "tests/test_audit_survivors.py::test_line_model_equals_mesh_model_on_one_mesh_lines"],
+    "simulate/trajectory": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
+    "simulate/integrate": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
+    "simulate/simulation": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
+    "simulate/plot": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
     # catalog: entries of 1- and 2-DOF patterns (and eight 3-DOF ones), no catalog build; test_catalog.py's
     # fast tests build the 2-DOF catalog with its PDF for every mutant, its 3- and 4-DOF checks are slow.
@@ -262,7 +272,7 @@ def run_module(module: str, *, max_children: int, equivalent: dict[str, str], pr
     # the commit the scratch copy starts from (plus any uncommitted edits)
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     names = [] if previous is None else rerun_names(module, previous)
-    with tempfile.TemporaryDirectory(prefix=f"mutation-{module}-") as tmp:
+    with tempfile.TemporaryDirectory(prefix=f"mutation-{module.replace('/', '-')}-") as tmp:
         work = Path(tmp)
         scratch_copy(work)
         with open(work / "tests" / "conftest.py", "a") as conftest:
