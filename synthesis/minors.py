@@ -194,7 +194,9 @@ class MinorForm:
     ----------
     planes : tuple of NamedPlane
         For k = n + 1 one per omitted pair (i, j), lexicographically; for
-        k > n + 1 one per spanning set S that spans a hyperplane.
+        k > n + 1 one per hyperplane, that is per spanning set (the drives
+        whose columns lie in it), with the normal of least degree among the
+        sets of n − 1 of those columns.
     maximal : tuple of sympy.Expr
         |A_j| for k = n + 1 (by name), else empty.
     minors : dict
@@ -316,24 +318,24 @@ def minor_form(A, *, gens: tuple | None = None) -> MinorForm:
     maximal = ()
     if k == n + 1:
         maximal = tuple(namer.name(det(rows, tuple(c for c in range(k) if c != j)), f"D{j + 1}") for j in range(k))
-    planes, seen = [], []
+    planes, found = [], {}
     order = sorted(itertools.combinations(range(k), n - 1), key=lambda S: [j for j in range(k) if j not in S])
     for S in order:
         out = tuple(j for j in range(k) if j not in S)
         minors = [det(rows[:r] + rows[r + 1:], S) for r in range(n)]  # c_r = (−1)^r |A^r_S| (Eq. 22)
         if not any(minors):
             continue
-        if k > n + 1:
-            cof = [(-1) ** r * m for r, m in enumerate(minors)]
-            if any(_parallel(cof, other) for other in seen):
-                continue
-            seen.append(cof)
         # c·A_j = ± |A_(S ∪ j)|: det[A_S | A_j] expanded along its last column (Eq. 23–24)
         spanned = {j: det(rows, tuple(sorted(S + (j,)))) for j in out}
+        spanning = tuple(j + 1 for j in range(k) if j in S or not spanned[j])
+        if k == n + 1:  # one plane per omitted pair (Eq. 22), even when two coincide
+            found[S] = [(S, out, minors, spanned, spanning)]
+        else:  # one plane per spanning set: the columns in a plane decide it, whichever n − 1 of them S are
+            found.setdefault(spanning, []).append((S, out, minors, spanned, spanning))
+    for S, out, minors, spanned, spanning in (min(same, key=_normal_degree) for same in found.values()):
         label = _index(out, k) if k == n + 1 else _index(S, k)
         normal = tuple(namer.name(m, f"M{r + 1}_{label}") * (-1) ** r for r, m in enumerate(minors))
         coefficients = tuple(_coefficient(namer, spanned[j], S, j, n, k) for j in out)
-        spanning = tuple(j + 1 for j in range(k) if j in S or not spanned[j])
         planes.append(NamedPlane(spanning, tuple(j + 1 for j in out), normal, coefficients))
     return MinorForm(tuple(planes), maximal, dict(namer.minors), dict(namer.signs), ring)
 
@@ -394,12 +396,10 @@ def _det(rows: tuple, columns: tuple[_Column, ...]):
     return total
 
 
-def _parallel(a: list, b: list) -> bool:
-    """Whether two normals differ by a non-zero number only (the same inequality, scaled)."""
-    fa, fb = next(c for c in a if c), next(c for c in b if c)
-    if any(bool(x) != bool(y) for x, y in zip(a, b)) or (hasattr(fa, "LC") and fa * fb.LC != fb * fa.LC):
-        return False
-    return all(x * fb == y * fa for x, y in zip(a, b))
+def _normal_degree(candidate: tuple) -> int:
+    """The total degree of a candidate plane's minors: of the parallel normals of one spanning set the
+    least is kept (x·(x, −1) and (x, −1) are one plane; the second vanishes nowhere the plane exists)."""
+    return sum(max(map(sum, m.monoms())) for m in candidate[2] if m and hasattr(m, "monoms"))
 
 
 def _coefficient(namer: _Namer, minor, S: tuple, j: int, n: int, k: int) -> sympy.Expr:

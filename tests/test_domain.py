@@ -16,6 +16,7 @@ from random_matrices import rational_matrix
 from synthesis import InputError
 from synthesis.boundary import closed_form
 from synthesis.domain import limit_symbols, torque_domain
+from synthesis.minors import minor_form
 from synthesis.statics import null_vector
 
 EQ17 = sympy.Matrix([[R(1024, 25), R(-1024, 25), 0], [R(128, 25), 0, -24]])
@@ -459,3 +460,7 @@ def test_no_two_facets_are_parallel_and_every_spanning_set_has_one(n, extra, sym
     for p, q in itertools.combinations(closed, 2):
         assert not _parallel_normals(p, q)
     assert len(closed) == len(planes) and all(sum(_parallel_normals(c, p) for p in planes) == 1 for c in closed)
+    if k > n + 1:  # and the catalog's form by named minors (for k = n + 1 it keeps one plane per omitted pair)
+        form = minor_form(A)
+        named = [[form.expand(x) for x in p.normal] for p in form.planes]
+        assert len(named) == len(planes) and all(sum(_parallel_normals(c, p) for p in planes) == 1 for c in named)

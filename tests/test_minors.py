@@ -180,12 +180,36 @@ def test_k_equal_n_plus_1_keeps_one_plane_per_omitted_pair_even_when_two_coincid
     assert [p.omitted for p in f.planes] == [(1, 2), (1, 3), (2, 3)]
 
 
-def test_normals_parallel_by_a_symbol_are_different_planes_for_k_above_n_plus_1():
-    # c = (x, −1) for column 1 = (1, x) and c = (x², −x) = x·(x, −1) for column 2 = (x, x²): they differ by
-    # the factor x, not by a number, so both are kept
+def test_normals_parallel_by_a_symbol_are_one_plane_for_k_above_n_plus_1():
+    """Column 2 = x·column 1, so S = {2} and S = {1} span one line: its normals x·(x, −1) and (x, −1) are
+    one plane pair of D̂ (both bounds scale by x), kept once with both columns spanning it and the normal
+    of least degree, the one that does not vanish at x = 0 (the earlier code listed both, as two facets)."""
     x = sympy.Symbol("x", positive=True)
     f = minor_form(sympy.Matrix([[1, x, 1, 0], [x, x**2, 0, 1]]))
-    assert [p.normal for p in f.planes] == [(1, 0), (0, -1), (x**2, -x), (x, -1)]
+    assert [p.normal for p in f.planes] == [(1, 0), (0, -1), (x, -1)]
+    assert [p.spanning for p in f.planes] == [(4,), (3,), (1, 2)]
+    # the bounds are those of (x, −1)·τ over the drives 2, 3, 4 of S = {1}: c·A = (0, 0, x, −1) by hand
+    assert [f.expand(c) for c in f.planes[2].coefficients] == [0, x, -1]
+
+
+def test_a_catalog_entry_of_five_drives_lists_each_facet_once():
+    """g3s2-13 (3 DOF, 5 drives): the spanning sets of its facets are distinct, and no two normals are
+    parallel (every 2 × 2 minor of [c c'] vanishing) — it listed τ3 and ρ_{2,1}·τ3 as two facets, both
+    spanned by drives 2, 3, 5.  The count equals domain.hyperplanes' at random stage ratios."""
+    from synthesis.catalog import catalog_entry
+    from synthesis.domain import hyperplanes
+    from synthesis.patterns import admissible_patterns
+
+    e = catalog_entry(next(p for p in admissible_patterns(3, 5) if p.name == "g3s2-13"))["data"]
+    spans = [tuple(b["spanning"]) for b in e["boundary"]]
+    assert len(spans) == len(set(spans))
+    defs = {sympy.Symbol(k): sympy.sympify(v) for k, v in e["definitions"].items()}
+    normals = [[sympy.sympify(c).xreplace(defs) for c in b["normal"]] for b in e["boundary"]]
+    for a, b in itertools.combinations(normals, 2):
+        assert any(sympy.expand(a[r] * b[s] - a[s] * b[r]) != 0 for r in range(3) for s in range(r + 1, 3))
+    A = sympy.Matrix([[sympy.sympify(c) for c in row] for row in e["structure_matrix_ratios"]])
+    ratios = {s: v for s, v in zip(sorted(A.free_symbols, key=str), (2, 3, 5, 7, 11, 13))}
+    assert len(hyperplanes(A.xreplace(ratios))) == len(normals)
 
 
 def test_the_cofactor_names_of_a_generic_3_by_4():
