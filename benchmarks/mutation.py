@@ -64,7 +64,7 @@ SELECTIONS: dict[str, list[str]] = {
     "sizing": ["tests/test_sizing.py"],
     "exact": ["tests/test_exact.py", "tests/test_statics.py", "tests/test_sizing.py", "tests/test_analysis.py"],
     "analysis": ["tests/test_analysis.py", "tests/test_statics.py"],
-    "minors": ["tests/test_minors.py", *SLOW_MINORS[:2]],
+    "minors": ["tests/test_minors.py", "tests/test_mutants_minors.py", *SLOW_MINORS[:2]],
     "failsafe": ["tests/test_statics_failsafe.py"],
     "patterns": ["tests/test_patterns.py", "tests/test_patterns_contract.py"],
     "effector": ["tests/test_effector.py", "tests/test_effector_by_hand.py", "tests/test_cli_dynamics.py"],
