@@ -83,6 +83,10 @@ SELECTIONS: dict[str, list[str]] = {
         "test_natural_order_reads_back_and_each_product_is_sorted", "test_sums_of_monomials_keep_sympys_term_order",
         "test_products_of_symbols_print_as_sympys_unevaluated_products")]],
     "enumeration": ["tests/test_enumeration.py", "tests/test_patterns.py", "tests/test_properties_counting.py"],
+    # design/*: the fast tests only; test_design.py's module fixtures run the whole design search (4 s a mutant).
+    "design/optimum": ["tests/test_mutants_design.py", "tests/test_audit_survivors.py::test_float_ratings_k_n_plus_2_issue_case",
+                       "tests/test_audit_survivors.py::test_float_ratings_k_n_plus_2_random",
+                       "tests/test_design.py::test_the_end_effector_optimum_matches_a_brute_force_grid"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
