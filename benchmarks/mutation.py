@@ -256,7 +256,7 @@ def run_module(module: str, *, max_children: int, equivalent: dict[str, str], pr
     # the commit the scratch copy starts from (plus any uncommitted edits)
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     names = [] if previous is None else rerun_names(module, previous)
-    with tempfile.TemporaryDirectory(prefix=f"mutation-{module}-") as tmp:
+    with tempfile.TemporaryDirectory(prefix=f"mutation-{module.replace('/', '-')}-") as tmp:
         work = Path(tmp)
         scratch_copy(work)
         with open(work / "tests" / "conftest.py", "a") as conftest:
