@@ -83,10 +83,14 @@ SELECTIONS: dict[str, list[str]] = {
         "test_natural_order_reads_back_and_each_product_is_sorted", "test_sums_of_monomials_keep_sympys_term_order",
         "test_products_of_symbols_print_as_sympys_unevaluated_products")]],
     "enumeration": ["tests/test_enumeration.py", "tests/test_patterns.py", "tests/test_properties_counting.py"],
-    # design/*: the fast tests only; test_design.py's module fixtures run the whole design search (4 s a mutant).
+    # design/*: the fast tests only; test_design.py's module fixtures run the whole design search (4 s a mutant),
+    # and rank's searches (test_mutants_design_rank.py) reach optimum through the same functions the others test.
     "design/optimum": ["tests/test_mutants_design.py", "tests/test_audit_survivors.py::test_float_ratings_k_n_plus_2_issue_case",
                        "tests/test_audit_survivors.py::test_float_ratings_k_n_plus_2_random",
                        "tests/test_design.py::test_the_end_effector_optimum_matches_a_brute_force_grid"],
+    "design/rank": ["tests/test_mutants_design_rank.py",
+                    "tests/test_design.py::test_the_exact_senses_confirmed_are_the_least_of_every_choice"],
+    "design/requirement": ["tests/test_mutants_design.py", "tests/test_design_gears.py::test_bad_gear_keys_are_one_line"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]

@@ -140,12 +140,17 @@ def test_every_sense_value_is_its_corner_lp(objective):
         assert (x is None and value == math.inf) or value == pytest.approx(reduce(x, objective), rel=1e-6)
 
 
+K4 = [[[1.0, -2.0, 1.0, 0.5], [1.0, 0.5, -1.0, -1.5]], [[1.2, -1.2, -2.5, 0.7], [-2.0, 2.3, -1.0, -0.6]]]
+
+
 @pytest.mark.parametrize("objective", ["total", "max"])
-def test_float_ratings_for_k_above_n_plus_1_reach_the_least_over_every_sense(objective):
+@pytest.mark.parametrize("rows", K4)
+def test_float_ratings_for_k_above_n_plus_1_reach_the_least_over_every_sense(objective, rows):
     """k = 4, n = 2: the ratings' objective is the least over every sense of the corner LP, and the ratings
     carry every corner in some sense (the LP's own feasibility).  Catches the argmin replaced and the
-    max objective's programme (HiGHS with the bound t) mutated."""
-    A = np.array([[1.0, -2.0, 1.0, 0.5], [1.0, 0.5, -1.0, -1.5]])
+    max objective's programme (HiGHS with the bound t) mutated: for the second A the least max is 25, while
+    min Σξ̂ + max ξ̂ (a tie-break weight of 1 instead of 1e-6) gives a largest rating of 32.6."""
+    A = np.array(rows)
     box = [10.0, 5.0]
     got = float_ratings(A, np.array(box), objective)
     assert reduce(got, objective) == pytest.approx(best_over_senses(A, box, objective), rel=1e-6)
@@ -156,14 +161,47 @@ def test_float_ratings_for_k_above_n_plus_1_reach_the_least_over_every_sense(obj
     assert corners_held
 
 
-def test_float_ratings_beyond_the_enumeration_use_highs():
+@pytest.mark.parametrize("scale", [1.0, 0.05])
+def test_float_ratings_beyond_the_enumeration_use_highs(scale):
     """n = 3, k = 5: 25 facet-side rows give C(25, 5) > 5000 vertex candidates, so HiGHS solves each sense;
-    the least total must still be the corner LP's.  Catches the HiGHS programme's rows or bounds mutated."""
-    rng = np.random.default_rng(7)
+    the least total (and the least max) must still be the corner LP's, for a box whose ratings are all below 1
+    too.  Catches the HiGHS programme's rows mutated, its bounds ξ̂ ≥ 0 raised to ξ̂ ≥ 1, and the total
+    solved as the max (for this A the least-total ratings' largest, 6.00, exceeds the least max, 4.57)."""
+    rng = np.random.default_rng(5)
     A = rng.uniform(0.5, 3, (3, 5)) * rng.choice([-1.0, 1.0], (3, 5))
-    box = [8.0, 5.0, 3.0]
-    got = float_ratings(A, np.array(box))
-    assert float(np.sum(got)) == pytest.approx(best_over_senses(A, box), rel=1e-6)
+    box = [8.0 * scale, 5.0 * scale, 3.0 * scale]
+    total = float_ratings(A, np.array(box))
+    assert float(np.sum(total)) == pytest.approx(best_over_senses(A, box), rel=1e-6)
+    least_max = float(np.max(float_ratings(A, np.array(box), "max")))
+    assert least_max == pytest.approx(best_over_senses(A, box, "max"), rel=1e-6)
+    assert float(np.max(total)) > least_max * (1 + 1e-3)
+
+
+def test_a_zero_column_with_k_above_n_plus_1_is_left_idle():
+    """n = 2, k = 4 with drive 3 a zero column: its facet normal c ⊥ 0 is zero, a side with b = 0 that nothing
+    needs to push; the other three drives hold the box as the corner LP says, drive 3 rated 0.  Catches a
+    side with b = 0 taken as unreachable (inf)."""
+    A = np.array([[1.0, -1.0, 0.0, 2.0], [1.0, 2.0, 0.0, -1.0]])
+    got = float_ratings(A, np.array([10.0, 5.0]))
+    assert float(np.sum(got)) == pytest.approx(best_over_senses(A, [10.0, 5.0]), rel=1e-7) and got[2] == pytest.approx(0)
+    assert np.isfinite(best_over_senses(A, [10.0, 5.0]))
+
+
+def test_the_default_objective_of_sense_values_is_the_total():
+    """sense_values(A, box) without an objective lists each sense's least total (corner LP), not its least max."""
+    A = np.array(K4[1])
+    for value, s in zip(sense_values(A, np.array([10.0, 5.0])), itertools.product((1.0, -1.0), repeat=3)):
+        x = corner_lp(A * np.array((1.0,) + s), [10.0, 5.0])
+        assert (x is None and value == math.inf) or value == pytest.approx(float(np.sum(x)), rel=1e-7)
+
+
+def test_a_large_box_keeps_its_optimal_vertex():
+    """Box (2e6, 1e6) on an A of awkward decimals: the vertex test's tolerance grows with b (1e-9 (1 + |b|)), so
+    the rounding of a tight row (~1e-10 of b) does not reject the optimal vertex; the least total is the
+    corner LP's.  Catches a tolerance that shrinks with b (every vertex rejected: inf, or a worse one)."""
+    A = np.array([[1.37, -2.113, 0.731, 0.577], [0.913, 0.619, -1.417, -1.733]])
+    box = [2e6, 1e6]
+    assert float(np.sum(float_ratings(A, np.array(box)))) == pytest.approx(best_over_senses(A, box), rel=1e-7)
 
 
 def test_an_infeasible_sense_everywhere_gives_inf():
@@ -174,6 +212,19 @@ def test_an_infeasible_sense_everywhere_gives_inf():
     assert best_over_senses(A, [10.0]) == math.inf
     assert np.isinf(float_ratings(A, np.array([10.0]))).all()
     assert np.isinf(sense_values(A, np.array([10.0]))).all()
+
+
+def test_a_memo_along_a_random_walk_gives_each_step_its_least_total():
+    """The Nelder–Mead search's pattern: A drifts by a few per cent a step, the memo kept; each step's least total
+    is the corner LP's.  A memoised basis still primal feasible but no longer optimal must be refused by its
+    certificate Bᵀy = 1, y ≥ 0.  Catches the certificate solved for B y = 1 (no transpose)."""
+    rng = np.random.default_rng(5)
+    A, box, memo = rng.uniform(0.3, 3, (2, 4)) * rng.choice([-1.0, 1.0], (2, 4)), [10.0, 5.0], {}
+    for _ in range(25):
+        A = A * np.exp(rng.normal(0, 0.15, A.shape))
+        got = float(np.sum(float_ratings(A, np.array(box), memo=memo)))
+        want = best_over_senses(A, box)
+        assert got == pytest.approx(want, rel=1e-7) or (math.isinf(got) and math.isinf(want))
 
 
 @pytest.mark.parametrize("seed", range(2))
@@ -338,172 +389,6 @@ def test_the_optimum_keeps_every_ratio_within_the_stages_reach():
     assert 0.5 - 1e-3 <= A[1, 0] / A[0, 0] <= 2 + 1e-3
 
 
-# --- rank: exact designs, ranking, Pareto front ------------------------------------------------------
-
-ONE_JOINT = dict(box="[10]", speed="[2]", max_speed="20", head="dof = 1", stages=2)
-
-
-@pytest.fixture(scope="module")
-def one_joint():
-    """search_designs for one joint and two drives (g2-1): four exact designs in 0.2 s."""
-    from synthesis.design.rank import search_designs
-    return search_designs(requirement(**ONE_JOINT))
-
-
-def spec_matrix(design):
-    from synthesis.spec import spec_from_text
-    return spec_from_text(design.spec).numeric_structure_matrix()
-
-
-def test_one_joint_designs_have_the_hand_ratings_of_their_specs(one_joint):
-    """Each design re-read from its spec: A = [a1, a2] (the spec module), ratings T/|a_j| with T = 10 (module
-    docstring, exact), motor speeds |a_j| W ≤ V, gears and largest gear from the spec's teeth, no actuator on a
-    moving link (both on axis 1), two non-zeros, and no backlash control once a drive of two is lost (Sec. 7:
-    one drive left).  Catches a rating or speed from the continuous optimum instead of the train, the wrong
-    teeth counted, and the fail-safe class inverted."""
-    from sympy import Abs, Integer
-    from synthesis.spec import spec_from_text
-    designs, rejected = one_joint
-    assert designs and not rejected
-    for d in designs:
-        A = spec_matrix(d)
-        assert A == d.structure_matrix
-        assert d.actuator_limits == tuple(Integer(10) / Abs(A[0, j]) for j in range(2))
-        assert d.total == sum(d.actuator_limits) and d.largest == max(d.actuator_limits)
-        assert d.motor_speeds == tuple(2 * Abs(A[0, j]) for j in range(2)) and max(d.motor_speeds) <= 20
-        teeth = spec_from_text(d.spec).teeth
-        assert (d.gears, d.largest_gear) == (len(teeth), max(teeth.values()))
-        assert (d.moving_actuators, d.nonzeros, d.failsafe) == (0, 2, False)
-        # Eq. 17: the normalised A has the senses opposite, so the flipped drive is the one of A's own sign as drive 1
-        assert d.flipped == ((2,) if A[0, 0] * A[0, 1] > 0 else ())
-
-
-def test_the_ranking_follows_the_totals_then_the_gears(one_joint):
-    """Ranks 1, 2, … in the order of the exact totals (ties by gears); the Pareto marks by brute-force domination
-    over (total, gears, moving actuators).  Catches a reversed sort, ranks from 0 and the marks inverted."""
-    designs, _ = one_joint
-    keys = [(d.total, d.gears) for d in designs]
-    assert keys == sorted(keys) and [d.rank for d in designs] == list(range(1, len(designs) + 1))
-    trip = [(d.total, d.gears, d.moving_actuators) for d in designs]
-    for d, mine in zip(designs, trip):
-        assert d.pareto == (not any(all(o <= m for o, m in zip(other, mine)) and other != mine for other in trip))
-
-
-@pytest.mark.parametrize("objective", ["max", "wheels", "mass"])
-def test_other_objectives_rank_by_their_own_key(objective):
-    """--objective max ranks by the largest rating, wheels by the gear count then total, mass by the gearbox mass
-    then total (sorted here from each design's own numbers).  Catches every objective ranked by the total."""
-    from synthesis.design.rank import search_designs
-    designs, _ = search_designs(requirement(**ONE_JOINT), objective=objective)
-    key = {"max": lambda d: float(d.largest), "wheels": lambda d: (d.gears, float(d.total)),
-           "mass": lambda d: (d.gear_table.gearbox_mass, float(d.total))}[objective]
-    assert designs and [key(d) for d in designs] == sorted(key(d) for d in designs)
-    if objective == "max":  # the max objective's ratings are the least largest: T/|a_j| still (k = n + 1)
-        assert all(d.actuator_limits == tuple(10 / abs(spec_matrix(d)[0, j]) for j in range(2)) for d in designs)
-
-
-def test_bad_objective_and_jobs_are_input_errors():
-    """An unknown objective and --jobs 0 are InputErrors naming the choices / the option."""
-    from synthesis.design.rank import search_designs
-    from synthesis.io import InputError
-    with pytest.raises(InputError, match="total, max, mass, wheels.*'speed'"):
-        search_designs(requirement(**ONE_JOINT), objective="speed")
-    with pytest.raises(InputError, match="--jobs must be a positive integer, got 0"):
-        search_designs(requirement(**ONE_JOINT), jobs=0)
-
-
-def test_two_jobs_give_the_one_job_designs_and_count_progress(one_joint):
-    """The forked pool (jobs = 2) returns the same ranked designs as one process, and progress runs once per
-    pattern (one pattern here).  Catches results out of catalog order and a lost progress call."""
-    from synthesis.design.rank import search_designs
-    calls = []
-    designs, rejected = search_designs(requirement(**ONE_JOINT), jobs=2, progress=lambda: calls.append(1))
-    assert [(d.spec, d.rank, d.pareto) for d in designs] == [(d.spec, d.rank, d.pareto) for d in one_joint[0]]
-    assert rejected == one_joint[1] and calls == [1]
-    calls.clear()
-    search_designs(requirement(**ONE_JOINT), progress=lambda: calls.append(1))
-    assert calls == [1]
-
-
-def test_three_drives_on_one_joint_take_the_least_senses():
-    """n = 1, k = 3: per senses (drive 1 kept), each sense's drives must reach T (module docstring), so the least
-    total is min over the partitions of T / max_{+}|a| + T / max_{−}|a| (brute force here); the reported
-    flipped drives carry it (their ratings hold ±T).  Catches best_senses keeping a worse sense, or the flipped
-    drives numbered from 0."""
-    from synthesis.design.rank import search_designs
-    designs, _ = search_designs(requirement(box="[10]", speed="[1]", max_speed="20", head="dof = 1\ndrives = 3"))
-    assert designs
-    for d in designs:
-        a = [abs(x) for x in spec_matrix(d).row(0)]
-        least = min(10 / max(a[j] for j in plus) + 10 / max(a[j] for j in range(3) if j not in plus)
-                    for plus in ((0,), (0, 1), (0, 2)))
-        assert d.total == least
-        sign = [(-1 if j + 1 in d.flipped else 1) * (1 if spec_matrix(d)[0, j] > 0 else -1) for j in range(3)]
-        assert sum(a[j] * d.actuator_limits[j] for j in range(3) if sign[j] > 0) >= 10
-        assert sum(a[j] * d.actuator_limits[j] for j in range(3) if sign[j] < 0) >= 10
-
-
-def test_best_senses_refuses_a_matrix_no_sense_can_load():
-    """A = [[1, 0, 0]] (drives 2, 3 never turn): no sense keeps every drive unidirectional: InputError."""
-    import sympy
-    from synthesis.design.rank import best_senses
-    from synthesis.io import InputError
-    from synthesis.sizing import box_vertices
-    with pytest.raises(InputError, match="unidirectional|load"):
-        best_senses(sympy.Matrix([[1, 0, 0]]), box_vertices([10]), "total")
-
-
-@pytest.mark.parametrize("seed", range(3))
-def test_pareto_front_is_brute_force_domination(one_joint, seed):
-    """pareto_front on designs with random (total, gears, moving actuators): a design is marked exactly when no
-    other is no worse in all three and differs (brute force).  Catches strict and weak domination swapped."""
-    import dataclasses
-    import sympy
-    from synthesis.design.rank import pareto_front
-    rng = np.random.default_rng(seed)
-    base = one_joint[0][0]
-    designs = [dataclasses.replace(base, actuator_limits=(sympy.Integer(int(t)), sympy.Integer(0)), gears=int(g),
-                                   moving_actuators=int(m)) for t, g, m in rng.integers(0, 3, (8, 3))]
-    keys = [(int(d.total), d.gears, d.moving_actuators) for d in designs]
-    want = [not any(all(o <= m for o, m in zip(other, mine)) and other != mine for other in keys) for mine in keys]
-    assert pareto_front(designs) == want
-
-
-@pytest.mark.parametrize("extra, words", [
-    ("[gears]\nmax_gears = 2\n", "more than 2 gears"),
-    ("[motor]\nmax_torque = 1\n", "exceeds max_torque 1 N m"),
-])
-def test_a_pattern_without_a_design_says_why(extra, words):
-    """One joint, T = 10, W = 2, V = 20: a train needs more than 2 wheels (each drive its own reduction of ~10, one
-    stage at most 10 with teeth 10..100), and the least largest rating is T / |a| ≥ T W / V = 1, so max_torque 1 N m
-    leaves no margin once the speed margin δ is kept (|a| < V / W).  Both reject the pattern naming the limit.
-    Catches the limits ignored (a design returned)."""
-    from synthesis.design.rank import Rejection, design_pattern
-    (pattern,) = admissible_patterns(1, 2)
-    result = design_pattern(pattern, one_joint_requirement(extra))
-    assert isinstance(result, Rejection) and words in result.reason
-
-
-def test_a_torque_limit_above_the_least_largest_rating_keeps_designs():
-    """max_torque 1.1 N m lies above T W / ((1 − δ) V) ≈ 1.02: designs remain, each with largest rating ≤ 1.1.
-    Catches the torque comparison inverted."""
-    from synthesis.design.rank import design_pattern
-    (pattern,) = admissible_patterns(1, 2)
-    result = design_pattern(pattern, one_joint_requirement("[motor]\nmax_torque = 1.1\n"))
-    assert isinstance(result, list) and result and all(d.largest <= 1.1 for d in result)
-
-
-def one_joint_requirement(extra: str):
-    """ONE_JOINT with one extra key in its table (``[motor]\nkey = …`` or ``[gears]\nkey = …``)."""
-    table, line = extra.split("\n", 1)
-    text = ('dof = 1\n[requirements]\nbox = [10]\njoint_speed = [2]\n[motor]\nmax_speed = 20\n'
-            '[gears]\nteeth = "10..100"\nmax_stages = 2\n')
-    head = text.index(table) + len(table) + 1
-    if table == "[motor]":
-        head = text.index("\n", text.index("max_speed")) + 1
-    return requirement_from_text(text[:head] + line + text[head:])
-
-
 # --- requirement: each key read, each bad key named ------------------------------------------------
 
 FULL = ('dof = 2\ndrives = 4\n[requirements]\nbox = [80, 40.5]\njoint_speed = [2, 1.5]\n[motor]\nmax_speed = 120\n'
@@ -625,3 +510,80 @@ def test_read_requirement_names_a_missing_file(tmp_path):
         read_requirement(tmp_path / "nope.toml")
     (tmp_path / "r.toml").write_text(FULL)
     assert read_requirement(tmp_path / "r.toml") == requirement_from_text(FULL)
+
+
+# --- continuous_optimum: more patterns, the reach of the stages ---------------------------------------
+
+def test_g2s_1_optimum_against_a_grid_of_the_simplex():
+    """g2s-1 (columns [1, 2], [1, 2], [2, 2]), W = (2, 1), V = 60, box (100, 50): on the speed limits columns 1, 2 are
+    (V p_j / W1, ±V (1 − p_j) / W2) and column 3 is V / W2; a 39 × 39 grid (step 1/40) of (p1, p2) and both relative signs
+    (the ratings by float_ratings, checked against the LP above) bounds the optimum, which lies within 1 % of
+    the grid's best.  Catches the layout's rows shifted (g2s-1 read upside down is g3-2, another optimum) and
+    the free logits misplaced."""
+    r = requirement(speed="[2, 1]", max_speed="60", stages=3)
+    best = continuous_optimum(pattern_from_name("g2s-1"), r)
+    V, W, box = 60.0, (2.0, 1.0), np.array([100.0, 50.0])
+    grid = math.inf
+    ps = np.linspace(0, 1, 41)[1:-1]
+    for s1, s2 in itertools.product((1, -1), repeat=2):
+        for p1, p2 in itertools.product(ps, ps):
+            A = np.array([[V * p1 / W[0], V * p2 / W[0], 0], [s1 * V * (1 - p1) / W[1], s2 * V * (1 - p2) / W[1], V / W[1]]])
+            grid = min(grid, float(np.sum(float_ratings(A, box))))
+    assert best.value <= grid * (1 + 1e-6) and best.value == pytest.approx(grid, rel=1e-2)
+    assert best.value == pytest.approx(sum(best.ratings))
+    A = np.array(best.structure_matrix)
+    assert A[0, 2] == 0 and np.abs(A).T @ W == pytest.approx([V] * 3)
+
+
+def test_diagonal_pattern_with_two_drives_a_joint_by_hand():
+    """g2s2-3 (drives 1, 2 on joint 1, drives 3, 4 on joint 2; no free ratio): each joint is the one-joint case, so
+    on the speed limits |a| = V / W_i = (5, 5, 10, 10) for W = (2, 1), V = 10, and the least total is
+    2 T1 / 5 + 2 T2 / 10 = 4 + 1 = 5 for the box (10, 5) (module docstring).  Catches the rows of the layout
+    shifted and a k > n + 1 rater that does not reach the least total."""
+    r = requirement(box="[10, 5]", speed="[2, 1]", max_speed="10", head="dof = 2\ndrives = 4")
+    (pattern,) = [p for p in admissible_patterns(2, 4) if p.columns == ((1, 1), (1, 1), (2, 2), (2, 2))]
+    best = continuous_optimum(pattern, r)
+    assert np.abs(best.structure_matrix) == pytest.approx(np.array([[5.0, 5, 0, 0], [0, 0, 10, 10]]))
+    assert best.value == pytest.approx(5.0) and sum(best.ratings) == pytest.approx(5.0)
+
+
+def test_k_above_n_plus_1_optimum_ratings_are_the_least_total_at_its_matrix():
+    """g4-3 (k = 4): the optimum's ratings at its own A have the least total of the corner LP over every sense, and
+    its value is their sum.  Catches the search rating with another objective than the one asked."""
+    r = requirement(box="[10, 5]", speed="[1, 3]", max_speed="10", head="dof = 2\ndrives = 4")
+    (pattern,) = [p for p in admissible_patterns(2, 4) if p.columns == ((1, 2), (1, 1), (2, 2), (2, 2))]
+    best = continuous_optimum(pattern, r)
+    A = np.array(best.structure_matrix)
+    assert sum(best.ratings) == pytest.approx(best_over_senses(A, [10.0, 5.0]), rel=1e-6)
+    assert best.value == pytest.approx(sum(best.ratings))
+
+
+def test_a_split_column_within_reach_is_not_penalised():
+    """teeth 10..20, one stage (every ratio within [1/2, 2]); g2s-2 with W = (1, 1), V = 3: columns 2, 3 are capped at
+    the reduction 2, column 1 is (3p, ±3(1 − p)).  A grid over p of the columns within reach (both entries and
+    their ratio in [1/2, 2], ratings by float_ratings) bounds the optimum, whose value is its ratings' sum (no
+    penalty).  Catches the step ratio taken as a product (1.5 · 1.5 > 2 would be penalised) and penalties on
+    pairs of entries of different columns."""
+    r = requirement(box="[100, 50]", speed="[1, 1]", max_speed="3", stages=1, teeth="10..20")
+    best = continuous_optimum(pattern_from_name("g2s-2"), r)
+    box, grid = np.array([100.0, 50.0]), math.inf
+    for p in np.linspace(0.01, 0.99, 197):
+        a, b = 3 * p, 3 * (1 - p)
+        if 0.5 <= a <= 2 and 0.5 <= b <= 2 and 0.5 <= b / a <= 2:
+            for s in (1, -1):
+                grid = min(grid, float(np.sum(float_ratings(np.array([[a, 2, 0], [s * b, 0, 2]]), box))))
+    assert best.value <= grid * (1 + 1e-9) and best.value == pytest.approx(grid, rel=2e-3)
+    assert best.value == pytest.approx(sum(best.ratings))
+
+
+@pytest.mark.parametrize("logit", [800.0, -800.0])
+def test_far_logits_keep_the_matrix_on_the_speed_limit(logit):
+    """Nelder–Mead may wander to huge logits: A must stay finite, on the speed limits Σ_i |a_ij| W_i = V, with every
+    non-zero of the pattern non-zero (the softmax saturated, not overflowed to nan nor underflowed to 0).
+    Catches the clipping of the logits dropped on either side."""
+    from synthesis.design.optimum import _Layout, _matrix
+    pattern = pattern_from_name("g2s-2")
+    W = np.array([2.0, 1.0])
+    A = _matrix(_Layout.of(pattern), (2, 3), 60.0, W, np.ones(4), np.array([logit]))
+    assert np.isfinite(A).all() and np.abs(A).T @ W == pytest.approx([60.0] * 3)
+    assert (A != 0).sum() == pattern.nonzeros

@@ -1,0 +1,182 @@
+"""synthesis.design.rank against hand derivations and brute force on one joint (issue 26, mutation runs).
+
+One joint, two drives (g2-1), T = 10, W = 2, V = 20: a train A = [a1, a2] of the spec holds the box
+|τ| ≤ T with the drives opposed (Eq. 17), so by Eq. 25 (c = 1) the ratings are ξ̂_j = T / |a_j| and the
+worst motor speeds |a_j| W.  With three drives on one joint each sense of drive must reach T on its own:
+the least total is min over the partitions of T / max_{+}|a| + T / max_{−}|a|.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from synthesis.design.requirement import requirement_from_text
+from synthesis.patterns import admissible_patterns
+from test_mutants_design import requirement
+
+
+# --- rank: exact designs, ranking, Pareto front ------------------------------------------------------
+
+ONE_JOINT = dict(box="[10]", speed="[2]", max_speed="20", head="dof = 1", stages=2)
+
+
+@pytest.fixture(scope="module")
+def one_joint():
+    """search_designs for one joint and two drives (g2-1): four exact designs in 0.2 s."""
+    from synthesis.design.rank import search_designs
+    return search_designs(requirement(**ONE_JOINT))
+
+
+def spec_matrix(design):
+    from synthesis.spec import spec_from_text
+    return spec_from_text(design.spec).numeric_structure_matrix()
+
+
+def test_one_joint_designs_have_the_hand_ratings_of_their_specs(one_joint):
+    """Each design re-read from its spec: A = [a1, a2] (the spec module), ratings T/|a_j| with T = 10 (module
+    docstring, exact), motor speeds |a_j| W ≤ V, gears and largest gear from the spec's teeth, no actuator on a
+    moving link (both on axis 1), two non-zeros, and no backlash control once a drive of two is lost (Sec. 7:
+    one drive left).  Catches a rating or speed from the continuous optimum instead of the train, the wrong
+    teeth counted, and the fail-safe class inverted."""
+    from sympy import Abs, Integer
+    from synthesis.spec import spec_from_text
+    designs, rejected = one_joint
+    assert designs and not rejected
+    for d in designs:
+        A = spec_matrix(d)
+        assert A == d.structure_matrix
+        assert d.actuator_limits == tuple(Integer(10) / Abs(A[0, j]) for j in range(2))
+        assert d.total == sum(d.actuator_limits) and d.largest == max(d.actuator_limits)
+        assert d.motor_speeds == tuple(2 * Abs(A[0, j]) for j in range(2)) and max(d.motor_speeds) <= 20
+        teeth = spec_from_text(d.spec).teeth
+        assert (d.gears, d.largest_gear) == (len(teeth), max(teeth.values()))
+        assert (d.moving_actuators, d.nonzeros, d.failsafe) == (0, 2, False)
+        # Eq. 17: the normalised A has the senses opposite, so the flipped drive is the one of A's own sign as drive 1
+        assert d.flipped == ((2,) if A[0, 0] * A[0, 1] > 0 else ())
+
+
+def test_the_ranking_follows_the_totals_then_the_gears(one_joint):
+    """Ranks 1, 2, … in the order of the exact totals (ties by gears); the Pareto marks by brute-force domination
+    over (total, gears, moving actuators).  Catches a reversed sort, ranks from 0 and the marks inverted."""
+    designs, _ = one_joint
+    keys = [(d.total, d.gears) for d in designs]
+    assert keys == sorted(keys) and [d.rank for d in designs] == list(range(1, len(designs) + 1))
+    trip = [(d.total, d.gears, d.moving_actuators) for d in designs]
+    for d, mine in zip(designs, trip):
+        assert d.pareto == (not any(all(o <= m for o, m in zip(other, mine)) and other != mine for other in trip))
+
+
+@pytest.mark.parametrize("objective", ["max", "wheels", "mass"])
+def test_other_objectives_rank_by_their_own_key(objective):
+    """--objective max ranks by the largest rating, wheels by the gear count then total, mass by the gearbox mass
+    then total (sorted here from each design's own numbers).  Catches every objective ranked by the total."""
+    from synthesis.design.rank import search_designs
+    designs, _ = search_designs(requirement(**ONE_JOINT), objective=objective)
+    key = {"max": lambda d: float(d.largest), "wheels": lambda d: (d.gears, float(d.total)),
+           "mass": lambda d: (d.gear_table.gearbox_mass, float(d.total))}[objective]
+    assert designs and [key(d) for d in designs] == sorted(key(d) for d in designs)
+    if objective == "max":  # the max objective's ratings are the least largest: T/|a_j| still (k = n + 1)
+        assert all(d.actuator_limits == tuple(10 / abs(spec_matrix(d)[0, j]) for j in range(2)) for d in designs)
+
+
+def test_bad_objective_and_jobs_are_input_errors():
+    """An unknown objective and --jobs 0 are InputErrors naming the choices / the option."""
+    from synthesis.design.rank import search_designs
+    from synthesis.io import InputError
+    with pytest.raises(InputError, match="total, max, mass, wheels.*'speed'"):
+        search_designs(requirement(**ONE_JOINT), objective="speed")
+    with pytest.raises(InputError, match="--jobs must be a positive integer, got 0"):
+        search_designs(requirement(**ONE_JOINT), jobs=0)
+
+
+def test_two_jobs_give_the_one_job_designs_and_count_progress(one_joint):
+    """The forked pool (jobs = 2) returns the same ranked designs as one process, and progress runs once per
+    pattern (one pattern here).  Catches results out of catalog order and a lost progress call."""
+    from synthesis.design.rank import search_designs
+    calls = []
+    designs, rejected = search_designs(requirement(**ONE_JOINT), jobs=2, progress=lambda: calls.append(1))
+    assert [(d.spec, d.rank, d.pareto) for d in designs] == [(d.spec, d.rank, d.pareto) for d in one_joint[0]]
+    assert rejected == one_joint[1] and calls == [1]
+    calls.clear()
+    search_designs(requirement(**ONE_JOINT), progress=lambda: calls.append(1))
+    assert calls == [1]
+
+
+def test_three_drives_on_one_joint_take_the_least_senses():
+    """n = 1, k = 3: per senses (drive 1 kept), each sense's drives must reach T (module docstring), so the least
+    total is min over the partitions of T / max_{+}|a| + T / max_{−}|a| (brute force here); the reported
+    flipped drives carry it (their ratings hold ±T).  Catches best_senses keeping a worse sense, or the flipped
+    drives numbered from 0."""
+    from synthesis.design.rank import search_designs
+    designs, _ = search_designs(requirement(box="[10]", speed="[1]", max_speed="20", head="dof = 1\ndrives = 3"))
+    assert designs
+    for d in designs:
+        a = [abs(x) for x in spec_matrix(d).row(0)]
+        least = min(10 / max(a[j] for j in plus) + 10 / max(a[j] for j in range(3) if j not in plus)
+                    for plus in ((0,), (0, 1), (0, 2)))
+        assert d.total == least
+        sign = [(-1 if j + 1 in d.flipped else 1) * (1 if spec_matrix(d)[0, j] > 0 else -1) for j in range(3)]
+        assert sum(a[j] * d.actuator_limits[j] for j in range(3) if sign[j] > 0) >= 10
+        assert sum(a[j] * d.actuator_limits[j] for j in range(3) if sign[j] < 0) >= 10
+
+
+def test_best_senses_refuses_a_matrix_no_sense_can_load():
+    """A = [[1, 0, 0]] (drives 2, 3 never turn): no sense keeps every drive unidirectional: InputError."""
+    import sympy
+    from synthesis.design.rank import best_senses
+    from synthesis.io import InputError
+    from synthesis.sizing import box_vertices
+    with pytest.raises(InputError, match="unidirectional|load"):
+        best_senses(sympy.Matrix([[1, 0, 0]]), box_vertices([10]), "total")
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_pareto_front_is_brute_force_domination(one_joint, seed):
+    """pareto_front on designs with random (total, gears, moving actuators): a design is marked exactly when no
+    other is no worse in all three and differs (brute force).  Catches strict and weak domination swapped."""
+    import dataclasses
+    import sympy
+    from synthesis.design.rank import pareto_front
+    rng = np.random.default_rng(seed)
+    base = one_joint[0][0]
+    designs = [dataclasses.replace(base, actuator_limits=(sympy.Integer(int(t)), sympy.Integer(0)), gears=int(g),
+                                   moving_actuators=int(m)) for t, g, m in rng.integers(0, 3, (8, 3))]
+    keys = [(int(d.total), d.gears, d.moving_actuators) for d in designs]
+    want = [not any(all(o <= m for o, m in zip(other, mine)) and other != mine for other in keys) for mine in keys]
+    assert pareto_front(designs) == want
+
+
+@pytest.mark.parametrize("extra, words", [
+    ("[gears]\nmax_gears = 2\n", "more than 2 gears"),
+    ("[motor]\nmax_torque = 1\n", "exceeds max_torque 1 N m"),
+])
+def test_a_pattern_without_a_design_says_why(extra, words):
+    """One joint, T = 10, W = 2, V = 20: a train needs more than 2 wheels (each drive its own reduction of ~10, one
+    stage at most 10 with teeth 10..100), and the least largest rating is T / |a| ≥ T W / V = 1, so max_torque 1 N m
+    leaves no margin once the speed margin δ is kept (|a| < V / W).  Both reject the pattern naming the limit.
+    Catches the limits ignored (a design returned)."""
+    from synthesis.design.rank import Rejection, design_pattern
+    (pattern,) = admissible_patterns(1, 2)
+    result = design_pattern(pattern, one_joint_requirement(extra))
+    assert isinstance(result, Rejection) and words in result.reason
+
+
+def test_a_torque_limit_above_the_least_largest_rating_keeps_designs():
+    """max_torque 1.1 N m lies above T W / ((1 − δ) V) ≈ 1.02: designs remain, each with largest rating ≤ 1.1.
+    Catches the torque comparison inverted."""
+    from synthesis.design.rank import design_pattern
+    (pattern,) = admissible_patterns(1, 2)
+    result = design_pattern(pattern, one_joint_requirement("[motor]\nmax_torque = 1.1\n"))
+    assert isinstance(result, list) and result and all(d.largest <= 1.1 for d in result)
+
+
+def one_joint_requirement(extra: str):
+    """ONE_JOINT with one extra key in its table (``[motor]\nkey = …`` or ``[gears]\nkey = …``)."""
+    table, line = extra.split("\n", 1)
+    text = ('dof = 1\n[requirements]\nbox = [10]\njoint_speed = [2]\n[motor]\nmax_speed = 20\n'
+            '[gears]\nteeth = "10..100"\nmax_stages = 2\n')
+    head = text.index(table) + len(table) + 1
+    if table == "[motor]":
+        head = text.index("\n", text.index("max_speed")) + 1
+    return requirement_from_text(text[:head] + line + text[head:])
