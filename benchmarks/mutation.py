@@ -92,6 +92,8 @@ SELECTIONS: dict[str, list[str]] = {
                     "tests/test_design.py::test_the_exact_senses_confirmed_are_the_least_of_every_choice"],
     "design/requirement": ["tests/test_mutants_design.py", "tests/test_design_gears.py::test_bad_gear_keys_are_one_line"],
     "design/output": ["tests/test_mutants_design_output.py"],
+    "design/performance": ["tests/test_mutants_design_performance.py",
+                           "tests/test_design.py::test_the_float_end_effector_ratings_agree_with_sampling_the_ellipsoids"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
 }
 DEFAULT = ["kinematics", "statics", "domain", "sizing", "exact", "analysis", "minors"]
