@@ -547,15 +547,16 @@ def test_diagonal_pattern_with_two_drives_a_joint_by_hand():
     assert best.value == pytest.approx(5.0) and sum(best.ratings) == pytest.approx(5.0)
 
 
-def test_k_above_n_plus_1_optimum_ratings_are_the_least_total_at_its_matrix():
-    """g4-3 (k = 4): the optimum's ratings at its own A have the least total of the corner LP over every sense, and
-    its value is their sum.  Catches the search rating with another objective than the one asked."""
+def test_k_above_n_plus_1_optimum_ratings_are_the_least_at_its_matrix(objective="total"):
+    """g2s2-2 (k = 4): the optimum's ratings at its own A reach the corner LP's least total over every sense, and its
+    value is their sum.  Catches the search rating with another objective than the one asked, where they differ
+    at A.  (The max objective takes 3 s here, its HiGHS programme per sense and step: left to the slow tests.)"""
     r = requirement(box="[10, 5]", speed="[1, 3]", max_speed="10", head="dof = 2\ndrives = 4")
     (pattern,) = [p for p in admissible_patterns(2, 4) if p.columns == ((1, 2), (1, 1), (2, 2), (2, 2))]
-    best = continuous_optimum(pattern, r)
+    best = continuous_optimum(pattern, r, objective=objective)
     A = np.array(best.structure_matrix)
-    assert sum(best.ratings) == pytest.approx(best_over_senses(A, [10.0, 5.0]), rel=1e-6)
-    assert best.value == pytest.approx(sum(best.ratings))
+    assert reduce(best.ratings, objective) == pytest.approx(best_over_senses(A, [10.0, 5.0], objective), rel=1e-6)
+    assert best.value == pytest.approx(reduce(best.ratings, objective))
 
 
 def test_a_split_column_within_reach_is_not_penalised():
