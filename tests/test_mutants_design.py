@@ -588,3 +588,31 @@ def test_far_logits_keep_the_matrix_on_the_speed_limit(logit):
     A = _matrix(_Layout.of(pattern), (2, 3), 60.0, W, np.ones(4), np.array([logit]))
     assert np.isfinite(A).all() and np.abs(A).T @ W == pytest.approx([60.0] * 3)
     assert (A != 0).sum() == pattern.nonzeros
+
+
+def test_missing_tables_are_named():
+    """Without [motor], or with motor = 1 (not a table): "[motor] is required and must be a table"."""
+    from synthesis.io import InputError
+    start, end = FULL.index("[motor]"), FULL.index("[gears]")
+    for text in (FULL[:start] + FULL[end:], "motor = 1\n" + FULL[:start] + FULL[end:]):
+        with pytest.raises(InputError, match=r"req.toml: \[motor\] is required and must be a table"):
+            requirement_from_text(text, "req.toml")
+
+
+def test_a_urdf_arm_fills_the_missing_box_and_speeds_with_its_limits():
+    """[arm] urdf = three-dof-arm.urdf (efforts 60, 60, 20 N m; velocities 2, 2, 3 rad/s): without box and joint_speed
+    both are its limits, each named in notes() and from_urdf; a box given is kept and only the speeds are filled.
+    Catches the limits swapped (velocity as the box) and a given box overwritten."""
+    from pathlib import Path
+    urdf = Path(__file__).parents[1] / "examples" / "three-dof-arm.urdf"
+    base = (f'dof = 3\n[requirements]\n{{box}}[motor]\nmax_speed = 50\n[gears]\nteeth = "10..100"\nmax_stages = 2\n'
+            f'[arm]\nurdf = "{urdf}"\n')
+    r = requirement_from_text(base.format(box=""), "req.toml")
+    assert (r.box, r.joint_speed, r.performance) == ((60, 60, 20), (2, 2, 3), None)
+    assert r.from_urdf == (("joint_speed", str(urdf)), ("box", str(urdf)))
+    notes = r.notes()
+    assert any(n.startswith("requirements.joint_speed = [2, 2, 3]: the velocity limits of") for n in notes)
+    assert any(n.startswith("requirements.box = [60, 60, 20]: the effort limits of") for n in notes)
+    assert r.to_dict()["from_urdf"] == {"joint_speed": str(urdf), "box": str(urdf)}
+    kept = requirement_from_text(base.format(box="box = [5, 6, 7]\n"), "req.toml")
+    assert (kept.box, kept.joint_speed) == ((5, 6, 7), (2, 2, 3)) and [k for k, _ in kept.from_urdf] == ["joint_speed"]
