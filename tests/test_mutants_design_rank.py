@@ -180,3 +180,67 @@ def one_joint_requirement(extra: str):
     if table == "[motor]":
         head = text.index("\n", text.index("max_speed")) + 1
     return requirement_from_text(text[:head] + line + text[head:])
+
+
+def test_the_json_of_a_design_holds_its_exact_numbers(one_joint):
+    """Design.to_dict: exact numbers as strings (limits, total, largest, speeds, A), the contract's keys and the gear
+    table's; a float limit makes the total a JSON float; no gear table means an infinite gearbox mass.  Catches
+    a key renamed or dropped and floats printed as strings."""
+    import dataclasses
+    import sympy
+    d = one_joint[0][0]
+    data = d.to_dict()
+    assert data["actuator_limits"] == [str(x) for x in d.actuator_limits] and data["total"] == str(d.total)
+    assert data["largest"] == str(max(d.actuator_limits)) and data["motor_speeds"] == [str(v) for v in d.motor_speeds]
+    assert data["structure_matrix"] == [[str(x) for x in d.structure_matrix.row(0)]]
+    assert (data["pattern"], data["rank"], data["gears"], data["largest_gear"], data["moving_actuators"], data["nonzeros"],
+            data["pareto"], data["flipped_drives"], data["backlash_control_after_loss"]) == \
+        ("g2-1", 1, d.gears, d.largest_gear, 0, 2, True, list(d.flipped), False)
+    assert data["wheels"] == d.gear_table.wheels and data["gearbox_mass_kg"] == d.gearbox_mass
+    assert data["pattern_front"] is True and "gear_table" in data and "end_effector" not in data
+    mixed = dataclasses.replace(d, actuator_limits=(0.25, sympy.Rational(1, 2)), gear_table=None)
+    assert mixed.total == 0.75 and isinstance(mixed.total, float) and mixed.to_dict()["total"] == 0.75
+    assert mixed.to_dict()["actuator_limits"] == [0.25, "1/2"] and mixed.gearbox_mass == float("inf")
+    assert "wheels" not in mixed.to_dict()
+
+
+def test_shift_false_keeps_only_wheels_above_the_undercut_limit():
+    """gears.shift = false: no wheel below z_min = 2 / sin²α (ISO 53 rack, α = 20°: 17.1 teeth).  With teeth 18..100
+    the designs remain, each smallest wheel ≥ 18; with 17..100 the trains found use 17-tooth pinions, so the
+    pattern is rejected naming the limit.  Catches the filter inverted or skipped."""
+    import math
+    from synthesis.design.rank import Rejection, design_pattern, search_designs
+    from synthesis.spec import spec_from_text
+    z_min = 2 / math.sin(math.radians(20)) ** 2
+    one = dict(box="[10]", speed="[2]", max_speed="20", head="dof = 1", stages=2, extra="shift = false\n")
+    designs, _ = search_designs(requirement(teeth="18..100", **one))
+    assert designs and all(min(spec_from_text(d.spec).teeth.values()) >= z_min for d in designs)
+    (pattern,) = admissible_patterns(1, 2)
+    result = design_pattern(pattern, requirement(teeth="17..100", **one))
+    assert isinstance(result, Rejection)
+    assert result.reason == f"a wheel of 17 teeth is below the undercut limit z_min = {z_min:.1f} and gears.shift = false"
+
+
+def test_end_effector_designs_carry_the_exact_route_ratings():
+    """The end-effector form: exact_design of the paper's spec rates its exact A by Performance.rate (the route of
+    ``synthesis size --spec … --pose``), exact at a pose of multiples of π, with the route and floats in
+    end_effector; over a workspace grid each limit is the largest over the grid, never below 0.  Catches the
+    route's limits replaced by floats or the workspace's clamp dropped."""
+    from pathlib import Path
+    from synthesis.design.rank import exact_design
+    from synthesis.spec import load_spec
+    root = Path(__file__).parents[1]
+    text = (root / "examples" / "requirement-2dof-effector.toml").read_text()
+    spec = load_spec(root / "examples" / "experimental-arm.toml")
+    r = requirement_from_text(text)
+    d = exact_design(spec, r)
+    rated = r.performance.rate(spec.numeric_structure_matrix())
+    assert d.actuator_limits == tuple(x.limit.exact for x in rated.drives)
+    assert d.end_effector == {"route": "exact", "limits_float": [x.limit.value for x in rated.drives],
+                              "loads": [x.loads for x in rated.drives]}
+    assert d.flipped == tuple(rated.flipped_drives) and "[requirements]" in d.spec and "[arm]" in d.spec
+    w = requirement_from_text(text.replace('pose = ["pi/6", "pi/2"]', "workspace = 2"))
+    dw = exact_design(spec, w)
+    largest = w.performance.rate(spec.numeric_structure_matrix()).largest()
+    assert dw.actuator_limits == tuple(max(0.0, v) for _, v, _ in largest)
+    assert dw.end_effector["route"] == "workspace" and dw.end_effector["poses"] == [list(p) for _, _, p in largest]
