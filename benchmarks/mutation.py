@@ -90,7 +90,7 @@ SELECTIONS: dict[str, list[str]] = {
                        "tests/test_design.py::test_the_end_effector_optimum_matches_a_brute_force_grid"],
     "design/rank": ["tests/test_mutants_design_rank.py",
                     "tests/test_design.py::test_the_exact_senses_confirmed_are_the_least_of_every_choice"],
-    "design/requirement": ["tests/test_mutants_design.py", "tests/test_design_gears.py::test_bad_gear_keys_are_one_line"],
+    "design/requirement": ["tests/test_mutants_design_requirement.py", "tests/test_design_gears.py::test_bad_gear_keys_are_one_line"],
     "design/output": ["tests/test_mutants_design_output.py"],
     "design/performance": ["tests/test_mutants_design_performance.py",
                            "tests/test_design.py::test_the_float_end_effector_ratings_agree_with_sampling_the_ellipsoids"],
