@@ -166,8 +166,9 @@ def test_float_ratings_beyond_the_enumeration_use_highs(scale):
     """n = 3, k = 5: 25 facet-side rows give C(25, 5) > 5000 vertex candidates, so HiGHS solves each sense;
     the least total (and the least max) must still be the corner LP's, for a box whose ratings are all below 1
     too.  Catches the HiGHS programme's rows mutated, its bounds ξ̂ ≥ 0 raised to ξ̂ ≥ 1, and the total
-    solved as the max (for this A the least-total ratings' largest, 6.00, exceeds the least max, 4.57)."""
-    rng = np.random.default_rng(5)
+    solved as the max (for this A: Σξ̂ 27.33 instead of 26.01; the least-total ratings' largest, 9.74, exceeds the
+    least max, 6.91)."""
+    rng = np.random.default_rng(8)
     A = rng.uniform(0.5, 3, (3, 5)) * rng.choice([-1.0, 1.0], (3, 5))
     box = [8.0 * scale, 5.0 * scale, 3.0 * scale]
     total = float_ratings(A, np.array(box))
