@@ -101,10 +101,14 @@ def test_one_joint_two_drives_by_hand():
 def test_a_zero_in_the_null_vector_leaves_a_drive_unloadable():
     """A = [[1, 2, 0], [0, 0, 1]]: the null vector μ = (2, −1, 0) has a zero, so drive 3 cannot be kept loaded
     and no sense holds the box with every drive unidirectional (the corner LP over every sense is
-    infeasible): some rating is inf.  Catches a zero c·A_j read as a huge finite rating instead of inf."""
+    infeasible), and Eq. 25's closed form gives inf for the drives with c·A_j = 0 and 5 for drive 3 (by hand
+    below).  Catches a zero c·A_j read as a huge finite rating, and k = n + 1 sent to the programme (inf for all)."""
     A = np.array([[1.0, 2.0, 0.0], [0.0, 0.0, 1.0]])
     assert best_over_senses(A, [10.0, 5.0]) == math.inf
-    assert np.isinf(float_ratings(A, np.array([10.0, 5.0]))).any()
+    # Eq. 25 by hand, per facet pair {i, j} with c ⊥ the third column and need |c|·T:
+    # {1, 2}: c = (1, 0), need 10, c·A = (1, 2) -> 10, 5;  {1, 3}: c = (0, -2), need 10, c·A_1 = 0 -> inf, c·A_3 = -2 -> 5;
+    # {2, 3}: c = (0, -1), need 5, c·A_2 = 0 -> inf, c·A_3 = -1 -> 5.  Largest per drive: (inf, inf, 5).
+    assert float_ratings(A, np.array([10.0, 5.0])).tolist() == [math.inf, math.inf, 5.0]
 
 
 @pytest.mark.parametrize("n", [2, 3, 4, 5])
@@ -196,13 +200,30 @@ def test_the_default_objective_of_sense_values_is_the_total():
         assert (x is None and value == math.inf) or value == pytest.approx(float(np.sum(x)), rel=1e-7)
 
 
-def test_a_large_box_keeps_its_optimal_vertex():
-    """Box (2e6, 1e6) on an A of awkward decimals: the vertex test's tolerance grows with b (1e-9 (1 + |b|)), so
-    the rounding of a tight row (~1e-10 of b) does not reject the optimal vertex; the least total is the
-    corner LP's.  Catches a tolerance that shrinks with b (every vertex rejected: inf, or a worse one)."""
-    A = np.array([[1.37, -2.113, 0.731, 0.577], [0.913, 0.619, -1.417, -1.733]])
-    box = [2e6, 1e6]
-    assert float(np.sum(float_ratings(A, np.array(box)))) == pytest.approx(best_over_senses(A, box), rel=1e-7)
+@pytest.mark.parametrize("scale", [1e-4, 1e4])
+def test_scaling_a_matrix_divides_its_ratings(scale):
+    """Scaling A by t maps the available domain {Aξ : 0 ≤ ξ ≤ ξ̂} onto the one with ξ̂ / t (module docstring), so the
+    least ratings of tA are those of A divided by t, for tiny and huge entries alike (k = 4, vertex enumeration).
+    Catches a singularity screen with an absolute floor (1e-10 whatever the rows' scale): for t = 1e-4 every
+    basis with two facet rows (~1e-8 each) would be refused."""
+    A = np.array(K4[1])
+    box = np.array([10.0, 5.0])
+    want = float_ratings(A, box) / scale
+    for got in (float_ratings(A * scale, box), float_ratings(A * scale, box, memo={})):
+        np.testing.assert_allclose(got, want, rtol=1e-7, atol=1e-9 * np.max(want))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_large_box_keeps_its_optimal_vertex(seed):
+    """Box (2e7, 1e7) on A's of awkward decimals: the vertex test's tolerance grows with b (1e-9 (1 + |b|)), so
+    the rounding of a tight row (~1e-16 of b) does not reject the optimal vertex; the least total is the
+    corner LP's.  Catches a tolerance that shrinks with b (the optimal vertex rejected: a worse one, or inf)."""
+    rng = np.random.default_rng(40 + seed)
+    A = rng.uniform(0.3, 3, (2, 4)) * rng.choice([-1.0, 1.0], (2, 4)) / 7
+    box = [2e7 / 3, 1e7 / 3]
+    memo = {}
+    for A_ in (A, A * 1.01):
+        assert float(np.sum(float_ratings(A_, np.array(box), memo=memo))) == pytest.approx(best_over_senses(A_, box), rel=1e-7)
 
 
 def test_an_infeasible_sense_everywhere_gives_inf():
@@ -278,14 +299,16 @@ def flat(signs):
     return tuple(g for col in signs for g in col)
 
 
-@pytest.mark.parametrize("name", ["g2s-2", "g2s-1", "g3-1", "g3-2"])
+@pytest.mark.parametrize("dof, name", [(2, "g2s-2"), (2, "g2s-1"), (2, "g3-1"), (2, "g3-2"), (3, "g2s2-8"), (3, "g2se-6")])
 @pytest.mark.parametrize("stages", [1, 2])
-def test_one_sign_class_per_orbit_with_the_first_entries_signed_by_the_stages(name, stages):
+def test_one_sign_class_per_orbit_with_the_first_entries_signed_by_the_stages(dof, name, stages):
     """Box form: one representative per orbit of the row and column flips (brute force), every column's first
-    entry −1 for an odd max_stages and +1 for an even one.  Catches a lost class, a duplicate, and the parity
-    of the first sign inverted."""
-    pattern = pattern_from_name(name)
-    got = column_directions(pattern, requirement(stages=stages))
+    entry −1 for an odd max_stages and +1 for an even one; for three joints too, where columns start on
+    different rows.  Catches a lost class, a duplicate, row flips applied to the wrong rows, and the parity of
+    the first sign inverted."""
+    (pattern,) = [p for p in admissible_patterns(dof, dof + 1) if p.name == name]
+    ones = "[" + ", ".join(["1"] * dof) + "]"
+    got = column_directions(pattern, requirement(box=ones, speed=ones, head=f"dof = {dof}", stages=stages))
     want = orbits(pattern, row_flips=True)
     assert len(got) == len(want)
     assert {next(o for o in want if flat(s) in o) for s in got} == want
@@ -380,14 +403,21 @@ def test_g2s_2_optimum_against_a_grid_of_lps(objective):
 
 
 def test_the_optimum_keeps_every_ratio_within_the_stages_reach():
-    """teeth 10..20, one stage (span 2), g2s-2 with W = V = 1: a column's first entry is at most 2 and the step
-    a_21/a_11 of column 1 within [1/2, 2] (the penalty); without the cap or the penalty column 1 would go
-    to (p, 1 − p) with a ratio outside.  Catches _penalty's log bound and the cap mutated."""
+    """teeth 10..20, one stage (span 2), g2s-2 with W = V = 1, box (100, 1): column 1 is (p, ±(1 − p)); its motor
+    reduction p and its step (1 − p)/p must lie in [1/2, 2], i.e. 1/2 ≤ p ≤ 2/3 (the penalty), columns 2, 3 are
+    1.  The optimum is within reach and no grid point of that range beats it (ratings by float_ratings).
+    Catches _penalty's log bound and the cap mutated, and the step compared with another column's entry
+    (a_21 / a_23 ≥ 1/2 would force p = 1/2)."""
     r = requirement(box="[100, 1]", speed="[1, 1]", max_speed="1", stages=1, teeth="10..20")
     best = continuous_optimum(pattern_from_name("g2s-2"), r)
     A = np.abs(np.array(best.structure_matrix))
     assert A.max() <= 2 + 1e-9
     assert 0.5 - 1e-3 <= A[1, 0] / A[0, 0] <= 2 + 1e-3
+    box = np.array([100.0, 1.0])
+    grid = min(float(np.sum(float_ratings(np.array([[p, 1, 0], [s * (1 - p), 0, 1]]), box)))
+               for p in np.linspace(0.5, 2 / 3, 101) for s in (1, -1))
+    assert best.value <= grid * (1 + 1e-9) and best.value == pytest.approx(grid, rel=2e-3)
+    assert best.value == pytest.approx(sum(best.ratings))
 
 
 # --- continuous_optimum: more patterns, the reach of the stages ---------------------------------------
@@ -466,3 +496,34 @@ def test_far_logits_keep_the_matrix_on_the_speed_limit(logit):
     A = _matrix(_Layout.of(pattern), (2, 3), 60.0, W, np.ones(4), np.array([logit]))
     assert np.isfinite(A).all() and np.abs(A).T @ W == pytest.approx([60.0] * 3)
     assert (A != 0).sum() == pattern.nonzeros
+
+
+def test_the_search_emits_no_warnings_and_returns_its_own_pattern_and_signs():
+    """continuous_optimum raises no warning (an unknown Nelder–Mead option would print an OptimizeWarning to every
+    user), and the Optimum names the pattern searched and, per column, the signs of its A's entries.  Catches
+    the options' keys misspelt and the pattern or signs left out."""
+    import warnings
+    pattern = pattern_from_name("g2s-2")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        best = continuous_optimum(pattern, requirement(speed="[2, 1]", max_speed="60", stages=3))
+    A = np.array(best.structure_matrix)
+    assert best.pattern == pattern
+    assert best.signs == tuple(tuple(int(np.sign(A[i - 1, j])) for i in range(s, e + 1)) for j, (s, e) in enumerate(pattern.columns))
+
+
+def test_entries_of_different_columns_are_not_compared():
+    """teeth 10..40, one stage (ratios within [1/4, 4]); g2s-2 with W = (1, 5), V = 2: column 2 is V / W1 = 2 and
+    column 3 is V / W2 = 0.4, both reachable although 0.4 / 2 = 1/5 is not a reachable ratio — they are not
+    stages of one train.  The optimum's value is its ratings' sum (no penalty) and no grid point of column 1
+    within reach (entries and their step in [1/4, 4]) beats it.  Catches steps paired across columns."""
+    r = requirement(box="[100, 50]", speed="[1, 5]", max_speed="2", stages=1, teeth="10..40")
+    best = continuous_optimum(pattern_from_name("g2s-2"), r)
+    box, grid = np.array([100.0, 50.0]), math.inf
+    for p in np.linspace(0.005, 0.995, 199):
+        a, b = 2 * p, 0.4 * (1 - p)
+        if 0.25 <= a <= 4 and 0.25 <= b <= 4 and 0.25 <= b / a <= 4:
+            for s in (1, -1):
+                grid = min(grid, float(np.sum(float_ratings(np.array([[a, 2, 0], [s * b, 0, 0.4]]), box))))
+    assert best.value == pytest.approx(sum(best.ratings))
+    assert best.value <= grid * (1 + 1e-9) and best.value == pytest.approx(grid, rel=2e-3)
