@@ -21,9 +21,12 @@ from test_mutants_design import requirement
 ONE_JOINT = dict(box="[10]", speed="[2]", max_speed="20", head="dof = 1", stages=2)
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def one_joint():
-    """search_designs for one joint and two drives (g2-1): four exact designs in 0.2 s."""
+    """search_designs for one joint and two drives (g2-1): four exact designs in 0.2 s.
+
+    Function-scoped on purpose: mutmut maps each test to the functions it calls, and a module-scoped
+    fixture's calls would be charged to the first test that uses it only."""
     from synthesis.design.rank import search_designs
     return search_designs(requirement(**ONE_JOINT))
 
@@ -115,7 +118,7 @@ def test_three_drives_on_one_joint_take_the_least_senses():
         a = [abs(x) for x in spec_matrix(d).row(0)]
         least = min(10 / max(a[j] for j in plus) + 10 / max(a[j] for j in range(3) if j not in plus)
                     for plus in ((0,), (0, 1), (0, 2)))
-        assert d.total == least
+        assert d.total == least and set(d.flipped) <= {2, 3}  # drive 1 keeps its sense (Eq. 17), drives numbered from 1
         sign = [(-1 if j + 1 in d.flipped else 1) * (1 if spec_matrix(d)[0, j] > 0 else -1) for j in range(3)]
         assert sum(a[j] * d.actuator_limits[j] for j in range(3) if sign[j] > 0) >= 10
         assert sum(a[j] * d.actuator_limits[j] for j in range(3) if sign[j] < 0) >= 10
@@ -127,7 +130,7 @@ def test_best_senses_refuses_a_matrix_no_sense_can_load():
     from synthesis.design.rank import best_senses
     from synthesis.io import InputError
     from synthesis.sizing import box_vertices
-    with pytest.raises(InputError, match="unidirectional|load"):
+    with pytest.raises(InputError, match="^no choice of motor senses keeps every drive unidirectional$"):
         best_senses(sympy.Matrix([[1, 0, 0]]), box_vertices([10]), "total")
 
 
@@ -196,7 +199,8 @@ def test_the_json_of_a_design_holds_its_exact_numbers(one_joint):
     assert (data["pattern"], data["rank"], data["gears"], data["largest_gear"], data["moving_actuators"], data["nonzeros"],
             data["pareto"], data["flipped_drives"], data["backlash_control_after_loss"]) == \
         ("g2-1", 1, d.gears, d.largest_gear, 0, 2, True, list(d.flipped), False)
-    assert data["wheels"] == d.gear_table.wheels and data["gearbox_mass_kg"] == d.gearbox_mass
+    assert data["wheels"] == d.gear_table.wheels and data["gearbox_mass_kg"] == d.gearbox_mass and data["spec"] == d.spec
+    assert data["reflected_inertia_kgm2"] == list(d.gear_table.reflected_inertia)
     assert data["pattern_front"] is True and "gear_table" in data and "end_effector" not in data
     mixed = dataclasses.replace(d, actuator_limits=(0.25, sympy.Rational(1, 2)), gear_table=None)
     assert mixed.total == 0.75 and isinstance(mixed.total, float) and mixed.to_dict()["total"] == 0.75
@@ -225,7 +229,8 @@ def test_end_effector_designs_carry_the_exact_route_ratings():
     """The end-effector form: exact_design of the paper's spec rates its exact A by Performance.rate (the route of
     ``synthesis size --spec … --pose``), exact at a pose of multiples of π, with the route and floats in
     end_effector; over a workspace grid each limit is the largest over the grid, never below 0.  Catches the
-    route's limits replaced by floats or the workspace's clamp dropped."""
+    route's limits replaced by floats (or, at a pose of no closed form, 0.5 rad, the floats by None), a key of
+    end_effector renamed and the workspace's clamp dropped."""
     from pathlib import Path
     from synthesis.design.rank import exact_design
     from synthesis.spec import load_spec
@@ -239,8 +244,52 @@ def test_end_effector_designs_carry_the_exact_route_ratings():
     assert d.end_effector == {"route": "exact", "limits_float": [x.limit.value for x in rated.drives],
                               "loads": [x.loads for x in rated.drives]}
     assert d.flipped == tuple(rated.flipped_drives) and "[requirements]" in d.spec and "[arm]" in d.spec
+    assert d.to_dict()["end_effector"] == d.end_effector
+    numeric = requirement_from_text(text.replace('pose = ["pi/6", "pi/2"]', "pose = [0.5, 1.2]"))
+    dn = exact_design(spec, numeric)
+    floats = [x.limit.value for x in numeric.performance.rate(spec.numeric_structure_matrix()).drives]
+    assert list(dn.actuator_limits) == floats and dn.end_effector["route"] == "numeric"
     w = requirement_from_text(text.replace('pose = ["pi/6", "pi/2"]', "workspace = 2"))
     dw = exact_design(spec, w)
     largest = w.performance.rate(spec.numeric_structure_matrix()).largest()
     assert dw.actuator_limits == tuple(max(0.0, v) for _, v, _ in largest)
     assert dw.end_effector["route"] == "workspace" and dw.end_effector["poses"] == [list(p) for _, _, p in largest]
+    assert dw.end_effector["limits_float"] == list(dw.actuator_limits)
+
+
+def test_one_joint_three_drives_least_largest_by_hand():
+    """--objective max, n = 1, k = 3: each sense's drives share ±T, so with a group G of one sense the least largest
+    rating is T / Σ_{j∈G} |a_j| for each of its drives; the least over the partitions (drive 1 in the + group) of
+    max(T / Σ_+ |a|, T / Σ_− |a|) is the design's largest, and its total is no less than the least total.
+    Catches the senses chosen or valued by the total under the max objective."""
+    from synthesis.design.rank import search_designs
+    designs, _ = search_designs(requirement(box="[10]", speed="[1]", max_speed="20", head="dof = 1\ndrives = 3"),
+                                objective="max")
+    assert designs
+    for d in designs:
+        a = [abs(x) for x in spec_matrix(d).row(0)]
+        least = min(max(10 / sum(a[j] for j in plus), 10 / sum(a[j] for j in range(3) if j not in plus))
+                    for plus in ((0,), (0, 1), (0, 2)))
+        assert d.largest == least
+    assert [float(d.largest) for d in designs] == sorted(float(d.largest) for d in designs)
+
+
+def test_exact_and_float_totals_rank_exactly():
+    """pareto_front compares rational totals exactly (1 and 1 + 10⁻²⁰ are different totals, the smaller dominates,
+    though equal as floats) and float totals (the end-effector form) as floats.  Catches rationals compared as
+    floats and floats not accepted."""
+    import dataclasses
+    import sympy
+    from synthesis.design.rank import pareto_front
+    base = dataclasses.replace(search_designs_one(), gears=8, moving_actuators=0)
+    tiny = sympy.Rational(1, 10**20)
+    exact = [dataclasses.replace(base, actuator_limits=(sympy.Integer(1) + tiny, sympy.Integer(0))),
+             dataclasses.replace(base, actuator_limits=(sympy.Integer(1), sympy.Integer(0)))]
+    assert pareto_front(exact) == [False, True]
+    floats = [dataclasses.replace(base, actuator_limits=(0.5, 0.25)), dataclasses.replace(base, actuator_limits=(0.5, 0.5))]
+    assert pareto_front(floats) == [True, False]
+
+
+def search_designs_one():
+    from synthesis.design.rank import search_designs
+    return search_designs(requirement(**ONE_JOINT))[0][0]
