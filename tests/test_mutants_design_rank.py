@@ -245,6 +245,10 @@ def test_end_effector_designs_carry_the_exact_route_ratings():
                               "loads": [x.loads for x in rated.drives]}
     assert d.flipped == tuple(rated.flipped_drives) and "[requirements]" in d.spec and "[arm]" in d.spec
     assert d.to_dict()["end_effector"] == d.end_effector
+    import tomllib
+    tables = tomllib.loads(d.spec)
+    assert tables["requirements"] == {"pose": ["pi/6", "pi/2"], "accel": 2, "vel": 0.5}
+    assert tables["arm"] == tomllib.loads(text)["arm"]
     numeric = requirement_from_text(text.replace('pose = ["pi/6", "pi/2"]', "pose = [0.5, 1.2]"))
     dn = exact_design(spec, numeric)
     floats = [x.limit.value for x in numeric.performance.rate(spec.numeric_structure_matrix()).drives]
@@ -293,3 +297,101 @@ def test_exact_and_float_totals_rank_exactly():
 def search_designs_one():
     from synthesis.design.rank import search_designs
     return search_designs(requirement(**ONE_JOINT))[0][0]
+
+
+ONE = dict(box="[10]", speed="[2]", max_speed="20", head="dof = 1")
+
+
+def test_a_train_at_the_limits_is_kept():
+    """teeth 10 and 100 only, one stage: each drive's reduction is exactly 100/10 = 10 = V/W, so the motors run at
+    exactly V = 20 (allowed: |φ̇| ≤ V) and each rating is exactly T/10 = 1; max_torque = 1 N m is then met (a
+    rating may equal it).  Catches the speed and torque limits made strict."""
+    from synthesis.design.rank import search_designs
+    text = requirement_text_one("10,100", 1)
+    for r in (requirement_from_text(text), requirement_from_text(text.replace("max_speed = 20\n", "max_speed = 20\nmax_torque = 1\n"))):
+        designs, rejected = search_designs(r)
+        assert not rejected and designs
+        d = designs[0]
+        assert d.motor_speeds == (20, 20) and d.actuator_limits == (1, 1) and abs(d.structure_matrix[0, 0]) == 10
+
+
+def requirement_text_one(teeth: str, stages: int) -> str:
+    return ('dof = 1\n[requirements]\nbox = [10]\njoint_speed = [2]\n[motor]\nmax_speed = 20\n'
+            f'[gears]\nteeth = "{teeth}"\nmax_stages = {stages}\n')
+
+
+def test_every_allowed_stage_is_used_and_trains_are_not_repeated():
+    """teeth 10..20 and three stages: one stage reaches 2 at most, so the reduction V/W = 10 is capped at 2³ = 8,
+    which needs all three stages (A = ±8, negative: an odd number of external meshes).  No two designs share a
+    train.  Catches the stage count not passed to the tolerance search, and the two searches (with internal
+    meshes and without) not deduplicated."""
+    from synthesis.design.rank import search_designs
+    designs, _ = search_designs(requirement(teeth="10..20", stages=3, **ONE))
+    assert designs and all(d.structure_matrix.tolist() == [[-8, -8]] for d in designs)
+    specs = [d.spec for d in search_designs(requirement(**ONE_JOINT))[0]]
+    assert len(specs) == len(set(specs))
+
+
+def test_idlers_false_keeps_the_trains_without_idlers():
+    """gears.idlers = false on one joint: its trains are plain reductions (no idler), so designs remain, none with an
+    idler (line_trains).  Catches the filter inverted (only trains with idlers kept) or crashing."""
+    from synthesis.design.rank import search_designs
+    from synthesis.gears.specs import line_trains
+    from synthesis.spec import spec_from_text
+    designs, rejected = search_designs(one_joint_requirement("[gears]\nidlers = false\n"))
+    assert designs and not rejected
+    assert not any(line.idlers for d in designs for line in line_trains(spec_from_text(d.spec)))
+
+
+def test_the_gear_bound_is_inclusive_and_shift_false_after_it_still_says_why():
+    """max_gears equal to the fewest wheels of the unconstrained search keeps those designs (t.gears ≤ max_gears);
+    with max_gears = 2 and shift = false no train is left before the undercut check, which must not fail on
+    an empty list: the rejection names the gear bound and the pattern.  Catches the bound made strict and the
+    undercut message computed over no trains."""
+    from synthesis.design.rank import Rejection, design_pattern, search_designs
+    fewest = min(d.gears for d in search_designs(requirement(**ONE_JOINT))[0])
+    designs, _ = search_designs(one_joint_requirement(f"[gears]\nmax_gears = {fewest}\n"))
+    assert designs and all(d.gears == fewest for d in designs)
+    (pattern,) = admissible_patterns(1, 2)
+    result = design_pattern(pattern, requirement(stages=2, extra="max_gears = 2\nshift = false\n", **ONE))
+    assert isinstance(result, Rejection) and result.pattern == "g2-1" and "more than 2 gears" in result.reason
+
+
+def test_a_step_beyond_the_stages_reach_is_rejected_with_the_search_reason():
+    """g3-1 on two joints, teeth 15..60, two stages: the optimum's step on link 1 is −16, beyond what two external
+    stages (at most 4 each, ratios 1/16..16 of one sign) realise, so the pattern is rejected naming the stages
+    and the tolerance search's own reason (the line and the ratio).  Catches the reason or the pattern lost."""
+    from synthesis.design.rank import Rejection, design_pattern
+    (pattern,) = [p for p in admissible_patterns(2, 3) if p.name == "g3-1"]
+    result = design_pattern(pattern, requirement(teeth="15..60", stages=2))
+    assert isinstance(result, Rejection) and result.pattern == "g3-1"
+    assert result.reason.startswith("no train within 2 stages reaches the optimum ratios: line 1 ")
+    assert result.to_dict() == {"pattern": "g3-1", "reason": result.reason}
+
+
+def test_the_torque_message_names_the_rating_and_the_remedy():
+    """The max_torque rejection is one line: the least largest rating in N m with its exact value, the limit, and
+    what to change.  Catches a unit or the remedy lost."""
+    import re
+    from synthesis.design.rank import design_pattern
+    (pattern,) = admissible_patterns(1, 2)
+    result = design_pattern(pattern, one_joint_requirement("[motor]\nmax_torque = 1\n"))
+    assert re.fullmatch(r"the motor speed limit leaves no torque margin: the least largest rating [0-9.]+ N m \(\d+/\d+\) "
+                        r"exceeds max_torque 1 N m: raise \[motor\] max_torque \(or max_speed\), or relax \[requirements\]",
+                        result.reason)
+
+
+def test_exact_design_of_the_paper_train_counts_by_hand():
+    """The paper's g2s-2 spec (columns [1, 2], [1, 1], [2, 2]): one motor on axis 2 rides on link 1 (moving 1), four
+    non-zeros, as many gears as teeth; the default objective is the total (as the box form's Eq. 25 ratings of
+    a three-drive spec re-read are the design's own).  Catches the moving actuators miscounted."""
+    from pathlib import Path
+    from synthesis.design.rank import exact_design, search_designs
+    from synthesis.spec import load_spec, spec_from_text
+    spec = load_spec(Path(__file__).parents[1] / "examples" / "experimental-arm.toml")
+    d = exact_design(spec, requirement(stages=3))
+    assert (d.moving_actuators, d.nonzeros, d.gears) == (1, 4, len(spec.teeth))
+    r3 = requirement(box="[10]", speed="[1]", max_speed="20", head="dof = 1\ndrives = 3")
+    (best, *_), _ = search_designs(r3)
+    again = exact_design(spec_from_text(best.spec), r3)
+    assert again.actuator_limits == best.actuator_limits and again.flipped == best.flipped
