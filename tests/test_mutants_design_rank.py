@@ -395,3 +395,13 @@ def test_exact_design_of_the_paper_train_counts_by_hand():
     (best, *_), _ = search_designs(r3)
     again = exact_design(spec_from_text(best.spec), r3)
     assert again.actuator_limits == best.actuator_limits and again.flipped == best.flipped
+
+
+def test_a_worker_returns_its_index_and_the_patterns_design():
+    """The pool's worker (_indexed) returns the index it was given with design_pattern's result, so that results land
+    in catalog order (run here in-process: the pool's forked children are invisible to coverage)."""
+    from synthesis.design.rank import _indexed, design_pattern
+    (pattern,) = admissible_patterns(1, 2)
+    r = requirement(**ONE_JOINT)
+    index, result = _indexed((7, (pattern, r, "total")))
+    assert index == 7 and [d.spec for d in result] == [d.spec for d in design_pattern(pattern, r)]
