@@ -405,3 +405,19 @@ def test_a_worker_returns_its_index_and_the_patterns_design():
     r = requirement(**ONE_JOINT)
     index, result = _indexed((7, (pattern, r, "total")))
     assert index == 7 and [d.spec for d in result] == [d.spec for d in design_pattern(pattern, r)]
+
+
+def test_best_senses_by_hand_for_one_joint_and_three_drives():
+    """A = [1, 2, 4], T = 10 (n = 1, k = 3), drive 1 kept positive.  Each sense's drives must reach ±T: the least
+    total is min over the partitions of T/max_+|a| + T/max_−|a| = 10/2 + 10/4 = 15/2; the least largest is
+    min of max(T/Σ_+|a|, T/Σ_−|a|) = max(10/3, 10/4) = 10/3 with drive 3 flipped.  The partition {1, 3} / {2} has
+    least-max ratings (0, 5, 5/2), largest 5 but sum 15/2, below the 55/6 of (10/3, 10/3, 5/2).  Catches the senses
+    valued by the total under the max objective."""
+    import sympy
+    from synthesis.design.rank import best_senses
+    from synthesis.sizing import box_vertices
+    A = sympy.Matrix([[1, 2, 4]])
+    _, flipped, sizing = best_senses(A, box_vertices([10]), "max")
+    assert max(sizing.actuator_limits) == sympy.Rational(10, 3) and flipped == (3,)
+    _, _, sizing = best_senses(A, box_vertices([10]), "total")
+    assert sum(sizing.actuator_limits) == sympy.Rational(15, 2)
