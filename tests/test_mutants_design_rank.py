@@ -421,3 +421,22 @@ def test_best_senses_by_hand_for_one_joint_and_three_drives():
     assert max(sizing.actuator_limits) == sympy.Rational(10, 3) and flipped == (3,)
     _, _, sizing = best_senses(A, box_vertices([10]), "total")
     assert sum(sizing.actuator_limits) == sympy.Rational(15, 2)
+
+
+def test_the_gear_table_is_built_from_the_requirements_gear_keys():
+    """[gears] module = 2 (fixed, no offsets for one joint), pressure_angle = 25, material = "C45", min_safety = [1.5,
+    1.1]: every mesh of each design's table has module 2 mm and 25°, the table names C45 and those minima, and its
+    dynamic factor K_v exceeds 1 (ISO 6336: the wheels turn at the motor speeds).  With module 1/2 mm and minima
+    of 50 no table is buildable, and the pattern is rejected saying so.  Catches a gear key not passed on."""
+    from synthesis.design.rank import Rejection, design_pattern, search_designs
+    keys = 'module = 2\noffsets = []\npressure_angle = 25\nmaterial = "C45"\nmin_safety = [1.5, 1.1]\n'
+    designs, rejected = search_designs(requirement(stages=2, extra=keys, **ONE))
+    assert designs and not rejected
+    for d in designs:
+        table = d.gear_table
+        assert (table.material, table.min_safety) == ("C45", (1.5, 1.1))
+        assert all((row.rating.mesh.module, row.rating.mesh.pressure_angle) == (2, 25) for row in table.rows)
+        assert all(row.rating.factors["K_v"] > 1 for row in table.rows)
+    (pattern,) = admissible_patterns(1, 2)
+    result = design_pattern(pattern, requirement(stages=2, extra="module = 0.5\noffsets = []\nmin_safety = [50, 50]\n", **ONE))
+    assert isinstance(result, Rejection) and result.reason.startswith("the gear table is not buildable: line ")
