@@ -7,6 +7,8 @@ field as an exact rational.  The expectations are the TOML file's own values and
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from synthesis.design.requirement import requirement_from_text
@@ -162,3 +164,68 @@ def test_a_urdf_arm_fills_the_missing_box_and_speeds_with_its_limits():
     assert r.to_dict()["from_urdf"] == {"joint_speed": str(urdf), "box": str(urdf)}
     kept = requirement_from_text(base.format(box="box = [5, 6, 7]\n"), "req.toml")
     assert (kept.box, kept.joint_speed) == ((5, 6, 7), (2, 2, 3)) and [k for k, _ in kept.from_urdf] == ["joint_speed"]
+
+
+EFFECTOR = (Path(__file__).parents[1] / "examples" / "requirement-2dof-effector.toml").read_text()
+
+
+def test_the_end_effector_form_reads_its_performance():
+    """The example's end-effector requirement: no box, a Performance with the file's pose, a_s, v_s and arm, and the
+    JSON's end_effector that Performance's own; with drives = 4 it is refused (Eq. 26–44 need k = n + 1).
+    Catches the performance table not read or read with the wrong arguments, and the drive check inverted."""
+    import sympy
+    from synthesis.io import InputError
+    r = requirement_from_text(EFFECTOR, "eff.toml")
+    assert r.box is None and r.performance is not None and (r.dof, r.drives) == (2, 3)
+    assert r.performance.pose == (sympy.pi / 6, sympy.pi / 2) and (r.performance.accel, r.performance.vel) == (2, sympy.Rational(1, 2))
+    assert r.performance.arm.dof == 2 and r.performance.arm_table["type"] == "planar"
+    d = r.to_dict()
+    assert d["box"] is None and d["end_effector"] == r.performance.to_dict()
+    with pytest.raises(InputError) as err:
+        requirement_from_text(EFFECTOR.replace("dof = 2", "dof = 2\ndrives = 4"), "eff.toml")
+    assert str(err.value) == ("eff.toml: the end-effector form needs drives = dof + 1 (Eq. 26–44 decouple the drives "
+                              "only then), got drives = 4")
+
+
+def test_the_messages_of_the_form_checks_are_whole():
+    """The one-line messages of the two forms, the module/offsets pair, the material list and a non-number angle,
+    each in full: the user reads them as they are.  Catches a message mangled."""
+    from synthesis.io import InputError
+    cases = [
+        (_swap(FULL, "[motor]", '[arm]\nx = 1\n[motor]'), "req.toml: [arm] belongs to the end-effector form (pose or "
+         "workspace, accel, vel); the box form does not use it"),
+        (_swap(FULL, "box = [80, 40.5]", ""), "req.toml: requirements.box is required (or the end-effector form: pose or "
+         "workspace, accel, vel with [arm])"),
+        (_swap(FULL, "offsets = [50]", ""), 'req.toml: gears.module and gears.offsets go together: give both or neither '
+         '(or module = "auto")'),
+        (_swap(FULL, 'material = "42CrMo4"', 'material = "wood"'), "req.toml: gears.material must be one of 42CrMo4, "
+         "18CrNiMo7-6, C45, POM, got 'wood'"),
+        (_swap(FULL, "pressure_angle = 25", 'pressure_angle = "20"'), "req.toml: gears.pressure_angle must be a number, got '20'"),
+    ]
+    for text, message in cases:
+        with pytest.raises(InputError) as err:
+            requirement_from_text(text, "req.toml")
+        assert str(err.value) == message
+    with pytest.raises(InputError, match=r"^<string>: dof must be an integer"):
+        requirement_from_text(_swap(FULL, "dof = 2", "dof = 0"))
+
+
+def test_the_gears_json_names_the_module_auto_or_exact():
+    """to_dict's gears table: "auto" without a module and for module = "auto", the exact module otherwise."""
+    assert requirement().to_dict()["gears"]["module"] == "auto"
+    assert requirement(extra='module = "auto"\n').to_dict()["gears"]["module"] == "auto"
+    assert requirement_from_text(FULL).to_dict()["gears"]["module"] == "3/2"
+
+
+def test_a_file_read_names_itself_and_bad_bytes_are_an_input_error(tmp_path):
+    """read_requirement passes the path on (an error inside names the file), reads UTF-8 (a τ in a comment), and a file
+    that is not UTF-8 is an InputError naming it, not a crash."""
+    from synthesis.design.requirement import read_requirement
+    from synthesis.io import InputError
+    path = tmp_path / "r.toml"
+    path.write_text("# τ ≤ T\n" + _swap(FULL, "dof = 2", "dof = 0"), encoding="utf-8")
+    with pytest.raises(InputError, match=f"^{path}: dof must be an integer"):
+        read_requirement(path)
+    path.write_bytes(b"dof = 2\n# \xff\xfe\n")
+    with pytest.raises(InputError, match=f"^cannot read requirement {path}: "):
+        read_requirement(path)
