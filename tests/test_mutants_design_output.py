@@ -147,3 +147,42 @@ def test_a_folder_for_k_above_n_plus_1_has_specs_without_reports(tmp_path):
     designs, _ = search_designs(r)
     out = write_design_folder(DesignResult(r, tuple(designs), ()), tmp_path / "d", top=1, pdf=False)
     assert (out / f"01-{designs[0].pattern}.toml").exists() and not list(out.glob("*-report"))
+
+
+def test_text_details_one_more_two_rejections_and_no_trailing_blanks(result):
+    """top = n − 1 hides exactly one design ("... and 1 more"); two rejections give two lines; a design off its pattern's
+    front (an empty last cell) leaves no trailing blanks; design 1's limits line lists each ξ̂_j in N m, "; "
+    apart.  Catches the hidden count's bound, the rejections joined by anything but nothing, rows stripped on
+    the left, and the limits' unit or separator changed."""
+    import dataclasses
+    from synthesis.messages import quantity
+    n = len(result.designs)
+    two = dataclasses.replace(result, rejected=result.rejected + (Rejection("g9-8", "another"),),
+                              designs=(dataclasses.replace(result.designs[0], pattern_front=False),) + result.designs[1:])
+    lines = two.to_text(top=n - 1).splitlines()
+    assert f"... and 1 more: --top {n} or --format json" in lines
+    assert "rejected g9-9: no train & 50 % of it" in lines and "rejected g9-8: another" in lines
+    assert all(line == line.rstrip() for line in lines)
+    best = two.designs[0]
+    assert ("design 1 drive limits: " + "; ".join(f"xi_hat_{j} = {quantity(x, 'N m')}" for j, x in
+                                                  enumerate(best.actuator_limits, 1))) in lines
+
+
+def test_latex_column_headings(result):
+    """The LaTeX table's heading row names each column with its unit (the text table's columns but the exact total)."""
+    head = ["rank", "pattern", r"$\sum\hat\xi_j$ [N\,m]", r"$\max\hat\xi_j$ [N\,m]", "motor speeds [rad/s]", "wheels",
+            "largest gear", "moving", "non-zeros", "fail-safe", "Pareto", "gearbox [kg]", "pattern front"]
+    assert " & ".join(head) + r" \\ \hline" in result.to_latex().splitlines()
+
+
+def test_the_folder_json_is_indented_utf8_and_the_plot_is_named_when_converted(result, tmp_path):
+    """design.json is indented by two spaces and keeps non-ASCII text as is (a reason "τ → ∞"); designs.tex includes
+    pareto.pdf exactly when the SVG was converted to it.  Catches the JSON flattened or escaped and the plot's
+    picture key lost."""
+    import dataclasses
+    out = tmp_path / "f"
+    write_design_folder(dataclasses.replace(result, rejected=(Rejection("g9-9", "τ → ∞"),)), out, top=1, pdf=False)
+    text = (out / "design.json").read_text(encoding="utf-8")
+    assert text.splitlines()[1].startswith('  "') and not text.splitlines()[1].startswith('   ')
+    assert "→" in text and "\\u2192" not in text
+    assert ("{pareto.pdf}" in (out / "designs.tex").read_text()) == (out / "pareto.pdf").exists()
