@@ -186,3 +186,23 @@ def test_the_folder_json_is_indented_utf8_and_the_plot_is_named_when_converted(r
     assert text.splitlines()[1].startswith('  "') and not text.splitlines()[1].startswith('   ')
     assert "→" in text and "\\u2192" not in text
     assert ("{pareto.pdf}" in (out / "designs.tex").read_text()) == (out / "pareto.pdf").exists()
+
+
+def test_latex_environments_balance_and_sections_are_named(result):
+    """The LaTeX report is well formed: every \\begin{env} has its \\end{env} in order (a stack), and it has the title
+    section, the exact totals, the rejected patterns, the Pareto fronts (with a picture) and one section per
+    shown design.  Catches a command mangled (\\eND{TABULAR}) or a section dropped."""
+    import re
+    tex = result.to_latex(top=2, pictures={"pareto": "pareto.pdf", 1: "d1.pdf"})
+    stack = []
+    for kind, env in re.findall(r"\\(begin|end)\{(\w+\*?)\}", tex):
+        if kind == "begin":
+            stack.append(env)
+        else:
+            assert stack and stack.pop() == env
+    assert not stack
+    assert tex.count("\\begin{") == tex.count("\\end{") and "\\usepackage{amsmath,graphicx}" in tex
+    for title in ("\\section*{Designs from the requirement}", "\\subsection*{Exact totals}", "\\subsection*{Rejected patterns}",
+                  "\\subsection*{Pareto fronts}", "\\subsection*{Design 1: g2-1}", "\\subsection*{Design 2: g2-1}"):
+        assert title in tex
+    assert tex.count("\\item design ") == 2 and tex.count("\\clearpage") == 2
