@@ -206,3 +206,26 @@ def test_latex_environments_balance_and_sections_are_named(result):
                   "\\subsection*{Pareto fronts}", "\\subsection*{Design 1: g2-1}", "\\subsection*{Design 2: g2-1}"):
         assert title in tex
     assert tex.count("\\item design ") == 2 and tex.count("\\clearpage") == 2
+
+
+def test_the_pareto_plot_fills_the_front_and_labels_upward(result):
+    """With design 1 off its pattern's front: the pattern has a filled scatter (the front, facecolour = edgecolour) and a
+    hollow one, legend entries "g2-1 (front)" and "g2-1", integer ticks for wheels, a grid, the axis titles with
+    their units, and each pattern's mass labels stepping upward (DESIGN: the designs of a pattern lie close).
+    Catches the front split inverted, the markers unfilled or unlabelled, and the labels stacked on each other."""
+    import dataclasses
+    import numpy as np
+    from matplotlib.ticker import MaxNLocator
+    off = dataclasses.replace(result, designs=(dataclasses.replace(result.designs[0], pattern_front=False),) + result.designs[1:])
+    fig = plot_pareto(off)
+    (ax,) = fig.axes
+    front, rest = ax.collections
+    assert len(front.get_offsets()) == len(off.designs) - 1 and len(rest.get_offsets()) == 1
+    assert np.allclose(front.get_facecolors()[0], front.get_edgecolors()[0])
+    assert len(rest.get_facecolors()) == 0 or rest.get_facecolors()[0][3] == 0  # "none": no face drawn
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["g2-1 (front)", "g2-1"]
+    assert isinstance(ax.xaxis.get_major_locator(), MaxNLocator) and ax.xaxis.get_major_locator()._integer
+    assert ax.xaxis.get_gridlines()[0].get_visible()
+    assert ax.get_xlabel() == "wheels (number of gears)" and ax.get_ylabel() == r"total rating $\sum_j \hat\xi_j$ [N m]"
+    offsets = [t.xyann[1] for t in ax.texts]
+    assert offsets == sorted(offsets) and len(set(offsets)) == len(offsets)
