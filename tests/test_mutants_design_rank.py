@@ -391,6 +391,10 @@ def test_exact_design_of_the_paper_train_counts_by_hand():
     spec = load_spec(Path(__file__).parents[1] / "examples" / "experimental-arm.toml")
     d = exact_design(spec, requirement(stages=3))
     assert (d.moving_actuators, d.nonzeros, d.gears) == (1, 4, len(spec.teeth))
+    # the requirement's gear keys, not the spec's module 1 and offsets [50], size the table: module "auto" (ISO 54
+    # per step) sizes the steps from their torques, so not every mesh keeps 1 mm, and no offset is imposed
+    assert spec.module == 1 and {row.rating.mesh.module for row in d.gear_table.rows} != {1}
+    assert d.gear_table.safe
     r3 = requirement(box="[10]", speed="[1]", max_speed="20", head="dof = 1\ndrives = 3")
     (best, *_), _ = search_designs(r3)
     again = exact_design(spec_from_text(best.spec), r3)
@@ -439,4 +443,6 @@ def test_the_gear_table_is_built_from_the_requirements_gear_keys():
         assert all(row.rating.factors["K_v"] > 1 for row in table.rows)
     (pattern,) = admissible_patterns(1, 2)
     result = design_pattern(pattern, requirement(stages=2, extra="module = 0.5\noffsets = []\nmin_safety = [50, 50]\n", **ONE))
-    assert isinstance(result, Rejection) and result.reason.startswith("the gear table is not buildable: line ")
+    # the table's first finding is reported: line 1's motor reductions, whose ~1 N m no 1/2 mm module carries at S_F = 50
+    assert isinstance(result, Rejection)
+    assert result.reason.startswith("the gear table is not buildable: line 1, motor reductions: no module up to 1/2 mm")
