@@ -446,3 +446,18 @@ def test_the_gear_table_is_built_from_the_requirements_gear_keys():
     # the table's first finding is reported: line 1's motor reductions, whose ~1 N m no 1/2 mm module carries at S_F = 50
     assert isinstance(result, Rejection)
     assert result.reason.startswith("the gear table is not buildable: line 1, motor reductions: no module up to 1/2 mm")
+
+
+def test_a_patterns_designs_are_its_front():
+    """design_pattern returns the pattern's front over (total, wheels, gearbox mass): no returned design is no worse than
+    another in all three and better in one (brute force).  Catches dominance read as strictly better in all three
+    (designs with as many wheels as a better one kept)."""
+    from synthesis.design.rank import design_pattern
+    for r in (requirement(**ONE_JOINT), requirement(box="[10]", speed="[2]", max_speed="30", head="dof = 1", stages=2),
+              requirement(box="[10]", speed="[2]", max_speed="20", head="dof = 1", stages=2, teeth="15..100")):
+        (pattern,) = admissible_patterns(1, 2)
+        designs = design_pattern(pattern, r)
+        keys = [(d.total, d.gears, d.gearbox_mass) for d in designs]
+        assert designs
+        for mine in keys:
+            assert not any(all(o <= m for o, m in zip(other, mine)) and other != mine for other in keys)
