@@ -138,7 +138,10 @@ def test_the_design_folder_holds_each_product(result, tmp_path):
     spec = (out / "01-g2-1.toml").read_text()
     assert spec.startswith(result.designs[0].spec) and tomllib.loads(spec)["requirements"] == {"box": [10]}
     assert load_spec(out / "01-g2-1.toml").numeric_structure_matrix() == result.designs[0].structure_matrix
-    assert not list(out.glob("02-*")) and "\\subsection*{Design 1: g2-1}" in (out / "designs.tex").read_text()
+    tex = (out / "designs.tex").read_text()
+    assert not list(out.glob("02-*")) and "\\subsection*{Design 1: g2-1}" in tex and "Design 2:" not in tex
+    assert "design 1: g2-1" in (out / "01-g2-1-drawing.svg").read_text()  # the drawing's title
+    assert ("{01-g2-1-drawing.pdf}" in tex) == (out / "01-g2-1-drawing.pdf").exists()
 
 
 def test_a_folder_for_k_above_n_plus_1_has_specs_without_reports(tmp_path):
@@ -229,3 +232,31 @@ def test_the_pareto_plot_fills_the_front_and_labels_upward(result):
     assert ax.get_xlabel() == "wheels (number of gears)" and ax.get_ylabel() == r"total rating $\sum_j \hat\xi_j$ [N m]"
     offsets = [t.xyann[1] for t in ax.texts]
     assert offsets == sorted(offsets) and len(set(offsets)) == len(offsets)
+
+
+def test_rows_show_each_cell_kind_and_the_gear_tables_their_form(result):
+    """A design that is fail-safe, one without a gear table, one with float limits (the end-effector form) and one off
+    its pattern's front print "yes", "-" for the mass, "-" for the exact total and an empty front mark; the text
+    report appends each shown design's gear table as text, the Markdown one as Markdown; two rejections are two
+    Markdown items.  Catches a cell's branch inverted and the gear tables printed in the other form."""
+    import dataclasses
+    d1, d2, d3, d4 = result.designs[:4]
+    odd = dataclasses.replace(result, designs=(
+        dataclasses.replace(d1, failsafe=True), dataclasses.replace(d2, gear_table=None),
+        dataclasses.replace(d3, actuator_limits=(0.5, 0.25)), dataclasses.replace(d4, pattern_front=False)),
+        rejected=result.rejected + (Rejection("g9-8", "another"),))
+    md = odd.to_markdown().splitlines()
+    rows = [line.split(" | ") for line in md[2:6]]
+    assert rows[0][10] == "yes" and rows[1][12] == "-" and rows[2][2] == "-" and rows[2][3] == "0.75"
+    assert rows[3][13] == " |" and rows[0][13] == "* |"
+    assert "- g9-9: no train & 50 % of it" in md and "- g9-8: another" in md
+    text = odd.to_text()
+    assert f"\ngear table of design 1 (g2-1):\n{d1.gear_table.to_text()}" in text
+    assert f"\n### Gear table of design 1 (g2-1)\n\n{d1.gear_table.to_markdown()}" in odd.to_markdown()
+    assert "gear table of design 2" not in text
+    tex = odd.to_latex(top=4)
+    assert "\\item g9-9: no train \\& 50 \\% of it\n\\item g9-8: another\n" in tex
+    assert tex.count("\\item design ") == 4 and "\\subsection*{Design 3: g2-1}" in tex  # design 2 has no table
+    assert "\n1 & g2-1 & " in tex and "\n2 & g2-1 & " in tex and " \\\\\n2 & g2-1" in tex
+    bare = dataclasses.replace(result, rejected=(), designs=())
+    assert "Rejected patterns" not in bare.to_latex() and "Exact totals" not in bare.to_latex()
