@@ -260,3 +260,17 @@ def test_rows_show_each_cell_kind_and_the_gear_tables_their_form(result):
     assert "\n1 & g2-1 & " in tex and "\n2 & g2-1 & " in tex and " \\\\\n2 & g2-1" in tex
     bare = dataclasses.replace(result, rejected=(), designs=())
     assert "Rejected patterns" not in bare.to_latex() and "Exact totals" not in bare.to_latex()
+
+
+def test_latex_sections_follow_each_other_without_stray_text(result):
+    """Each part of the LaTeX report follows the previous one directly: the title section right after
+    \\begin{document}, the exact totals right after the table, one \\item line per design, the rejected patterns right
+    after the totals; without designs or rejections the table is followed by \\end{document} alone.  Catches text
+    put between the parts, and an empty section's placeholder."""
+    import dataclasses
+    tex = result.to_latex(top=2)
+    assert "\\usepackage{amsmath,graphicx}\n\\begin{document}\n\\section*{Designs from the requirement}\nRanked by" in tex
+    assert "\\end{tabular}}\\end{center}\n\n\\subsection*{Exact totals}\n\\begin{itemize}\\setlength{\\itemsep}{1ex}\n\\item design 1" in tex
+    assert " N\\,m\n\\item design 2 " in tex and " N\\,m\n\\end{itemize}\n\\subsection*{Rejected patterns}\n\\begin{itemize}\n\\item g9-9" in tex
+    bare = dataclasses.replace(result, rejected=(), designs=()).to_latex()
+    assert bare.endswith("\\end{tabular}}\\end{center}\n\n\\end{document}\n")
