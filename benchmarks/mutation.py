@@ -95,6 +95,17 @@ SELECTIONS: dict[str, list[str]] = {
     "simulate/integrate": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
     "simulate/simulation": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
     "simulate/plot": ["tests/test_mutants_simulate.py", "tests/test_simulate.py"],
+    # design/*: the fast tests only; test_design.py's module fixtures run the whole design search (4 s a mutant),
+    # and rank's searches (test_mutants_design_rank.py) reach optimum through the same functions the others test.
+    "design/optimum": ["tests/test_mutants_design.py", "tests/test_audit_survivors.py::test_float_ratings_k_n_plus_2_issue_case",
+                       "tests/test_audit_survivors.py::test_float_ratings_k_n_plus_2_random",
+                       "tests/test_design.py::test_the_end_effector_optimum_matches_a_brute_force_grid"],
+    "design/rank": ["tests/test_mutants_design_rank.py",
+                    "tests/test_design.py::test_the_exact_senses_confirmed_are_the_least_of_every_choice"],
+    "design/requirement": ["tests/test_mutants_design_requirement.py", "tests/test_design_gears.py::test_bad_gear_keys_are_one_line"],
+    "design/output": ["tests/test_mutants_design_output.py"],
+    "design/performance": ["tests/test_mutants_design_performance.py",
+                           "tests/test_design.py::test_the_float_end_effector_ratings_agree_with_sampling_the_ellipsoids"],
     "counting": ["tests/test_mutants_counting.py", "tests/test_properties_counting.py", "tests/test_patterns.py", "tests/test_enumeration.py"],
     # catalog: entries of 1- and 2-DOF patterns (and eight 3-DOF ones), no catalog build; test_catalog.py's
     # fast tests build the 2-DOF catalog with its PDF for every mutant, its 3- and 4-DOF checks are slow.
