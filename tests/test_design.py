@@ -364,12 +364,14 @@ def test_the_paper_train_is_no_better_than_the_best_g2s_2_end_effector_design(ef
     assert sum(g2s2["end_effector"]["limits_float"]) < paper_total  # strictly: the limit 50 leaves headroom
 
 
-def sampled_ratings(A, G, P, f, a_s, v_s, Wa, Wv, samples=4000):
+def sampled_ratings(A, G, P, f, a_s, v_s, Wa, Wv, samples=40000):
     """Eq. 25 with Eq. 13 by sampling: per facet max over the ellipsoids of w.tau, tau = G alpha + v'Pv + f.
 
     A (2 x 3) is sign-normalised first (mu = row 1 x row 2, the columns with mu_j mu_1 < 0 flipped); the ellipsoid
     alpha'W_a alpha = a_s^2 is sampled on its boundary (the alpha term is linear), v'W_v v = v_s^2 likewise (the v term
-    is a quadratic form, largest on the boundary).
+    is a quadratic form, largest on the boundary).  4000 points fell short by 1.2e-5 (relative) of drive 3's
+    rating at mags 1, signs (−1, −1, 1, −1), q = (−1, 0.4375), where P has entries up to 52; 40000 points agree
+    with 400000 there to the 8 digits printed.
     """
     mu = np.cross(A[0], A[1])
     A = A * np.where(mu * np.sign(mu[0]) < 0, -1.0, 1.0)
