@@ -467,6 +467,20 @@ def test_k_above_n_plus_1_optimum_ratings_are_the_least_at_its_matrix(objective=
     assert best.value == pytest.approx(reduce(best.ratings, objective))
 
 
+def _least_total_over_column_1(speeds, others, reach, ps):
+    """The least float total rating (box [100, 50]) of g2s-2 over a grid of its column 1 = (V1 p, ±V2 (1 − p)),
+    columns 2 and 3 fixed at ``others``, keeping the points whose two entries and their step lie in
+    [1/reach, reach] (what one stage of the teeth range reaches)."""
+    box, least = np.array([100.0, 50.0]), math.inf
+    for p in ps:
+        a, b = speeds[0] * p, speeds[1] * (1 - p)
+        if all(1 / reach <= x <= reach for x in (a, b, b / a)):
+            for s in (1, -1):
+                A = np.array([[a, others[0], 0], [s * b, 0, others[1]]])
+                least = min(least, float(np.sum(float_ratings(A, box))))
+    return least
+
+
 def test_a_split_column_within_reach_is_not_penalised():
     """teeth 10..20, one stage (every ratio within [1/2, 2]); g2s-2 with W = (1, 1), V = 3: columns 2, 3 are capped at
     the reduction 2, column 1 is (3p, ±3(1 − p)).  A grid over p of the columns within reach (both entries and
@@ -475,12 +489,7 @@ def test_a_split_column_within_reach_is_not_penalised():
     pairs of entries of different columns."""
     r = requirement(box="[100, 50]", speed="[1, 1]", max_speed="3", stages=1, teeth="10..20")
     best = continuous_optimum(pattern_from_name("g2s-2"), r)
-    box, grid = np.array([100.0, 50.0]), math.inf
-    for p in np.linspace(0.01, 0.99, 197):
-        a, b = 3 * p, 3 * (1 - p)
-        if 0.5 <= a <= 2 and 0.5 <= b <= 2 and 0.5 <= b / a <= 2:
-            for s in (1, -1):
-                grid = min(grid, float(np.sum(float_ratings(np.array([[a, 2, 0], [s * b, 0, 2]]), box))))
+    grid = _least_total_over_column_1((3, 3), (2, 2), 2, np.linspace(0.01, 0.99, 197))
     assert best.value <= grid * (1 + 1e-9) and best.value == pytest.approx(grid, rel=2e-3)
     assert best.value == pytest.approx(sum(best.ratings))
 
@@ -519,11 +528,6 @@ def test_entries_of_different_columns_are_not_compared():
     within reach (entries and their step in [1/4, 4]) beats it.  Catches steps paired across columns."""
     r = requirement(box="[100, 50]", speed="[1, 5]", max_speed="2", stages=1, teeth="10..40")
     best = continuous_optimum(pattern_from_name("g2s-2"), r)
-    box, grid = np.array([100.0, 50.0]), math.inf
-    for p in np.linspace(0.005, 0.995, 199):
-        a, b = 2 * p, 0.4 * (1 - p)
-        if 0.25 <= a <= 4 and 0.25 <= b <= 4 and 0.25 <= b / a <= 4:
-            for s in (1, -1):
-                grid = min(grid, float(np.sum(float_ratings(np.array([[a, 2, 0], [s * b, 0, 0.4]]), box))))
+    grid = _least_total_over_column_1((2, 0.4), (2, 0.4), 4, np.linspace(0.005, 0.995, 199))
     assert best.value == pytest.approx(sum(best.ratings))
     assert best.value <= grid * (1 + 1e-9) and best.value == pytest.approx(grid, rel=2e-3)
