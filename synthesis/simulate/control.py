@@ -155,8 +155,9 @@ class Controller:
     pseudo_inverse : numpy array (k × n), A⁺ from the exact A
     null_vector : numpy array (k) or None, μ > 0 from the exact A when k = n + 1
 
-    Two small caches live on each controller (never shared): the last active
-    set of each set of lost drives (the warm start) and their senses.
+    Three small caches live on each controller (never shared): the last active
+    set of each set of lost drives (the warm start), their senses, and the
+    remaining drives' signed columns (:meth:`remaining`).
     """
 
     name: str
@@ -170,6 +171,7 @@ class Controller:
     null_vector: np.ndarray | None = None
     _warm: dict = field(default_factory=dict, repr=False)
     _senses: dict = field(default_factory=dict, repr=False)
+    _remaining: dict = field(default_factory=dict, repr=False)
 
     def senses(self, lost: tuple[int, ...] = ()) -> np.ndarray:
         """σ_j = ±1: the sense each remaining drive pushes in with ``lost`` drives gone.
@@ -208,21 +210,43 @@ class Controller:
         [0.0, 0.0, 0.0]
         """
         tau = np.asarray(torque, dtype=float)
-        keep = [j for j in range(self.A.shape[1]) if j not in lost]
-        sigma = self.senses(lost)[keep]
-        A = self.A[:, keep] * sigma
+        keep, sigma, A, low, mu, inverse = self.remaining(lost)
         xi = np.zeros(self.A.shape[1])
         if self.bidirectional or len(keep) == A.shape[0]:
             xi[keep] = np.linalg.lstsq(A, tau, rcond=None)[0] * sigma
             return xi
-        if len(keep) == A.shape[0] + 1:
-            mu = self.null_vector if not lost else np.abs(_null_vector(A))
-            p = (self.pseudo_inverse if not lost else np.linalg.pinv(A)) @ tau
-            xi[keep] = (p + np.max((self.preload[keep] - p) / mu) * mu) * sigma
+        if mu is not None:
+            p = inverse @ tau
+            xi[keep] = (p + ((low - p) / mu).max() * mu) * sigma
             return xi
-        xi_s, self._warm[lost] = least_norm_allocation(A, tau, self.preload[keep], self._warm.get(lost))
+        xi_s, self._warm[lost] = least_norm_allocation(A, tau, low, self._warm.get(lost))
         xi[keep] = xi_s * sigma
         return xi
+
+    def remaining(self, lost: tuple[int, ...] = ()) -> tuple:
+        """What :meth:`allocate` needs of the drives left with ``lost`` gone, worked out once per ``lost``.
+
+        Returns the 0-based remaining drives, their senses σ, their columns
+        times σ, their preloads and, for n + 1 of them, a positive null vector
+        μ and the pseudo-inverse of those columns (else None, None).
+
+        >>> c = redundant_controller([[1, -1, 0], [0, 1, -1]], Parameters(preload=1))
+        >>> keep, sigma, A, low, mu, inverse = c.remaining()
+        >>> keep, A.tolist(), mu.tolist()
+        ([0, 1, 2], [[1.0, -1.0, 0.0], [0.0, 1.0, -1.0]], [1.0, 1.0, 1.0])
+        >>> c.remaining((2,))[4:]
+        (None, None)
+        """
+        if lost not in self._remaining:
+            keep = [j for j in range(self.A.shape[1]) if j not in lost]
+            sigma = self.senses(lost)[keep]
+            A = self.A[:, keep] * sigma
+            mu = inverse = None
+            if not self.bidirectional and len(keep) == A.shape[0] + 1:
+                mu = self.null_vector if not lost else np.abs(_null_vector(A))
+                inverse = self.pseudo_inverse if not lost else np.linalg.pinv(A)
+            self._remaining[lost] = (keep, sigma, A, self.preload[keep], mu, inverse)
+        return self._remaining[lost]
 
 
 def _fewest_redefined(A: np.ndarray) -> np.ndarray | None:
@@ -327,24 +351,28 @@ def drive_law(model: Model, control: Controller, trajectory: Trajectory, *,
     start = -2 * step
     carried = {(): np.zeros((n, n))}
     carried[lost] = sum((model.inertia[j] * np.outer(model.A[:, j], model.A[:, j]) for j in lost), np.zeros((n, n)))
-    plans = {(): _plan(arm, control, trajectory, step, (), carried[()])}
+    # each row: ḟ_p then f̈_p at one step
+    plans = {(): np.hstack(_plan(arm, control, trajectory, step, (), carried[()]))}
     if lose_drive is not None:  # the plan after the loss, differentiated on its own (no step at T)
-        plans[lost] = _plan(arm, control, trajectory, step, lost, carried[lost])
+        plans[lost] = np.hstack(_plan(arm, control, trajectory, step, lost, carried[lost]))
+    B, last = model.A.T, len(plans[()]) - 1.000001
 
     def drive(t, y, M, h):
         ref, rate, acc = trajectory.reference(t)
         omega = y[n:2 * n]
         u = acc + control.kd * (rate - omega) + control.kp * (ref - y[:n])
         gone = lost if t >= lost_from else ()
-        plan_rate, plan_acc = plans[gone]
-        x = min(max((t - start) / step, 0.0), len(plan_rate) - 1.000001)
+        plan = plans[gone]
+        x = min(max((t - start) / step, 0.0), last)
         i, w = int(x), x - int(x)
-        rate_p, acc_p = ((1 - w) * v[i] + w * v[i + 1] for v in (plan_rate, plan_acc))
+        planned = (1 - w) * plan[i] + w * plan[i + 1]
+        rate_p, acc_p = planned[:k], planned[k:]
         # a lost drive's motor still rides on the arm: its reflected inertia joins M
         xi = control.allocate((M + carried[gone]) @ u + h, gone)
-        xi += model.inertia * (model.A.T @ u + acc_p / model.stiffness)
-        xi -= control.line_gain * (y[2 * n + k:2 * n + 2 * k] - model.A.T @ omega - rate_p / model.stiffness)
-        xi[list(gone)] = 0.0
+        xi += model.inertia * (B @ u + acc_p / model.stiffness)
+        xi -= control.line_gain * (y[2 * n + k:2 * n + 2 * k] - B @ omega - rate_p / model.stiffness)
+        if gone:
+            xi[list(gone)] = 0.0
         return xi
 
     return drive

@@ -284,9 +284,12 @@ def dead_zone_torque(delta: np.ndarray, rate: np.ndarray, backlash: np.ndarray, 
     ...                  np.zeros(3)).round(9).tolist()
     [1.0, 0.0, -1.0]
     """
-    shape = (len(backlash),) + (1,) * (np.ndim(delta) - 1)
-    half, K, C = (np.reshape(v, shape) for v in (np.asarray(backlash) / 2, stiffness, damping))
-    spring = np.where(delta > half, delta - half, np.where(delta < -half, delta + half, 0.0))
+    half, K, C = np.asarray(backlash) / 2, np.asarray(stiffness), np.asarray(damping)
+    if np.ndim(delta) > 1:  # one value per element, along every sample
+        shape = (len(half),) + (1,) * (np.ndim(delta) - 1)
+        half, K, C = half.reshape(shape), K.reshape(shape), C.reshape(shape)
+    # δ − clip(δ, −b/2, b/2): δ − b/2 above the dead zone, δ + b/2 below it, 0 inside
+    spring = delta - np.minimum(np.maximum(delta, -half), half)
     return K * spring + np.where(np.abs(delta) > half, C * rate, 0.0)
 
 
