@@ -164,11 +164,19 @@ def test_the_fast_move_keeps_every_mesh_loaded_at_preload_half_a_newton_metre():
     assert plain.contact_losses == (0, 0) and 0 < plain.line_torques.min() < s.line_torques.min()
 
 
+RIGID_MOVES = bidirectional_moves([0.0], [0.4], cycles=1, move_time=0.25, dwell=0.05)
+
+
+@pytest.fixture(scope="module")
+def rigid_runs():
+    """The train with zero backlash and no line damping, both controllers (the default stiffness K = 2000)."""
+    return {name: simulate(TRAIN, name, RIGID_MOVES, parameters=Parameters(backlash=0, line_damping=0), samples=300)
+            for name in ("conventional", "redundant")}
+
+
 @pytest.mark.slow
-def test_zero_backlash_both_controllers_track_alike():
-    t = bidirectional_moves([0.0], [0.4], cycles=1, move_time=0.25, dwell=0.05)
-    c, r = (simulate(TRAIN, name, t, parameters=Parameters(backlash=0, line_damping=0), samples=300)
-            for name in ("conventional", "redundant"))
+def test_zero_backlash_both_controllers_track_alike(rigid_runs):
+    c, r = rigid_runs["conventional"], rigid_runs["redundant"]
     assert c.contact_losses == (0,) and r.contact_losses == (0, 0)
     peak = np.abs(c.tracking_error).max()
     # only the line compliance differs (the train's two lines give the follower twice the
@@ -254,12 +262,14 @@ def test_the_default_arm_matches_the_textbook_2r_closed_form():
 
 
 @pytest.mark.slow
-def test_the_line_compliance_is_the_only_tracking_error():
+def test_the_line_compliance_is_the_only_tracking_error(rigid_runs):
     # zero backlash: the computed-torque law is exact for the rigid arm, so the error
-    # falls in proportion to the line compliance, 1/K (a tenfold stiffness: a tenth, within 20 %)
-    t = bidirectional_moves([0.0], [0.4], cycles=1, move_time=0.25, dwell=0.05)
-    soft, stiff = (np.abs(simulate(TRAIN, "redundant", t, parameters=Parameters(backlash=0, stiffness=K, line_damping=0),
-                                   samples=200).tracking_error).max() for K in (2e3, 2e4))
+    # falls in proportion to the line compliance, 1/K (a tenfold stiffness: a tenth, within 20 %);
+    # the soft run is the fixture's redundant one (K = 2000, the default), the stiff one the same at 10 K
+    assert Parameters().stiffness == 2e3
+    stiff = simulate(TRAIN, "redundant", RIGID_MOVES, parameters=Parameters(backlash=0, stiffness=2e4, line_damping=0),
+                     samples=300)
+    soft, stiff = (np.abs(run.tracking_error).max() for run in (rigid_runs["redundant"], stiff))
     assert 8 < soft / stiff < 12
 
 
@@ -388,10 +398,20 @@ def test_cli_text_and_png(tmp_path, capsys, train_spec):
     assert int.from_bytes(png.read_bytes()[16:20], "big") == 900 and int.from_bytes(png.read_bytes()[20:24], "big") == 600
 
 
-@pytest.mark.slow
-def test_the_plot_legends_sit_beside_the_curves_and_theta_d_is_a_subscript():
+@pytest.fixture(scope="module")
+def short_train_comparison():
+    """Both controllers on the train through one 0.2-rad move and back (compare), every progress call recorded."""
     t = bidirectional_moves([0.0], [0.2], cycles=1, move_time=0.2, dwell=0.1)
-    fig = plot_simulations([simulate(TRAIN, name, t, samples=100) for name in ("conventional", "redundant")])
+    seen = []
+    comparison = compare([[-2, -3]], t, samples=50, progress=lambda name, time: seen.append((name, time)))
+    return t, comparison, seen
+
+
+@pytest.mark.slow
+def test_the_plot_legends_sit_beside_the_curves_and_theta_d_is_a_subscript(short_train_comparison):
+    _, comparison, _ = short_train_comparison
+    assert [s.controller for s in comparison.simulations] == ["conventional", "redundant"]
+    fig = plot_simulations(list(comparison.simulations))
     fig.canvas.draw()
     for ax in fig.axes:
         legend, box = ax.get_legend().get_window_extent(), ax.get_window_extent()
@@ -630,13 +650,11 @@ def test_per_mesh_needs_a_mesh_in_every_line(capsys, tmp_path):
 
 
 @pytest.mark.slow
-def test_progress_is_told_the_simulated_time_of_each_controller():
+def test_progress_is_told_the_simulated_time_of_each_controller(short_train_comparison):
     """A run reports how far each controller's integration has come, ending at the motion's duration.
 
     Catches a progress hook that is never called, called for the wrong controller, or that stops short."""
-    t = bidirectional_moves([0.0], [0.2], cycles=1, move_time=0.2, dwell=0.1)
-    seen = []
-    compare([[-2, -3]], t, samples=50, progress=lambda name, time: seen.append((name, time)))
+    t, _, seen = short_train_comparison
     names = [name for name, _ in seen]
     assert names == sorted(names) and set(names) == {"conventional", "redundant"}  # one controller after the other
     for name in ("conventional", "redundant"):
@@ -653,7 +671,7 @@ def test_the_cli_shows_simulation_progress_on_a_terminal_only(tmp_path):
     import sys
 
     argv = [sys.executable, "-m", "synthesis", "simulate", str(EXAMPLES / "experimental-arm.toml"), "--trajectory",
-            '{"cycles": 1, "move_time": 0.2, "dwell": 0.1}', "--controller", "redundant"]
+            '{"cycles": 1, "move_time": 0.2, "dwell": 0}', "--controller", "redundant"]
     piped = subprocess.run(argv, capture_output=True, text=True, timeout=600)
     assert piped.returncode == 0 and piped.stderr == ""
     leader, follower = pty.openpty()
@@ -670,7 +688,7 @@ def test_the_cli_shows_simulation_progress_on_a_terminal_only(tmp_path):
         shown += chunk
     os.close(leader)
     assert child.wait(timeout=600) == 0
-    total = round(1000 * bidirectional_moves([0.0, 0.5], [0.5, 1.0], 1, move_time=0.2, dwell=0.1).duration)
+    total = round(1000 * bidirectional_moves([0.0, 0.5], [0.5, 1.0], 1, move_time=0.2, dwell=0).duration)
     assert f"simulated ms: {total}/{total} (100%)".encode() in shown and b" done" in shown
 
 
