@@ -397,6 +397,20 @@ def test_a_k_n_plus_2_arm_allocates_the_quadratic_programmes_answer_and_warm_sta
         np.testing.assert_allclose(c.allocate(tau), _least_norm_by_enumeration_free(A, np.array(tau), low), atol=1e-6)
 
 
+def test_a_k_n_plus_3_arm_losing_a_drive_allocates_the_least_norm_of_the_three_left():
+    """A = [[1, −1, 1, −1]] (μ = (1, 1, 1, 1) > 0, no sense redefined), ξ_min = 0.5 on each drive (r_j = 1).  By
+    hand, the least-norm ξ ≥ 0.5 with aᵀξ = τ is max(0.5, ν a_j) with ν solving aᵀξ = τ: intact, τ = 2 gives
+    ν = 1.5, ξ = (1.5, 0.5, 1.5, 0.5); drive 1 lost, the others (−1, 1, −1) keep (1, 2, 1) > 0 as null vector
+    and τ = 2 gives ν = 3, ξ = (0, 0.5, 3, 0.5), τ = −2 gives ν = −1.25, ξ = (0, 1.25, 0.5, 1.25).  Catches the
+    k = n + 1 closed form (a null vector by n × n minors) taken for n + 2 drives left: those minors are not
+    square."""
+    c = redundant_controller([[1, -1, 1, -1]], Parameters(preload=0.5))
+    assert c.A.tolist() == [[1.0, -1.0, 1.0, -1.0]] and c.senses((0,)).tolist() == [0.0, 1.0, 1.0, 1.0]
+    np.testing.assert_allclose(c.allocate([2.0]), [1.5, 0.5, 1.5, 0.5], atol=1e-12)
+    np.testing.assert_allclose(c.allocate([2.0], lost=(0,)), [0.0, 0.5, 3.0, 0.5], atol=1e-12)
+    np.testing.assert_allclose(c.allocate([-2.0], lost=(0,)), [0.0, 1.25, 0.5, 1.25], atol=1e-12)
+
+
 def test_a_lost_drive_of_a_k_n_plus_1_arm_leaves_a_square_solve_and_the_senses_of_the_others():
     """[[1, 1, 0], [1, 0, −2]] losing drive 3: the others solve the square system, ξ₁ = τ₂, ξ₂ = τ₂ − τ₁ by hand,
     in either sense; the senses are (1, 1, 0).  Catches the lost drive kept, and a preload forced on a square
