@@ -511,13 +511,25 @@ def admissible_patterns(
 def _family_columns(dof: int, counts: tuple[int, ...]) -> Iterator[tuple[Column, ...]]:
     """The admissible canonical column sequences of one family, in name order."""
     for prefix, _, ways in walk(dof, counts, _add_block, ()):
-        first = dof + 1 - len(ways[0])
-        for way in ways:
-            yield prefix + tuple((axis, e) for axis, ends in enumerate(way, start=first) for e in ends)
+        for suffix in _suffix_columns(dof + 1 - len(ways[0]), ways):
+            yield prefix + suffix
+
+
+@functools.lru_cache(maxsize=None)
+def _suffix_columns(first: int, ways: tuple) -> tuple[tuple[Column, ...], ...]:
+    """The columns of each completion of :func:`synthesis.counting.walk` whose axes start at ``first``
+    (once per completion set: equal states share theirs)."""
+    return tuple(tuple((axis, e) for axis, ends in enumerate(way, start=first) for e in ends) for way in ways)
 
 
 def _add_block(prefix: tuple[Column, ...], axis: int, ends: tuple[int, ...]) -> tuple[Column, ...]:
-    return prefix + tuple((axis, e) for e in ends)
+    return prefix + _block(axis, ends)
+
+
+@functools.lru_cache(maxsize=None)
+def _block(axis: int, ends: tuple[int, ...]) -> tuple[Column, ...]:
+    """The columns ``(axis, e)`` for each end row ``e``."""
+    return tuple((axis, e) for e in ends)
 
 
 def count_patterns(dof: int, drives: int | None = None) -> dict[str, int]:

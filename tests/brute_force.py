@@ -50,3 +50,28 @@ def brute_force(dof: int, drives: int, seed: int | None = None) -> set[tuple[tup
         if admissible(matrix):
             found.add(tuple(sorted(columns, key=lambda c: (c[0], -c[1]))))
     return found
+
+
+def brute_force_by_hall(dof: int, drives: int) -> set[tuple[tuple[int, int], ...]]:
+    """The same set as :func:`brute_force`, by Hall's theorem instead of matchings, every multiset at once.
+
+    R1 and R2 together say: for every non-empty set S of rows, the columns that meet S number at
+    least |S| + 1.  (Deleting column j leaves a matching that covers every row iff, by Hall's
+    theorem, every S still meets |S| columns; S meets j or not, so every S must meet |S| + 1;
+    S = one row is R1.)  Each interval is a bit mask of its rows; for each multiset of k intervals
+    (in the canonical order) the columns meeting each S are summed in one array operation.
+    Nothing here shares code with ``synthesis`` or with :func:`brute_force`'s augmenting paths.
+    """
+    import numpy as np
+
+    intervals = [(s, e) for s in range(1, dof + 1) for e in range(dof, s - 1, -1)]  # (s, -e): canonical
+    masks = [sum(1 << (i - 1) for i in range(s, e + 1)) for s, e in intervals]
+    subsets = np.arange(1, 1 << dof)
+    meets = np.array([[(m & S) != 0 for S in subsets] for m in masks], dtype=np.int16)  # interval x S
+    need = np.array([bin(S).count("1") + 1 for S in subsets], dtype=np.int16)
+    combos = np.array(list(itertools.combinations_with_replacement(range(len(intervals)), drives)), dtype=np.int8)
+    met = np.zeros((len(combos), len(subsets)), dtype=np.int16)
+    for j in range(drives):
+        met += meets[combos[:, j]]
+    keep = combos[(met >= need).all(axis=1)]
+    return {tuple(intervals[i] for i in row) for row in keep.tolist()}

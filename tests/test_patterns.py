@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from brute_force import brute_force
+from brute_force import brute_force, brute_force_by_hall
 from synthesis import InputError, admissible_patterns, check_pattern, count_patterns, pattern_from_name
 from synthesis.counting import count_by_family, count_family, family_vectors, number_of_families
 from synthesis.enumeration import write_enumeration
@@ -19,8 +19,18 @@ from synthesis.patterns import canonical_columns, family_name, parse_family
 
 @functools.lru_cache(maxsize=None)
 def brute_force_cached(n, k):
-    """The brute force of tests/brute_force.py, once a size."""
-    return frozenset(brute_force(n, k))
+    """A brute force of tests/brute_force.py, once a size: the augmenting paths up to n = 4, Hall's
+    condition over every multiset at once for n = 5 (the two agree for n <= 4:
+    test_the_two_brute_forces_agree)."""
+    return frozenset(brute_force(n, k) if n <= 4 else brute_force_by_hall(n, k))
+
+
+@pytest.mark.parametrize("dof", [1, 2, 3, 4])
+def test_the_two_brute_forces_agree(dof):
+    """Kuhn's augmenting paths and Hall's condition (tests/brute_force.py) find the same patterns for every
+    k = n+1..n+3: two independent readings of R1-R2, so the faster one can stand in for n = 5."""
+    for drives in range(dof + 1, dof + 4):
+        assert brute_force_by_hall(dof, drives) == brute_force_cached(dof, drives)
 
 
 def test_two_dof_table_1():
@@ -270,8 +280,9 @@ def test_counts_past_the_listing():
 
 @pytest.mark.slow
 def test_counts_for_n_8_and_9():
-    assert len(count_by_family(8, 9)) == number_of_families(8, 9) == 1430  # every family of k = n + 1 is realised
-    assert sum(count_by_family(8, 9).values()) == 126331082
+    eight = count_by_family(8, 9)
+    assert len(eight) == number_of_families(8, 9) == 1430  # every family of k = n + 1 is realised
+    assert sum(eight.values()) == 126331082
     assert sum(count_by_family(9, 10).values()) == 4254696334
 
 
