@@ -1,6 +1,7 @@
 """Enumeration of admissible structure matrices (R1–R4, DESIGN.md §2)."""
 
 import functools
+import gc
 import io
 import itertools
 import json
@@ -319,6 +320,20 @@ def test_sizes_past_the_limit_are_refused(dof, drives):
         count_family(dof, (drives,) + (0,) * (dof - 1))
 
 
+@pytest.fixture
+def no_cycle_collection():
+    """The cyclic garbage collector paused for one test: the lists of ~10^5 parsed matrices built here hold
+    no cycles, and its repeated full passes over them took three quarters of the test's time."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+@pytest.mark.usefixtures("no_cycle_collection")
 @pytest.mark.parametrize("dof,drives,fmt", [(5, 6, "json"), (5, 6, "text"),
                                             pytest.param(5, 7, "json", marks=pytest.mark.slow),
                                             pytest.param(6, 7, "json", marks=pytest.mark.slow)])
