@@ -53,6 +53,7 @@ autosummary_generate = False  # the pages are written by apigen; autosummary onl
 autodoc_default_options = {"member-order": "bysource"}
 autodoc_typehints = "none"  # the numpydoc Parameters section carries the types
 autodoc_member_order = "bysource"
+autodoc_use_type_comments = False  # the sources annotate, and autodoc_typehints = "none" shows no annotation
 numpydoc_show_class_members = False  # autodoc's :members: lists them once
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
@@ -201,3 +202,8 @@ def _documented_names(obj, path):
 def setup(app):
     app.connect("autodoc-process-docstring", _escape_bars)
     app.connect("missing-reference", _resolve_by_import)
+    import numpydoc.numpydoc
+
+    from numpydoc_template import get_doc_object_once  # the docstring template compiled once, not ~2000 times
+
+    numpydoc.numpydoc.get_doc_object = get_doc_object_once()
