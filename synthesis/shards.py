@@ -92,7 +92,9 @@ def run_tasks(fn: Callable[..., bytes], tasks: dict, *, jobs: int = 1,
         Processes of the local pool (1: this process); ignored with ``scheduler``.
     scheduler : str, optional
         ``"local:N"`` (a Dask LocalCluster of N worker processes, one thread each, on the
-        loopback interface) or a Dask scheduler's address (``"tcp://host:8786"``).
+        loopback interface) or a Dask scheduler's address (``"tcp://host:8786"``).  A scheduler
+        not reached within 10 s is an :class:`InputError`; Dask's configuration key
+        ``synthesis.scheduler-timeout`` (``DASK_SYNTHESIS__SCHEDULER_TIMEOUT=30s``) sets that time.
 
     >>> sorted(run_tasks(str.encode, {"a": ("x",), "b": ("y",)}))
     [('a', b'x'), ('b', b'y')]
@@ -131,6 +133,7 @@ def _die_with_parent() -> None:
 def _dask(fn: Callable[..., bytes], tasks: dict, scheduler: str):
     """(file, bytes) of each task as it finishes on a Dask cluster: ``local:N`` (a LocalCluster of
     N worker processes on the loopback interface) or a scheduler's address."""
+    import dask
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
@@ -145,7 +148,7 @@ def _dask(fn: Callable[..., bytes], tasks: dict, scheduler: str):
         address = scheduler
     try:
         try:
-            client = Client(address, timeout="10s")
+            client = Client(address, timeout=dask.config.get("synthesis.scheduler-timeout", "10s"))
         except (OSError, TimeoutError, ValueError) as err:
             raise InputError(f"--scheduler: cannot reach {scheduler!r} ({err})") from None
         with client:

@@ -262,8 +262,12 @@ def test_resume_refuses_the_shards_of_another_build(tmp_path, capsys):
 def test_bad_scheduler_and_build_options_are_one_line(tmp_path, capsys):
     assert main(["catalog", "--dof", "2", "--out", str(tmp_path / "c"), "--scheduler", "local:zero"]) == 2
     assert "local:N" in capsys.readouterr().err
-    # no scheduler listens on port 1: one line after the client's time-out, and no shard folder left
-    assert main(["catalog", "--dof", "2", "--out", str(tmp_path / "c"), "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    # no scheduler listens on port 1: one line after the client's time-out (1 s here, 10 s by default),
+    # and no shard folder left
+    import dask
+
+    with dask.config.set({"synthesis.scheduler-timeout": "1s"}):
+        assert main(["catalog", "--dof", "2", "--out", str(tmp_path / "c"), "--scheduler", "tcp://127.0.0.1:1"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "cannot reach 'tcp://127.0.0.1:1'" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == []
