@@ -55,10 +55,15 @@ def chromium(tmp_path_factory):
     driver.quit()
 
 
+def wait(driver, seconds: float) -> WebDriverWait:
+    """A wait that polls every 50 ms (WebDriver's default is every 500 ms: most of this module's wall time)."""
+    return WebDriverWait(driver, seconds, poll_frequency=0.05)
+
+
 def load(driver, url: str) -> None:
     driver.get("about:blank")
     driver.get(url)
-    WebDriverWait(driver, 20).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
+    wait(driver, 20).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
 
 
 def count_text(driver) -> str:
@@ -66,7 +71,7 @@ def count_text(driver) -> str:
 
 
 def wait_count(driver, n: int, of: int) -> None:
-    WebDriverWait(driver, 10).until(lambda d: count_text(d).startswith(f"{n:,} of {of:,} entries"))
+    wait(driver, 10).until(lambda d: count_text(d).startswith(f"{n:,} of {of:,} entries"))
 
 
 def rows(driver) -> list[str]:
@@ -111,7 +116,7 @@ def test_filter_open_and_share_a_view(catalogs, chromium, dof, family, ground):
     wait_count(d, len(grounded), len(entries))
     d.find_element(By.XPATH, "//th/button[text()='Gear wheels']").click()
     by_gears = [e["name"] for e in sorted(grounded, key=lambda e: e["gear_wheels"])]  # stable: catalog order
-    WebDriverWait(d, 10).until(lambda d: rows(d) == by_gears[:50])
+    wait(d, 10).until(lambda d: rows(d) == by_gears[:50])
 
     # open one with the keyboard: Tab to its link (a visible focus ring), Enter; its heading takes the focus
     first = d.find_element(By.CSS_SELECTOR, "#list tbody a.entry")
@@ -120,17 +125,18 @@ def test_filter_open_and_share_a_view(catalogs, chromium, dof, family, ground):
     assert d.execute_script("return document.activeElement.textContent") == name
     assert d.execute_script("return getComputedStyle(document.activeElement).outlineStyle") == "solid"
     d.switch_to.active_element.send_keys(Keys.ENTER)
-    WebDriverWait(d, 10).until(lambda d: d.execute_script("return document.activeElement.id") == "h-" + name)
+    wait(d, 10).until(lambda d: d.execute_script("return document.activeElement.id") == "h-" + name)
     view = d.find_element(By.ID, "view")
     assert len(view.find_elements(By.CSS_SELECTOR, ".katex")) >= 4  # A, A(N), the boundary, the where block
     assert view.find_elements(By.CSS_SELECTOR, ".tex-error") == []
-    assert "\\begin" not in view.text and "\\frac" not in view.text  # rendered, not raw TeX
-    WebDriverWait(d, 10).until(lambda d: d.execute_script(  # KaTeX's own fonts, from the folder
+    shown = view.text  # read once: WebDriver's visible text of the rendered KaTeX takes seconds a read
+    assert "\\begin" not in shown and "\\frac" not in shown  # rendered, not raw TeX
+    wait(d, 10).until(lambda d: d.execute_script(  # KaTeX's own fonts, from the folder
         "return [...document.fonts].some(f => f.family.startsWith('KaTeX') && f.status === 'loaded')"))
     alts = [img.get_attribute("alt") for img in view.find_elements(By.TAG_NAME, "img")]
     assert len(alts) == 2 and all(name in a for a in alts)
     entry = next(e for e in entries if e["name"] == name)
-    assert entry["failsafe"]["note"] + "." in view.text
+    assert entry["failsafe"]["note"] + "." in shown
     links = {a.text: a.get_attribute("href") for a in view.find_elements(By.CSS_SELECTOR, ".links a")}
     row = json.loads(Path(links["JSON row"].removeprefix("file://")).read_text())
     assert row == entry
@@ -138,14 +144,14 @@ def test_filter_open_and_share_a_view(catalogs, chromium, dof, family, ground):
 
     # a second entry side by side
     d.find_elements(By.CSS_SELECTOR, "#list tbody input[type=checkbox]")[1].click()
-    WebDriverWait(d, 10).until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#view article")) == 2)
+    wait(d, 10).until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#view article")) == 2)
     left, right = (a.rect for a in d.find_elements(By.CSS_SELECTOR, "#view article"))
     assert left["y"] == right["y"] and left["x"] < right["x"]
     assert severe(d) == []
 
     # at 200 % zoom (half the CSS width) the page reflows: no sideways scrolling, the entries stacked
     d.set_window_size(700, 1000)
-    WebDriverWait(d, 10).until(lambda d: d.execute_script(
+    wait(d, 10).until(lambda d: d.execute_script(
         "return document.documentElement.scrollWidth <= document.documentElement.clientWidth"))
     left, right = (a.rect for a in d.find_elements(By.CSS_SELECTOR, "#view article"))
     assert left["x"] == right["x"] and left["y"] < right["y"]
@@ -155,7 +161,7 @@ def test_filter_open_and_share_a_view(catalogs, chromium, dof, family, ground):
     url, shown, count = d.current_url, rows(d), count_text(d)
     opened = [a.get_attribute("aria-labelledby") for a in d.find_elements(By.CSS_SELECTOR, "#view article")]
     load(d, url)
-    WebDriverWait(d, 10).until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#view article")) == 2)
+    wait(d, 10).until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#view article")) == 2)
     assert (rows(d), count_text(d)) == (shown, count)
     assert [a.get_attribute("aria-labelledby") for a in d.find_elements(By.CSS_SELECTOR, "#view article")] == opened
     assert Select(d.find_element(By.ID, "f-family")).first_selected_option.get_attribute("value") == ground
@@ -174,7 +180,7 @@ def test_pages_of_the_4dof_list(catalogs, chromium):
     assert rows(d) == least  # a filter goes back to page 1
     # only the chunks of the open entries are loaded
     load(d, (catalogs[4] / "index.html").as_uri() + f"#open={entries[200]['name']}")
-    WebDriverWait(d, 10).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#view article .katex"))
+    wait(d, 10).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#view article .katex"))
     chunks = [u for u in d.execute_script("return [...document.scripts].map(s => s.src)")
               if "/browser/data/" in u and not u.endswith("/index.js")]
     assert [u.split("/browser/data/")[1] for u in chunks] == [f"{entries[200]['family']}/0.js"]
