@@ -121,7 +121,24 @@ def _where(name: str, value: str) -> tuple[str, list[str]]:
     if not _EXPRESSION.fullmatch(value):
         raise InputError(f"catalog definition {name} = {value!r} is not an expression of names")
     symbols = {s: sympy.Symbol(s) for s in re.findall(r"[A-Za-z_]\w*", value)}
-    return name_latex(sympy.Symbol(name)), where_lines(parse_expr(value, local_dict=symbols))
+    return name_latex(sympy.Symbol(name)), where_lines(_expression(value, symbols))
+
+
+def _expression(value: str, symbols: dict):
+    """``value`` (names, integers, ``+ - * /``, parentheses: :data:`_EXPRESSION`) as ``parse_expr`` reads it.
+
+    ``parse_expr`` turns each integer into a sympy ``Integer`` and each name into its symbol, then
+    evaluates the Python expression; this does the same in one ``eval`` without sympy's tokenizer
+    (a tenth of the time), falling back to ``parse_expr`` when a name would shadow ``Integer``.
+
+    >>> x, y = sympy.symbols("x y")
+    >>> _expression("x*(y - 1)/2", {"x": x, "y": y}) == parse_expr("x*(y - 1)/2")
+    True
+    """
+    if "Integer" in symbols:
+        return parse_expr(value, local_dict=symbols)
+    code = re.sub(r"(?<!\w)\d+", lambda m: f"Integer({m.group()})", value)
+    return eval(code, {"__builtins__": {}, "Integer": sympy.Integer}, symbols)  # noqa: S307 - checked by _EXPRESSION
 
 
 def _summary(entries: list[dict]) -> dict:
