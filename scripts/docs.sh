@@ -8,7 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 [ -x .venv/bin/python ] || python3 -m venv --system-site-packages .venv
-if ! .venv/bin/python -c 'import sphinx, numpydoc, myst_nb, pydata_sphinx_theme' 2>/dev/null; then
+# (found, not imported: importing myst_nb alone takes a second; the build imports them anyway)
+if ! .venv/bin/python -c 'import importlib.util as u, sys; sys.exit(any(u.find_spec(m) is None for m in ("sphinx", "numpydoc", "myst_nb", "pydata_sphinx_theme")))' 2>/dev/null; then
     echo "docs: installing the docs extra into .venv" >&2
     .venv/bin/python -m pip install -q --disable-pip-version-check -e '.[docs]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
 fi

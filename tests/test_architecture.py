@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import ast
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -193,8 +194,10 @@ def test_a_private_import_would_be_found():
 def test_tests_import_no_cli_internals():
     found = []
     for path in sorted((ROOT / "tests").glob("*.py")):
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        for node in ast.walk(tree):
+        text = path.read_text(encoding="utf-8")
+        if not re.search(r"synthesis\s*\.\s*cli", text):
+            continue  # no import of synthesis.cli can be written without these words: no tree to walk
+        for node in ast.walk(ast.parse(text)):
             if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("synthesis.cli"):
                 found += [f"{path.name}: from {node.module} import {a.name}" for a in node.names
                           if not (node.module == "synthesis.cli" and a.name == "main")]
