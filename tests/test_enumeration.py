@@ -16,7 +16,7 @@ from collections import Counter
 
 import pytest
 
-from brute_force import brute_force
+from brute_force import brute_force, brute_force_by_hall
 from synthesis.cli import main
 from synthesis.counting import count_by_family
 from synthesis.enumeration import _JSON, _TEXT, _chunks, _json_tokens, _text_tokens, write_enumeration
@@ -38,8 +38,9 @@ def per_axis(dof: int, columns) -> list[int]:
 
 
 def expected(dof: int, drives: int) -> list[dict]:
-    """The brute force's patterns in catalog order, with what each JSON line must hold but the names."""
-    found = brute_force(dof, drives)
+    """The brute force's patterns in catalog order, with what each JSON line must hold but the names
+    (Kuhn's augmenting paths up to n = 4, Hall's condition for n = 5: tests/brute_force.py)."""
+    found = brute_force(dof, drives) if dof <= 4 else brute_force_by_hall(dof, drives)  # the same sets (test_patterns)
     assert all(list(c) == sorted(c, key=lambda x: (x[0], -x[1])) for c in found)  # canonical (R4)
     order = sorted(found, key=lambda c: ([-x for x in per_axis(dof, c)], [(s, -e) for s, e in c]))
     return [{"columns": [list(c) for c in columns], "pattern": matrix(dof, columns),
