@@ -248,10 +248,25 @@ def test_count_only_is_one_compact_line():
 # --------------------------------------------------------------------------
 # Counting without listing (synthesis.counting)
 
+@pytest.fixture
+def no_cycle_collection():
+    """The cyclic garbage collector paused for one test: the ~10^5 parsed matrices and the counting's
+    caches built here hold no cycles, and the collector's repeated full passes over them took a quarter
+    (the counts) to three quarters (the streamed matrices) of the test's time."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 LISTED = [(n, k) for n in range(1, 7) for k in (n + 1, n + 2, n + 3)]
 QUICK = {(n, k) for n, k in LISTED if n <= 4 or (n, k) in {(5, 6), (5, 7)}}
 
 
+@pytest.mark.usefixtures("no_cycle_collection")
 @pytest.mark.parametrize(
     "dof,drives", [pytest.param(n, k, marks=() if (n, k) in QUICK else pytest.mark.slow) for n, k in LISTED]
 )
@@ -280,6 +295,7 @@ def test_counts_past_the_listing():
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("no_cycle_collection")
 def test_counts_for_n_8_and_9():
     eight = count_by_family(8, 9)
     assert len(eight) == number_of_families(8, 9) == 1430  # every family of k = n + 1 is realised
@@ -318,19 +334,6 @@ def test_sizes_past_the_limit_are_refused(dof, drives):
         count_by_family(dof, drives)
     with pytest.raises(InputError, match="families"):
         count_family(dof, (drives,) + (0,) * (dof - 1))
-
-
-@pytest.fixture
-def no_cycle_collection():
-    """The cyclic garbage collector paused for one test: the lists of ~10^5 parsed matrices built here hold
-    no cycles, and its repeated full passes over them took three quarters of the test's time."""
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
 
 
 @pytest.mark.usefixtures("no_cycle_collection")
