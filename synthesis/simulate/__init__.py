@@ -56,7 +56,6 @@ from .plant import (
     line_ratios,
     numeric_model,
 )
-from .plot import plot_simulations
 from .simulation import Comparison, Simulation, compare, simulate, simulate_spec, spec_arm
 from .trajectory import Trajectory, bidirectional_moves
 
@@ -67,3 +66,12 @@ __all__ = [
     "conventional_controller", "drive_law", "Trajectory", "bidirectional_moves", "Response", "equilibrium", "integrate",
     "Simulation", "simulate", "simulate_spec", "spec_arm", "Comparison", "compare", "plot_simulations",
 ]
+
+
+def __getattr__(name: str):
+    """``plot_simulations`` is imported on first use: matplotlib costs a simulation run without a figure 0.5 s."""
+    if name == "plot_simulations":
+        from .plot import plot_simulations
+
+        return plot_simulations
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
