@@ -16,7 +16,10 @@ relative link in it and in the pages names a file (and a heading) that exists.
 
 from __future__ import annotations
 
+import contextlib
 import doctest
+import functools
+import io
 import re
 import shlex
 import subprocess
@@ -24,6 +27,8 @@ import sys
 from pathlib import Path
 
 import pytest
+
+from synthesis.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
@@ -88,18 +93,34 @@ def test_the_pages_show_outputs():
     assert len(EXAMPLES) >= 15
 
 
+@functools.cache
+def printed(argv: tuple[str, ...]) -> str:
+    """What ``synthesis ARGV`` prints on stdout, run from the checkout's root.
+
+    In-process (the pages show what a command prints, not how a process ends; the
+    process is tests/test_cli_process.py's) and once per command: README.md and a
+    guide that show the same command read one run.
+    """
+    out = io.StringIO()
+    with contextlib.chdir(ROOT), contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        try:
+            main(list(argv))
+        except SystemExit:  # argparse: a usage error prints on stderr; the comparison shows what stdout had
+            pass
+    return out.getvalue()
+
+
 @pytest.mark.parametrize("page, line, command, want", EXAMPLES, ids=[f"{e[0]}:{e[1]}" for e in EXAMPLES])
 @pytest.mark.slow
 def test_a_printed_output_is_the_tools(page, line, command, want):
     argv = shlex.split(command)
     assert argv[0] == "synthesis" and not {"|", ">", "--out"} & set(argv), f"{page} line {line}: not a plain command"
-    run = subprocess.run([sys.executable, "-m", "synthesis", *argv[1:]], cwd=ROOT, capture_output=True, text=True,
-                         timeout=600)
+    stdout = printed(tuple(argv[1:]))
     checker = doctest.OutputChecker()
-    same = checker.check_output(want, run.stdout, doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    same = checker.check_output(want, stdout, doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     if argv[1] == "simulate":
-        same = same or numbers_agree(want, run.stdout, rel=SIMULATE_REL)
-    assert same, f"{page} line {line}: `{command}` prints\n{run.stdout}\nnot\n{want}"
+        same = same or numbers_agree(want, stdout, rel=SIMULATE_REL)
+    assert same, f"{page} line {line}: `{command}` prints\n{stdout}\nnot\n{want}"
 
 
 NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
