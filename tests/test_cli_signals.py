@@ -24,10 +24,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
-ARM = str(EXAMPLES / "experimental-arm.toml")
 MANIFEST = ".synthesis-manifest.json"
 SIGNALS = [signal.SIGTERM, signal.SIGHUP, signal.SIGINT]
 SHORT_MOVES = '{"cycles": 1, "move_time": 0.05, "dwell": 0.02}'
+ONE_DOF = str(EXAMPLES / "one-dof.toml")
 
 # A 1-DOF requirement (one pattern): the signal handling is the command's, whatever it builds,
 # and a build to the "folder-built" stage costs 2 s of CPU instead of 2-DOF's 8.
@@ -50,7 +50,7 @@ max_stages = 2
 FOLDERS = {
     "catalog": (["catalog", "--dof", "2", "--no-pdf", "--no-sketches", "--jobs", "2"],
                 ["folder-started", "catalog-entry", "folder-built"]),
-    "report": (["report", str(EXAMPLES / "one-dof.toml"), "--no-pdf"], ["folder-started", "folder-built"]),
+    "report": (["report", ONE_DOF, "--no-pdf"], ["folder-started", "folder-built"]),
     "design": (["design", "{requirement}", "--top", "1", "--jobs", "1"], ["folder-built"]),
 }
 FILES = {
@@ -61,7 +61,8 @@ FILES = {
     "domain": ["domain", "--matrix", "[[1,-1,0],[1,0,-1]]", "--limits", "[1,2,3]"],
     "size": ["size", "--matrix", "[[1,-1,0],[1,0,-1]]", "--box", "[1,1]"],
     "gears": ["gears", "--pattern", "g2s-2", "--target", "[[40.96,40.96,0],[5.12,0,-24]]"],
-    "simulate": ["simulate", ARM, "--trajectory", SHORT_MOVES, "--format", "json"],
+    # the 1-DOF train under one controller: the write is the command's, whatever it simulated (1.8 s of CPU, not 3.6)
+    "simulate": ["simulate", ONE_DOF, "--controller", "redundant", "--trajectory", SHORT_MOVES, "--format", "json"],
 }
 SLOW = {"report", "design", "simulate", "gears", "size", "mechanism"}
 
