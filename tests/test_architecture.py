@@ -310,3 +310,18 @@ def test_each_command_imports_only_what_it_uses(name):
     assert loaded <= COMMAND_IMPORTS[name], (name, loaded)
     if name in ("version", "help", "enumerate", "check"):
         assert "sympy" not in loaded
+
+
+@pytest.mark.slow
+def test_a_simulation_without_a_figure_loads_no_matplotlib():
+    """``synthesis.simulate`` imports its plot module (matplotlib, 0.5 s of CPU) only for a figure (issue 26).
+
+    A trajectory over the cycle limit is refused after the simulate package is imported (its
+    trajectories come from there), as a text or JSON run imports it: scipy loaded shows the
+    package was, matplotlib absent that the plot module was not.
+    """
+    argv = ["simulate", str(ROOT / "examples" / "one-dof.toml"), "--trajectory", '{"cycles": 1000000000}']
+    run = subprocess.run([sys.executable, "-c", PROBE, *argv], capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert "at most 1000 cycles are simulated" in run.stderr
+    loaded = set(json.loads(run.stderr.splitlines()[-1].replace("'", '"')))
+    assert "scipy" in loaded and "matplotlib" not in loaded, loaded
