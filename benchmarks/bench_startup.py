@@ -11,6 +11,10 @@ best of ``--repeat`` runs, wall and CPU (the child's user + system time from
 - ``enumerate --dof 7 --count`` (target under 1 s);
 - ``enumerate --dof 6 --format json --out FILE``, and the brute force of
   ``tests/brute_force.py`` for n = 6 in a process of its own (target: 10x);
+- ``simulate examples/one-dof.toml --controller redundant`` over one short move,
+  JSON to a file: mostly the imports of the simulate stage, which load
+  matplotlib only for ``--format png`` since issue 26 (compare with
+  ``--base 4568cd1``);
 - with ``--n7``, ``enumerate --dof 7 --format json --out FILE`` and
   ``enumerate --dof 7 --format json > FILE`` (target under 20 s; 1.7 GB
   written each time, into the system's temporary folder, deleted after).
@@ -75,6 +79,9 @@ def main() -> None:
             ("--help", ["--help"], 0.3),
             ("enumerate --dof 7 --count", ["enumerate", "--dof", "7", "--count"], 1.0),
             ("enumerate --dof 6 --format json --out F", ["enumerate", "--dof", "6", "--format", "json", "--out", str(out)], None),
+            ("simulate one-dof.toml (short) json --out F",
+             ["simulate", str(ROOT / "examples" / "one-dof.toml"), "--controller", "redundant", "--trajectory",
+              '{"cycles": 1, "move_time": 0.05, "dwell": 0.02}', "--format", "json", "--out", str(out)], None),
         ]
         if args.n7:
             cases.append(("enumerate --dof 7 --format json --out F",
