@@ -84,13 +84,16 @@ def _place_edge_labels(fig: Figure, ax, labels: list) -> None:
     outward normal, and pushed along that normal until every corner of its
     box lies at least :data:`GAP` points beyond the edge's line (boxes from
     the renderer).  Then the axes limits grow until every label is inside the
-    frame.
+    frame.  The figure is drawn once, first (it settles the autoscaled
+    limits); the boxes and the frame follow the limits and the figure size
+    without another draw, as the axes' position is fixed (``subplots_adjust``).
     """
     texts = []
     for text, edge, centre in labels:
         mid = [(edge[0][0] + edge[1][0]) / 2, (edge[0][1] + edge[1][1]) / 2]
         t = ax.annotate(text, mid, xytext=(0, 0), textcoords="offset points", fontsize=8)
         texts.append((t, edge, centre))
+    fig.canvas.draw()
     before = numpy.inf
     for _ in range(24):  # the limits change the pixel geometry: place, grow, place again
         over = _overflow(fig, ax, texts)
@@ -116,7 +119,6 @@ MAX_INCHES = 14
 
 def _overflow(fig: Figure, ax, texts: list) -> list[float]:
     """Place the labels beside their edges; how far (pixels) they stand out of the frame: left, right, bottom, top."""
-    fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     scale = fig.dpi / 72
     for t, edge, centre in texts:
@@ -131,7 +133,6 @@ def _overflow(fig: Figure, ax, texts: list) -> list[float]:
         corners = [numpy.array([x0 + dx, y0 + dy]) for dx in (0, w) for dy in (0, h)]
         push = GAP * scale + max(0.0, max(-(n @ c) for c in corners))
         t.set_position(tuple(n * push / scale))
-    fig.canvas.draw()
     frame = ax.get_window_extent(renderer)
     boxes = [t.get_window_extent(renderer) for t, _, _ in texts]
     return [max(0.0, frame.x0 + 4 - min(b.x0 for b in boxes)), max(0.0, max(b.x1 for b in boxes) - frame.x1 + 4),
