@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 from pathlib import Path
 
 import pytest
@@ -178,6 +179,24 @@ def test_report_refuses_to_turn_a_file_into_a_folder(tmp_path, capsys):
     assert main(["report", str(EXAMPLE), "--out", str(f), "--no-pdf", "--force"]) == 0
     assert "Null vector: [75, 75, 16]" in (f / "report.md").read_text()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+
+
+@pytest.mark.slow
+def test_design_without_pdfs_writes_the_rest_of_its_folder(tmp_path, capsys):
+    """``design --out DIR --no-pdf``, as ``report`` and ``catalog`` take it: the LaTeX sources, no PDF compiled
+    from them (pdflatex is installed, so the default would have compiled designs.pdf and report.pdf)."""
+    assert shutil.which("pdflatex"), "pdflatex is installed by scripts/setup.sh"
+    requirement = tmp_path / "r.toml"
+    requirement.write_text('dof = 1\ndrives = 2\n\n[requirements]\nbox = [10]\njoint_speed = [1]\n\n[motor]\n'
+                           'max_speed = 50\n\n[gears]\nteeth = "10..40"\nmax_stages = 2\n')
+    out = tmp_path / "d"
+    assert main(["design", str(requirement), "--top", "1", "--jobs", "1", "--out", str(out), "--no-pdf"]) == 0
+    capsys.readouterr()
+    names = {p.name for p in out.iterdir()}
+    report = next(out.glob("01-*-report"))
+    assert {"designs.md", "designs.tex", "design.json", "pareto.svg", report.name} <= names
+    assert "designs.pdf" not in names
+    assert (report / "report.tex").is_file() and not (report / "report.pdf").exists()
 
 
 def test_force_keeps_the_users_folder_when_the_build_fails(tmp_path, capsys):

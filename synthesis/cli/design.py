@@ -31,6 +31,8 @@ def register(commands) -> None:
     d.add_argument("--out", metavar="DIR", help="write a folder: tables (Markdown, LaTeX, PDF), pareto.svg, top K specs and "
                    "reports (replaced atomically, but only when absent, empty or the tool's own; else --force)")
     d.add_argument("--force", action="store_true", help="replace --out even when the tool did not write it")
+    d.add_argument("--no-pdf", dest="pdf", action="store_false",
+                   help="with --out: do not compile designs.tex and the reports' report.tex")
     d.set_defaults(func=run_design)
 
 
@@ -48,7 +50,7 @@ def run_design(args: argparse.Namespace) -> int:
         result = design(requirement, objective=args.objective, jobs=args.jobs, progress=bar.step)
     if args.out:
         with folder:
-            write_design_folder(result, args.out, top=args.top)
+            write_design_folder(result, args.out, top=args.top, pdf=args.pdf)
         print(f"{args.out}: {len(result.designs)} designs, {len(result.rejected)} patterns rejected")
     else:
         text = {"json": lambda: to_json(result.to_dict()), "md": result.to_markdown, "latex": result.to_latex,
