@@ -51,7 +51,7 @@ FOLDERS = {
     "catalog": (["catalog", "--dof", "2", "--no-pdf", "--no-sketches", "--jobs", "2"],
                 ["folder-started", "catalog-entry", "folder-built"]),
     "report": (["report", ONE_DOF, "--no-pdf"], ["folder-started", "folder-built"]),
-    "design": (["design", "{requirement}", "--top", "1", "--jobs", "1"], ["folder-built"]),
+    "design": (["design", "{requirement}", "--top", "1", "--jobs", "1", "--no-pdf"], ["folder-built"]),
 }
 FILES = {
     "enumerate": ["enumerate", "--dof", "3"],
