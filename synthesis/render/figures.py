@@ -84,16 +84,16 @@ def _place_edge_labels(fig: Figure, ax, labels: list) -> None:
     outward normal, and pushed along that normal until every corner of its
     box lies at least :data:`GAP` points beyond the edge's line (boxes from
     the renderer).  Then the axes limits grow until every label is inside the
-    frame.  The figure is drawn once, first (it settles the autoscaled
-    limits); the boxes and the frame follow the limits and the figure size
-    without another draw, as the axes' position is fixed (``subplots_adjust``).
+    frame.  Nothing is drawn: the boxes and the frame follow the limits and
+    the figure size through the transforms, the axes' position being fixed
+    (``subplots_adjust``).
     """
     texts = []
     for text, edge, centre in labels:
         mid = [(edge[0][0] + edge[1][0]) / 2, (edge[0][1] + edge[1][1]) / 2]
         t = ax.annotate(text, mid, xytext=(0, 0), textcoords="offset points", fontsize=8)
         texts.append((t, edge, centre))
-    fig.canvas.draw()
+    ax.get_xlim()  # settles the autoscaled limits, which transData reads
     before = numpy.inf
     for _ in range(24):  # the limits change the pixel geometry: place, grow, place again
         over = _overflow(fig, ax, texts)
