@@ -75,9 +75,14 @@ def test_a_long_output_into_a_broken_pipe_is_141():
 
 @pytest.mark.parametrize("name", ["enumerate", "statics", "check"])
 @pytest.mark.slow
-def test_a_closed_or_broken_stderr_changes_only_the_messages(name):
+def test_a_closed_stderr_changes_only_the_messages(name):
     run = shell(f"{quoted(COMMANDS[name])} 2>&-")
     assert run.returncode == 0 and run.stdout and "Traceback" not in run.stdout
+
+
+@pytest.mark.slow
+def test_bad_input_with_a_closed_or_broken_stderr_is_status_2_and_nothing_on_stdout():
+    # once, not for each command above: the runs are the same whatever the command of the first one
     bad = shell(f"{quoted(['statics', '--matrix', '[[1]]'])} 2>&-")
     assert bad.returncode == 2 and bad.stdout == ""  # the error line is lost with stderr, not sent to stdout
     broken = shell(f"{quoted(['statics', '--matrix', '[[1]]'])} 2> >(head -c 0)")
