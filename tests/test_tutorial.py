@@ -22,10 +22,26 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK = ROOT / "docs" / "tutorial.ipynb"
 
 
-def _execute(nb) -> None:
-    client = nbclient.NotebookClient(nb, timeout=600, kernel_name="python3",
+@pytest.fixture(scope="module")
+def kernel():
+    """One kernel for this module's runs: its start (ipykernel, then the package's imports) is paid once."""
+    from jupyter_client import KernelManager
+
+    km = KernelManager(kernel_name="python3")
+    km.start_kernel(cwd=str(ROOT / "docs"))
+    yield km
+    km.shutdown_kernel(now=True)
+
+
+def _execute(nb, km) -> None:
+    """Run ``nb`` on the kernel ``km``, its user namespace cleared first (``%reset -f``), as a fresh kernel's is."""
+    nb.cells.insert(0, nbformat.v4.new_code_cell("%reset -f"))
+    client = nbclient.NotebookClient(nb, km=km, timeout=600, kernel_name="python3",
                                      resources={"metadata": {"path": str(ROOT / "docs")}})
-    client.execute()
+    try:
+        client.execute()
+    finally:
+        del nb.cells[0]
 
 
 def _asserting(nb) -> list:
@@ -42,9 +58,9 @@ def test_notebook_is_committed_without_outputs():
 
 
 @pytest.mark.slow
-def test_tutorial_runs_and_every_asserting_cell_ran():
+def test_tutorial_runs_and_every_asserting_cell_ran(kernel):
     nb = nbformat.read(NOTEBOOK, as_version=4)
-    _execute(nb)  # raises CellExecutionError on the first failing cell
+    _execute(nb, kernel)  # raises CellExecutionError on the first failing cell
     cells = _asserting(nb)
     assert all(c.execution_count is not None for c in cells)
     assert not [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
@@ -61,7 +77,7 @@ def test_tutorial_runs_and_every_asserting_cell_ran():
 
 
 @pytest.mark.slow
-def test_the_kernel_is_this_interpreter_and_a_wrong_number_fails():
+def test_the_kernel_is_this_interpreter_and_a_wrong_number_fails(kernel):
     """The kernel runs this venv's package, and the asserts are live: the steps up
     to Eq. 17 with μ changed to a wrong value fail in the Eq. 17 cell."""
     nb = nbformat.read(NOTEBOOK, as_version=4)
@@ -70,7 +86,7 @@ def test_the_kernel_is_this_interpreter_and_a_wrong_number_fails():
     nb.cells = [probe] + nb.cells[: eq17 + 1]
     nb.cells[-1].source = nb.cells[-1].source.replace("[75, 75, 16]", "[75, 75, 15]")
     with pytest.raises(nbclient.exceptions.CellExecutionError, match="AssertionError"):
-        _execute(nb)
+        _execute(nb, kernel)
     prefix, package = nb.cells[0].outputs[0]["text"].splitlines()
     assert prefix == sys.prefix
     assert Path(package).resolve() == (ROOT / "synthesis" / "__init__.py").resolve()
