@@ -1,15 +1,19 @@
 """``synthesis catalog``: content, schema, LaTeX, determinism, atomicity."""
 
+import ast
+import collections
 import functools
 import hashlib
 import itertools
 import json
+import operator
 import os
 import random
 import signal
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+from fractions import Fraction
 from pathlib import Path
 
 import jsonschema
@@ -102,49 +106,191 @@ def _parsed(e: dict):
     return _PARSED[key][1]
 
 
+class _Affine:
+    """c·τ + c0 with exact (Fraction) coefficients: a boundary expression at given teeth, senses and limits.
+
+    Only an affine form's operations exist: a sum, a multiple or quotient by a number, a product by a
+    form without τ.  A product or quotient of two forms in τ, a power, Abs, sign or a comparison of one
+    raise TypeError, so a string that evaluates to an _Affine is affine in τ identically, not at sample τ.
+    """
+
+    __slots__ = ("coefficients", "constant")
+
+    def __init__(self, coefficients, constant):
+        self.coefficients, self.constant = tuple(coefficients), constant
+
+    @classmethod
+    def unit(cls, r: int, n: int) -> "_Affine":
+        return cls((Fraction(int(i == r)) for i in range(n)), Fraction(0))
+
+    def _number(self):
+        """The form's value when it holds no τ, else None."""
+        return None if any(self.coefficients) else self.constant
+
+    def __add__(self, other):
+        if isinstance(other, _Affine):
+            return _Affine(map(operator.add, self.coefficients, other.coefficients), self.constant + other.constant)
+        if isinstance(other, Fraction):
+            return _Affine(self.coefficients, self.constant + other)
+        return NotImplemented
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return _Affine((-x for x in self.coefficients), -self.constant)
+
+    def __pos__(self):
+        return self
+
+    def __sub__(self, other):
+        return self + (-other)
+
+    def __rsub__(self, other):
+        return (-self) + other
+
+    def __mul__(self, other):
+        if isinstance(other, _Affine):
+            if other._number() is not None:
+                return self * other._number()
+            if self._number() is None:
+                raise TypeError("a product of two forms in tau is not affine")
+            return other * self._number()
+        if isinstance(other, Fraction):
+            return _Affine((x * other for x in self.coefficients), self.constant * other)
+        return NotImplemented
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, other):
+        if isinstance(other, _Affine):
+            if (other := other._number()) is None:
+                raise TypeError("a quotient by a form in tau is not affine")
+        if isinstance(other, Fraction):
+            return self * (1 / other)
+        return NotImplemented
+
+    def __rtruediv__(self, other):
+        if (x := self._number()) is None:
+            raise TypeError("a quotient by a form in tau is not affine")
+        return other / x
+
+
+def _exact_sign(x: Fraction) -> Fraction:
+    if not isinstance(x, Fraction):
+        raise TypeError(f"sign of {x!r}")
+    return Fraction((x > 0) - (x < 0))
+
+
+def _exact_abs(x: Fraction) -> Fraction:
+    if not isinstance(x, Fraction):
+        raise TypeError(f"Abs of {x!r}")
+    return abs(x)
+
+
+_EXACT_GLOBALS = {"__builtins__": {}, "Fraction": Fraction, "Abs": _exact_abs, "sign": _exact_sign}
+_EXACT_NODES = (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow,
+                ast.USub, ast.UAdd, ast.Call, ast.Name, ast.Load, ast.Constant)
+
+
+class _IntegersAsFractions(ast.NodeTransformer):
+    def visit_Constant(self, node):
+        assert type(node.value) is int, node.value  # sympy prints a rational as p/q, never a float
+        return ast.Call(ast.Name("Fraction", ast.Load()), [node], [])
+
+
+@functools.lru_cache(maxsize=None)
+def _compiled(text: str):
+    """A sympy string (sums, products, quotients, integer powers, Abs, sign) as Python code in Fractions.
+
+    sympy's printed form is Python's expression syntax with the same precedence; the integers are made
+    Fractions, so that p/q is the exact rational p/q.
+    """
+    tree = ast.parse(text, mode="eval")
+    assert all(isinstance(node, _EXACT_NODES) for node in ast.walk(tree)), text
+    assert all(node.func.id in ("Abs", "sign") for node in ast.walk(tree) if isinstance(node, ast.Call)), text
+    return compile(ast.fix_missing_locations(_IntegersAsFractions().visit(tree)), "<catalog string>", "eval")
+
+
+def _exact_evaluator(e: dict, teeth: dict):
+    """The value of an entry's string at integer teeth, exactly (Fractions): its names' definitions worked
+    out once a call each (innermost first, a cycle refused), then ``values`` (senses, limits, τ) put in."""
+    definitions = e["definitions"]
+    open_ = set()
+
+    class Names(dict):
+        def __missing__(self, name):
+            if name not in definitions:
+                raise KeyError(name)
+            assert name not in open_, "the definitions refer to each other in a cycle"
+            open_.add(name)
+            self[name] = eval(_compiled(definitions[name]), _EXACT_GLOBALS, self)
+            open_.discard(name)
+            return self[name]
+
+    names = Names((str(s), Fraction(v)) for s, v in teeth.items())
+
+    def value(text, values=None):
+        return eval(_compiled(text), _EXACT_GLOBALS, collections.ChainMap(values, names) if values else names)
+
+    return value
+
+
+def _det(rows: list) -> Fraction:
+    """The determinant by Laplace expansion along the first row (Fractions; the minors here are at most 4 x 4)."""
+    if not rows:
+        return Fraction(1)
+    return sum((-1) ** c * x * _det([row[:c] + row[c + 1:] for row in rows[1:]])
+               for c, x in enumerate(rows[0]) if x)
+
+
+def _tooth_names(e: dict) -> list[str]:
+    """The tooth numbers A(N) holds, sorted by name."""
+    return sorted({node.id for row in e["structure_matrix"] for x in row
+                   for node in ast.walk(ast.parse(x, mode="eval")) if isinstance(node, ast.Name)})
+
+
 def _check_entry(e: dict, rnd: random.Random, draws: int = 2) -> int:
     """The boundary of one k = n + 1 entry at random tooth numbers and limits, exactly, two ways.
 
     Eq. 23 from A(N) itself (cofactors c of the columns kept, bounds σ_i (c·A_i) ξ̂_i and
     σ_j (c·A_j) ξ̂_j) and the corner images A diag(σ) ξ of the drive box (each inequality
     holds at every corner and is tight at one); the names substituted back repeatedly.
+    Every string is evaluated exactly (Fractions, :func:`_exact_evaluator`), the expression as an
+    affine form in τ (:class:`_Affine`), so that its coefficients and affinity hold identically in τ.
     Returns the number of inequalities checked."""
-    A = sympy.Matrix([[sympy.sympify(x) for x in row] for row in e["structure_matrix"]])
-    n, k = A.shape
-    symbols = sorted(A.free_symbols, key=str)
+    n, k = len(e["structure_matrix"]), len(e["structure_matrix"][0])
+    symbols = _tooth_names(e)
+    taus = {f"tau{r}": _Affine.unit(r - 1, n) for r in range(1, n + 1)}
     checked = 0
     for _ in range(draws):
         teeth = {s: rnd.randint(10, 120) for s in symbols}
-        An = A.xreplace(teeth)
-        parse = _evaluator(e, teeth)
-        mu = [parse(m) for m in e["null_vector"]]
-        assert An * sympy.Matrix(mu) == sympy.zeros(n, 1)
+        value = _exact_evaluator(e, teeth)
+        An = [[value(x) for x in row] for row in e["structure_matrix"]]
+        mu = [value(m) for m in e["null_vector"]]
+        assert all(sum(a * m for a, m in zip(row, mu)) == 0 for row in An)
         if any(m == 0 for m in mu):
             continue
-        senses = [sympy.sign(m) for m in mu]
-        assert [parse(x) for x in e["senses"]] == senses
-        limits = [rnd.randint(1, 9) for _ in range(k)]
-        values = {sympy.Symbol(f"sigma{j}"): s for j, s in enumerate(senses, 1)}
-        values |= {sympy.Symbol(f"xi{j}"): v for j, v in enumerate(limits, 1)}
-        taus = sympy.symbols(f"tau1:{n + 1}")
-        corners = [An * sympy.diag(*senses) * sympy.Matrix([v if bit else 0 for bit, v in zip(bits, limits)])
+        senses = [_exact_sign(m) for m in mu]
+        assert [value(x) for x in e["senses"]] == senses
+        limits = [Fraction(rnd.randint(1, 9)) for _ in range(k)]
+        values = {f"sigma{j}": s for j, s in enumerate(senses, 1)} | {f"xi{j}": v for j, v in enumerate(limits, 1)}
+        corners = [[sum(row[c] * senses[c] * limits[c] for c in range(k) if bits[c]) for row in An]
                    for bits in itertools.product((0, 1), repeat=k)]
         for q in e["boundary"]:
             i, j = q["omitted"]
             keep = [c for c in range(k) if c not in (i - 1, j - 1)]
-            c = sympy.Matrix([(-1) ** r * An[[x for x in range(n) if x != r], keep].det() for r in range(n)])
-            assert [parse(x) for x in q["normal"]] == list(c), (e["name"], q["omitted"])
-            expr = parse(q["expression"], values)
-            coefficients = [expr.coeff(t) for t in taus]
+            c = [(-1) ** r * _det([[An[x][y] for y in keep] for x in range(n) if x != r]) for r in range(n)]
+            assert [value(x) for x in q["normal"]] == c, (e["name"], q["omitted"])
+            expr = value(q["expression"], values | taus)
+            assert isinstance(expr, _Affine), (e["name"], q["expression"])  # affine in τ, identically
+            coefficients, constant = list(expr.coefficients), expr.constant
             s = next(x / y for x, y in zip(coefficients, c) if y)
             assert s in (1, -1) and coefficients == [s * y for y in c]
-            a = senses[i - 1] * (c.T * An[:, i - 1])[0] * limits[i - 1]
-            b = senses[j - 1] * (c.T * An[:, j - 1])[0] * limits[j - 1]
-            lower, upper = (parse(q[key], values) for key in ("lower", "upper"))
+            a = senses[i - 1] * sum(x * row[i - 1] for x, row in zip(c, An)) * limits[i - 1]
+            b = senses[j - 1] * sum(x * row[j - 1] for x, row in zip(c, An)) * limits[j - 1]
+            lower, upper = (value(q[key], values) for key in ("lower", "upper"))
             assert (lower, upper) == (min(s * a, s * b), max(s * a, s * b)), (e["name"], q["omitted"])
-            # expr is affine in τ (checked once), so its value at a corner is c·corner + its constant
-            constant = expr.xreplace(dict.fromkeys(taus, 0))
-            assert sympy.expand(expr - constant - sum(x * t for x, t in zip(coefficients, taus))) == 0
+            # expr is c·τ + its constant (an _Affine), so its value at a corner is c·corner + the constant
             at = [sum(x * y for x, y in zip(coefficients, corner)) + constant for corner in corners]
             assert (min(at), max(at)) == (lower, upper), (e["name"], q["expression"])
             checked += 1
