@@ -33,7 +33,7 @@ from .browser import write_browser
 from .catalog import NAMES_LATEX, catalog_entry, least_coupled
 from .io import InputError, atomic_directory, check_output_folder
 from .patterns import admissible_patterns, family_latex, family_name, validate_size, wanted_family
-from .render.dot import render_dot
+from .render.dot import render_dot, render_dot_formats
 from .render.latex import compile_latex
 from .render.templates import render
 from .shards import (SHARD_SIZE, Shard, claim_shard_folder, code_digest, run_tasks, shard_folder, shards,
@@ -50,8 +50,8 @@ def _work(pattern, pdf: bool, sketches: bool, atlas: int | None = None) -> dict:
         from .atlas import atlas_summary
 
         entry["data"]["atlas"] = atlas_summary(pattern, atlas)
-    entry["graph_svg"] = render_dot(entry["dot"], "svg")
-    entry["graph_pdf"] = render_dot(entry["dot"], "pdf") if pdf else None
+    entry["graph_svg"], *graph_pdf = render_dot_formats(entry["dot"], ("svg", "pdf") if pdf else ("svg",))
+    entry["graph_pdf"] = graph_pdf[0] if pdf else None
     if not sketches:
         entry["sketch"] = None
         entry["data"]["files"].pop("sketch")
