@@ -33,7 +33,7 @@ from .browser import write_browser
 from .catalog import NAMES_LATEX, catalog_entry, least_coupled
 from .io import InputError, atomic_directory, check_output_folder
 from .patterns import admissible_patterns, family_latex, family_name, validate_size, wanted_family
-from .render.dot import render_dot, render_dot_formats
+from .render.dot import render_dot, render_dots
 from .render.latex import compile_latex
 from .render.templates import render
 from .shards import (SHARD_SIZE, Shard, claim_shard_folder, code_digest, run_tasks, shard_folder, shards,
@@ -43,19 +43,25 @@ from .store import STORE, shard_table, table_bytes, with_least_coupled, write_da
 __all__ = ["build_catalog", "shard_task", "DOCUMENTS_DOF"]
 
 
-def _work(pattern, pdf: bool, sketches: bool, atlas: int | None = None) -> dict:
-    """One entry with its rendered files (and its atlas summary, issue 24, when ``atlas`` is given)."""
+def _work(pattern, sketches: bool, atlas: int | None = None) -> dict:
+    """One entry with its sketch (and its atlas summary, issue 24, when ``atlas`` is given)."""
     entry = catalog_entry(pattern)
     if atlas is not None:
         from .atlas import atlas_summary
 
         entry["data"]["atlas"] = atlas_summary(pattern, atlas)
-    entry["graph_svg"], *graph_pdf = render_dot_formats(entry["dot"], ("svg", "pdf") if pdf else ("svg",))
-    entry["graph_pdf"] = graph_pdf[0] if pdf else None
     if not sketches:
         entry["sketch"] = None
         entry["data"]["files"].pop("sketch")
     return entry
+
+
+def _with_graphs(entries: list[dict], pdf: bool) -> list[dict]:
+    """The entries with their graphs rendered (SVG, and PDF when ``pdf``), one ``dot`` process for all."""
+    formats = ("svg", "pdf") if pdf else ("svg",)
+    for entry, (svg, *graph_pdf) in zip(entries, render_dots([e["dot"] for e in entries], formats)):
+        entry["graph_svg"], entry["graph_pdf"] = svg, graph_pdf[0] if pdf else None
+    return entries
 
 
 #: Up to this n a build writes the whole catalog's documents (catalog.json, .tex, .pdf, index.md,
@@ -71,7 +77,7 @@ def shard_task(dof: int, drives: int, family: str, start: int, stop: int, first:
     worker can run it, and run it again when a worker is lost.
     """
     patterns = itertools.islice(admissible_patterns(dof, drives, family), start, stop)
-    entries = [_work(p, pdf, sketches, atlas) for p in patterns]
+    entries = _with_graphs([_work(p, sketches, atlas) for p in patterns], pdf)
     return table_bytes(shard_table(entries, first=first, dof=dof, drives=drives, graph_pdf=True))
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from . import REPRODUCIBLE_ENV
 
-__all__ = ["render_dot", "render_dot_formats"]
+__all__ = ["render_dot", "render_dots"]
 
 
 def render_dot(dot: str, fmt: str) -> bytes:
@@ -50,28 +50,39 @@ def render_dot(dot: str, fmt: str) -> bytes:
     >>> render_dot("graph { a -- b }", "svg").lstrip().startswith(b"<?xml")
     True
     """
-    (out,) = render_dot_formats(dot, (fmt,))
-    return out
+    done = subprocess.run(
+        ["dot", f"-T{fmt}"], input=dot.encode(), capture_output=True, env={**os.environ, **REPRODUCIBLE_ENV}
+    )
+    if done.returncode != 0:
+        raise RuntimeError(f"dot -T{fmt} failed: {done.stderr.decode(errors='replace').strip()}")
+    return _date_fixed(done.stdout)
 
 
-def render_dot_formats(dot: str, formats: tuple[str, ...]) -> tuple[bytes, ...]:
-    """Render DOT text in several formats with one ``dot`` process (one layout), as :func:`render_dot` does.
+_ANONYMOUS = re.compile(r"\s*(strict\s+)?(di)?graph\s*\{", re.IGNORECASE)
 
-    Graphviz writes one output a ``-T<fmt> -o<file>`` pair from the same layout; the bytes are those of
-    separate :func:`render_dot` calls (a catalog build renders each graph to SVG and PDF: this halves
-    its ``dot`` processes, whose start-up is most of their cost).
+
+def render_dots(dots: list[str], formats: tuple[str, ...]) -> list[tuple[bytes, ...]]:
+    """Render several graphs, each in several formats, with one ``dot`` process, as :func:`render_dot` does.
+
+    One ``dot -T<fmt>... -O`` run over the graphs' files (one layout a graph, one output a format):
+    a catalog build renders each shard's graphs to SVG and PDF so, with one process a shard instead
+    of two an entry (their start-up was most of their cost).  The bytes are those of one
+    :func:`render_dot` call a graph and format: Graphviz numbers the page of every graph after the
+    first of a run (``<g id="page0,1_graph0"``, 2.43), and a graph of one page gets back the id that
+    a run of its own writes (``graph0``).  Each graph must be named (``graph "g2s-2" {``, as
+    :func:`synthesis.diagrams.to_dot` writes them): an anonymous graph's title is a counter of the run.
 
     Parameters
     ----------
-    dot : str
-        A graph in the DOT language.
+    dots : list of str
+        Graphs in the DOT language.
     formats : tuple of str
         Graphviz output formats, at least one.
 
     Returns
     -------
-    tuple of bytes
-        One output a format, in the order of ``formats``.
+    list of tuple of bytes
+        For each graph, one output a format, in the order of ``formats``.
 
     Raises
     ------
@@ -80,17 +91,34 @@ def render_dot_formats(dot: str, formats: tuple[str, ...]) -> tuple[bytes, ...]:
 
     Examples
     --------
-    >>> svg, pdf = render_dot_formats("graph { a -- b }", ("svg", "pdf"))
-    >>> svg == render_dot("graph { a -- b }", "svg"), pdf.startswith(b"%PDF")
+    >>> (svg_a, pdf_a), (svg_b, pdf_b) = render_dots(["graph a { a -- b }", "graph c { c }"], ("svg", "pdf"))
+    >>> svg_b == render_dot("graph c { c }", "svg"), pdf_a.startswith(b"%PDF")
     (True, True)
     """
+    if not dots:
+        return []
+    anonymous = [dot for dot in dots if _ANONYMOUS.match(dot)]
+    if anonymous and len(dots) > 1:
+        raise ValueError(f"render_dots needs named graphs, not {anonymous[0][:40]!r}")
     with tempfile.TemporaryDirectory() as tmp:
-        files = [Path(tmp) / f"graph{i}.{fmt}" for i, fmt in enumerate(formats)]
-        done = subprocess.run(
-            ["dot", *(arg for fmt, file in zip(formats, files) for arg in (f"-T{fmt}", f"-o{file}"))],
-            input=dot.encode(), capture_output=True, env={**os.environ, **REPRODUCIBLE_ENV},
-        )
+        files = [Path(tmp) / f"{i}.gv" for i in range(len(dots))]
+        for file, dot in zip(files, dots):
+            file.write_text(dot)
+        done = subprocess.run(["dot", *(f"-T{fmt}" for fmt in formats), "-O", *map(str, files)],
+                              capture_output=True, env={**os.environ, **REPRODUCIBLE_ENV})
         if done.returncode != 0:
             raise RuntimeError(f"dot -T{'/'.join(formats)} failed: {done.stderr.decode(errors='replace').strip()}")
-        return tuple(re.sub(rb"/CreationDate \(D:\d{14}Z\)", b"/CreationDate (D:19700101000000Z)", file.read_bytes())
-                     for file in files)
+        return [tuple(_as_alone(Path(f"{file}.{fmt}").read_bytes(), fmt) for fmt in formats) for file in files]
+
+
+def _as_alone(out: bytes, fmt: str) -> bytes:
+    """An output of a run of several graphs as :func:`render_dot` writes it: a one-page SVG's page id
+    unnumbered, the time stamp fixed."""
+    if fmt == "svg" and out.count(b' class="graph"') == 1:
+        out = re.sub(rb'<g id="page\d+,\d+_graph0" class="graph"', b'<g id="graph0" class="graph"', out, count=1)
+    return _date_fixed(out)
+
+
+def _date_fixed(out: bytes) -> bytes:
+    """A PDF's time stamp fixed to 1970, keeping its length (and so the cross-reference table)."""
+    return re.sub(rb"/CreationDate \(D:\d{14}Z\)", b"/CreationDate (D:19700101000000Z)", out)
