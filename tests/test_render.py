@@ -105,6 +105,22 @@ def test_render_dot_svg_holds_the_nodes():
     assert pdf.startswith(b"%PDF") and b"/CreationDate (D:19700101000000Z)" in pdf
 
 
+def test_render_dots_gives_the_bytes_of_one_run_a_graph():
+    """One ``dot`` run over the 2-DOF catalog's graphs gives each graph's SVG and PDF byte for byte as
+    ``render_dot`` in a run of its own (the reference, one process a graph and format); an anonymous
+    graph in a batch is refused (its title would be the run's counter)."""
+    from synthesis.construction import basic_mechanism
+    from synthesis.diagrams import to_dot
+    from synthesis.patterns import admissible_patterns
+    from synthesis.render.dot import render_dots
+
+    dots = [to_dot(basic_mechanism(p), name=p.name) for p in admissible_patterns(2)]
+    assert render_dots(dots, ("svg", "pdf")) == [(render_dot(d, "svg"), render_dot(d, "pdf")) for d in dots]
+    assert render_dots([], ("svg",)) == []
+    with pytest.raises(ValueError, match="named graphs"):
+        render_dots([dots[0], "graph { a -- b }"], ("svg",))
+
+
 def test_render_dot_failure_is_a_runtime_error():
     with pytest.raises(RuntimeError, match="dot -Tsvg failed"):
         render_dot("graph { a -- ", "svg")
