@@ -92,6 +92,7 @@ def _place_edge_labels(fig: Figure, ax, labels: list) -> None:
         t = ax.annotate(text, mid, xytext=(0, 0), textcoords="offset points", fontsize=8)
         texts.append((t, edge, centre))
     before = numpy.inf
+    fig.canvas.draw()  # once: the limits and transforms settled; the loop reads boxes from the renderer alone
     for _ in range(24):  # the limits change the pixel geometry: place, grow, place again
         over = _overflow(fig, ax, texts)
         if not any(over):
@@ -115,8 +116,11 @@ MAX_INCHES = 14
 
 
 def _overflow(fig: Figure, ax, texts: list) -> list[float]:
-    """Place the labels beside their edges; how far (pixels) they stand out of the frame: left, right, bottom, top."""
-    fig.canvas.draw()
+    """Place the labels beside their edges; how far (pixels) they stand out of the frame: left, right, bottom, top.
+
+    The boxes come from the renderer (text layout), without drawing the figure: the transforms follow
+    the limits and the figure's size as they are set.
+    """
     renderer = fig.canvas.get_renderer()
     scale = fig.dpi / 72
     for t, edge, centre in texts:
@@ -131,7 +135,6 @@ def _overflow(fig: Figure, ax, texts: list) -> list[float]:
         corners = [numpy.array([x0 + dx, y0 + dy]) for dx in (0, w) for dy in (0, h)]
         push = GAP * scale + max(0.0, max(-(n @ c) for c in corners))
         t.set_position(tuple(n * push / scale))
-    fig.canvas.draw()
     frame = ax.get_window_extent(renderer)
     boxes = [t.get_window_extent(renderer) for t, _, _ in texts]
     return [max(0.0, frame.x0 + 4 - min(b.x0 for b in boxes)), max(0.0, max(b.x1 for b in boxes) - frame.x1 + 4),
