@@ -5,6 +5,7 @@ Boxes come from matplotlib's renderer and Graphviz's own layout, not from estima
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import json
 import random
@@ -196,13 +197,31 @@ def _pages(pdf: Path) -> list[str]:
     return text.split("\f")[:-1]
 
 
+def _pages_holding(pages: list[str]):
+    """The numbers (from 1) of the pages whose text holds a string (no form feed in it): one search of
+    the whole text, each hit's page by bisection."""
+    text = "\f".join(pages)
+    starts = list(itertools.accumulate((len(p) + 1 for p in pages[:-1]), initial=0))
+
+    def holding(s: str) -> list[int]:
+        found, i = set(), text.find(s)
+        while i >= 0:
+            found.add(bisect.bisect_right(starts, i))
+            i = text.find(s, i + 1)
+        return sorted(found)
+
+    return holding
+
+
 def _graphs_on_heading_pages(folder: Path) -> None:
     entries = json.loads((folder / "catalog.json").read_text())["entries"]
     pages = _pages(folder / "catalog.pdf")
+    holding = _pages_holding(pages)
     for e in entries:
         heading = "columns " + ", ".join(f"[{s},{t}]" for s, t in e["columns"]) + ";"
         caption = f"Graph of {e['name']}:"
-        on = [i for i, text in enumerate(pages, start=1) if heading in text]
+        on = holding(heading)
+        assert "\f" not in heading
         assert len(on) == 1, e["name"]
         assert caption in pages[on[0] - 1], (e["name"], on)
     # no lone graph at the end: a caption on the last page stands with its entry's heading
