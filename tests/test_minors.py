@@ -14,6 +14,8 @@ from synthesis.kinematics import stage_ratios, structure_matrix, structure_matri
 from synthesis.minors import expand_names, minor_form
 from synthesis.patterns import admissible_patterns
 
+from identities import is_identity
+
 EQ17 = sympy.Matrix([[R(1024, 25), R(-1024, 25), 0], [R(128, 25), 0, -24]])
 
 
@@ -29,7 +31,8 @@ def _teeth(form, mechanism, x):
 
 @pytest.mark.parametrize("n", [2, 3, pytest.param(4, marks=pytest.mark.slow)])
 def test_named_minors_substitute_back_to_the_determinants_in_tooth_numbers(n):
-    # independent: sympy's own Matrix.det of the sub-matrices of A(N)
+    # independent: sympy's own Matrix.det of the sub-matrices of A(N); each identity exact, in the field
+    # of rational functions of the tooth numbers (is_identity)
     k = n + 1
     for pattern in _sample(n, k, 3 if n == 4 else 6, n):
         m = basic_mechanism(pattern)
@@ -38,17 +41,17 @@ def test_named_minors_substitute_back_to_the_determinants_in_tooth_numbers(n):
         assert all(str(s).isidentifier() for s in form.definitions)
         for j, d in enumerate(form.maximal):
             expected = A[:, [c for c in range(k) if c != j]].det(method="berkowitz")
-            assert sympy.cancel(_teeth(form, m, d) - expected) == 0
+            assert is_identity(_teeth(form, m, d), expected)
         for plane in form.planes:
             i, j = (x - 1 for x in plane.omitted)
             keep = [c for c in range(k) if c not in (i, j)]
             for r, c in enumerate(plane.normal):
                 minor = A[[q for q in range(n) if q != r], keep].det(method="berkowitz") if n > 1 else 1
-                assert sympy.cancel(_teeth(form, m, c) - (-1) ** r * minor) == 0
+                assert is_identity(_teeth(form, m, c), (-1) ** r * minor)
             normal = sympy.Matrix([_teeth(form, m, c) for c in plane.normal])
             for col, d in zip((i, j), plane.coefficients):
-                assert sympy.cancel(_teeth(form, m, d) - (normal.T * A[:, col])[0]) == 0
-                assert sympy.cancel((normal.T * A[:, [c for c in keep]])) == sympy.zeros(1, len(keep))
+                assert is_identity(_teeth(form, m, d), (normal.T * A[:, col])[0])
+                assert all(is_identity(x) for x in normal.T * A[:, [c for c in keep]])
 
 
 @pytest.mark.parametrize("n", [2, pytest.param(3, marks=pytest.mark.slow)])
@@ -63,7 +66,7 @@ def test_k_above_n_plus_1_gives_the_hyperplanes_of_the_full_domain(n):
 
         def parallel(c, d):  # numerically parallel first (necessary), then exactly
             return ((c * d.T - d * c.T).xreplace(at) == sympy.zeros(n, n)
-                    and sympy.cancel(c * d.T - d * c.T) == sympy.zeros(n, n))
+                    and all(is_identity(x) for x in c * d.T - d * c.T))
         # the same hyperplanes; minor_form keeps a normal scaled by a ratio (the catalog's planes), while
         # torque_domain lists each hyperplane once (issue 26)
         assert all(sum(parallel(c, d) for d in theirs) == 1 for c in ours)
