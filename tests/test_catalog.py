@@ -24,6 +24,8 @@ from synthesis.catalog import build_catalog, catalog_schema
 from synthesis.render.latex import compile_latex
 from synthesis.cli import main
 
+from identities import is_identity
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -334,12 +336,12 @@ def test_random_entries_substitute_back_to_the_minors_of_a_n(n):
         parse = _evaluator(e, {})
         for j, m in enumerate(e["null_vector"]):
             expected = A[:, [c for c in range(k) if c != j]].det(method="berkowitz")
-            assert sympy.cancel(parse(m) - (-1) ** j * expected) == 0 or sympy.cancel(parse(m) + (-1) ** j * expected) == 0
+            assert is_identity(parse(m), (-1) ** j * expected) or is_identity(parse(m), -(-1) ** j * expected)
         for q in e["boundary"]:
             keep = [c for c in range(k) if c + 1 not in q["omitted"]]
             for r, x in enumerate(q["normal"]):
                 minor = A[[y for y in range(n) if y != r], keep].det(method="berkowitz")
-                assert sympy.cancel(parse(x) - (-1) ** r * minor) == 0
+                assert is_identity(parse(x), (-1) ** r * minor)
         assert _check_entry(e, rnd) > 0
 
 
