@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sympy
 from sympy import QQ
+from sympy.polys.polyerrors import CoercionFailed
 
 
 def is_identity(a, b=0) -> bool:
@@ -14,12 +15,15 @@ def is_identity(a, b=0) -> bool:
     statement as ``sympy.cancel(a - b) == 0``, without sympy's general simplification.
 
     >>> x, y = sympy.symbols("x y")
-    >>> is_identity((x**2 - y**2) / (x - y), x + y), is_identity(x / y, y / x)
-    (True, False)
+    >>> is_identity((x**2 - y**2) / (x - y), x + y), is_identity(x / y, y / x), is_identity(abs(x) * y / y, abs(x))
+    (True, False, True)
     """
     a, b = sympy.sympify(a), sympy.sympify(b)
     symbols = sorted(a.free_symbols | b.free_symbols, key=sympy.default_sort_key)
     if not symbols:
         return sympy.cancel(a - b) == 0  # numbers
     field = QQ.frac_field(*symbols)
-    return field.from_sympy(a) == field.from_sympy(b)
+    try:
+        return field.from_sympy(a) == field.from_sympy(b)
+    except (ValueError, CoercionFailed):  # not a rational function (Abs, sign): sympy's own cancellation
+        return sympy.cancel(a - b) == 0

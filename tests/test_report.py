@@ -14,6 +14,8 @@ from synthesis.cli import main
 from synthesis.report import build_report, report_data
 from synthesis.spec import load_spec, spec_from_text
 
+from identities import is_identity
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "experimental-arm.toml"
 
@@ -59,7 +61,15 @@ def expanded(text: str, definitions: dict) -> sympy.Expr:
 
 
 def same(a, b) -> bool:
-    return sympy.cancel(sympy.sympify(a) - sympy.sympify(b)) == 0
+    """a = b identically, as rational functions (:func:`identities.is_identity`)."""
+    return is_identity(a, b)
+
+
+@pytest.fixture(scope="module")
+def example_report(tmp_path_factory):
+    """The experimental arm's report folder as ``build_report`` writes it (with its PDF), built once for
+    the tests that read it (none changes it)."""
+    return build_report(EXAMPLE, tmp_path_factory.mktemp("example") / "r")
 
 
 @pytest.mark.parametrize("name, spec", list(report_specs()), ids=[n for n, _ in report_specs()])
@@ -154,7 +164,7 @@ def test_report_data_reproduces_eq_15_to_19_and_25():
 
 
 @pytest.mark.slow
-def test_report_folder_compiles_and_is_reproducible(tmp_path, capsys):
+def test_report_folder_compiles_and_is_reproducible(tmp_path, capsys, example_report):
     assert main(["report", str(EXAMPLE), "--out", str(tmp_path / "a")]) == 0
     out = tmp_path / "a"
     text = pdf_text(out / "report.pdf")
@@ -183,9 +193,9 @@ def test_report_folder_compiles_and_is_reproducible(tmp_path, capsys):
     assert "| rho1_3 | N6/N5 | 1/4 |  |" in md and "[rho1_1*rho1_2*rho1_3*rho1_4, 0, -rho3_1*rho3_2*rho3_3]" in md
     assert "-rho3_1*rho3_2*rho3_3*xi3 <= tau2 <= rho1_1*rho1_2*rho1_3*rho1_4*xi1" in md and "  rho1_3 = N6/N5" in md
     assert "between" not in md and "D1" not in md  # every bound a product of ratios, so no minor is left to name
-    build_report(EXAMPLE, tmp_path / "b")
+    # a second build (build_report, in this process) gives the same bytes
     digest = lambda d: {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(d.iterdir())}  # noqa: E731
-    assert digest(tmp_path / "a") == digest(tmp_path / "b")
+    assert digest(tmp_path / "a") == digest(example_report)
 
 
 def test_report_bad_input(tmp_path, capsys):
@@ -255,9 +265,9 @@ def test_committed_documents_have_no_overfull_box(tmp_path, folder):
 
 
 @pytest.mark.slow
-def test_committed_report_is_up_to_date(tmp_path):
+def test_committed_report_is_up_to_date(example_report):
     """The committed experimental-arm report is what `bash scripts/main.sh` writes now, byte for byte."""
-    fresh = build_report(EXAMPLE, tmp_path / "r")
+    fresh = example_report
     committed = ROOT / "catalogs" / "reports" / "experimental-arm"
     names = sorted(p.relative_to(fresh).as_posix() for p in fresh.rglob("*") if p.is_file())
     assert names == sorted(p.relative_to(committed).as_posix() for p in committed.rglob("*") if p.is_file())
