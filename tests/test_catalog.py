@@ -276,8 +276,9 @@ def _check_entry(e: dict, rnd: random.Random, draws: int = 2) -> int:
         assert [value(x) for x in e["senses"]] == senses
         limits = [Fraction(rnd.randint(1, 9)) for _ in range(k)]
         values = {f"sigma{j}": s for j, s in enumerate(senses, 1)} | {f"xi{j}": v for j, v in enumerate(limits, 1)}
-        corners = [[sum(row[c] * senses[c] * limits[c] for c in range(k) if bits[c]) for row in An]
-                   for bits in itertools.product((0, 1), repeat=k)]
+        # the corners A diag(σ) (b∘ξ̂) of the drive box's image, b in {0, 1}^k: sums of the columns σ_c ξ̂_c A_c
+        columns = [[row[c] * senses[c] * limits[c] for row in An] for c in range(k)]
+        corners = list(itertools.product((0, 1), repeat=k))
         for q in e["boundary"]:
             i, j = q["omitted"]
             keep = [c for c in range(k) if c not in (i - 1, j - 1)]
@@ -292,8 +293,10 @@ def _check_entry(e: dict, rnd: random.Random, draws: int = 2) -> int:
             b = senses[j - 1] * sum(x * row[j - 1] for x, row in zip(c, An)) * limits[j - 1]
             lower, upper = (value(q[key], values) for key in ("lower", "upper"))
             assert (lower, upper) == (min(s * a, s * b), max(s * a, s * b)), (e["name"], q["omitted"])
-            # expr is c·τ + its constant (an _Affine), so its value at a corner is c·corner + the constant
-            at = [sum(x * y for x, y in zip(coefficients, corner)) + constant for corner in corners]
+            # expr is c·τ + its constant (an _Affine), so its value at a corner Σ_c b_c σ_c ξ̂_c A_c is
+            # Σ_c b_c (c·σ_c ξ̂_c A_c) + the constant
+            along = [sum(x * y for x, y in zip(coefficients, column)) for column in columns]
+            at = [sum(w for w, bit in zip(along, b) if bit) + constant for b in corners]
             assert (min(at), max(at)) == (lower, upper), (e["name"], q["expression"])
             checked += 1
     return checked
