@@ -487,14 +487,18 @@ def test_notebook_representations():
 @pytest.mark.slow
 @pytest.mark.parametrize("dof", [3, 4])
 def test_no_line_of_the_committed_catalogs_is_too_wide(tmp_path, dof):
-    # read pdflatex's own log: no overfull box (nothing is scaled down, so none may overflow)
+    # read pdflatex's own log: no overfull box (nothing is scaled down, so none may overflow); one pass
+    # as a build compiles it, in draft mode (the same pages typeset, the graphs' sizes read, no PDF written)
     from synthesis.render.latex import overfull_boxes
 
     folder = ROOT / "catalogs" / f"{dof}dof"
     tex = tmp_path / "catalog.tex"
     tex.write_text((folder / "catalog.tex").read_text().replace("{graphs/", "{" + str(folder / "graphs") + "/"))
-    compile_latex(tex, runs=1, keep_log=True)
-    assert overfull_boxes((tmp_path / "catalog.log").read_text(errors="replace")) == []
+    subprocess.run(["pdflatex", "-draftmode", "-interaction=nonstopmode", "-halt-on-error", tex.name], cwd=tmp_path,
+                   capture_output=True, check=True)
+    log = (tmp_path / "catalog.log").read_text(errors="replace")
+    assert "pdfdraftmode enabled, not changing output pdf" in log  # the pass ran to its end
+    assert overfull_boxes(log) == []
 
 
 @pytest.mark.slow
