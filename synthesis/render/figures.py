@@ -92,7 +92,7 @@ def _place_edge_labels(fig: Figure, ax, labels: list) -> None:
         t = ax.annotate(text, mid, xytext=(0, 0), textcoords="offset points", fontsize=8)
         texts.append((t, edge, centre))
     before = numpy.inf
-    fig.canvas.draw()  # once: the limits and transforms settled; the loop reads boxes from the renderer alone
+    ax.get_xlim()  # the pending autoscale applied (as a draw would): the loop reads boxes from the renderer alone
     for _ in range(24):  # the limits change the pixel geometry: place, grow, place again
         over = _overflow(fig, ax, texts)
         if not any(over):
