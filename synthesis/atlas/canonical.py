@@ -8,13 +8,52 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections import Counter
 
 import networkx as nx
 
-from ..mechanism import Mechanism, link, wheels as wheel_bodies
+from ..mechanism import Mechanism, link
 
 __all__ = ["labelled_graph", "certificate", "mechanism_id", "codes", "certificate_text", "digest"]
 
+
+
+def _labels(mechanism: Mechanism) -> tuple[dict, dict]:
+    """The labelled graph as plain dicts: ``{vertex: label}`` and ``{vertex: {neighbour: edge label}}``."""
+    links = {link(i): i for i in range(mechanism.dof + 1)}
+    labels = {("body", b): f"link {links[b]}" if b in links else "gear" for b in mechanism.graph}
+    adjacency: dict = {v: {} for v in labels}
+
+    def join(v, u, label: str) -> None:
+        adjacency.setdefault(v, {})[u] = label
+        adjacency.setdefault(u, {})[v] = label
+
+    drives = Counter(mechanism.actuators)
+    meshes = []
+    for _, _, key, d in mechanism.graph.edges(keys=True, data=True):
+        if key != "pair":
+            meshes.append(d)
+            continue
+        axis = d["axis"] if d["axis"].isdigit() else "own"
+        pair = ("pair", d["parent"], d["child"])
+        labels[pair] = f"pair {axis} {drives[(d['parent'], d['child'])]}"
+        join(pair, ("body", d["parent"]), "parent")
+        join(pair, ("body", d["child"]), "child")
+    meshes.sort(key=lambda d: d["order"])
+    on: dict = {}
+    for d in meshes:
+        on.setdefault(d["wheel_p"], d["p"])
+        on.setdefault(d["wheel_q"], d["q"])
+    for w, b in on.items():
+        labels["wheel", w] = "wheel"
+        join(("wheel", w), ("body", b), "on")
+    for d in meshes:
+        mesh = ("mesh", d["wheel_p"], d["wheel_q"])
+        labels[mesh] = f"mesh {d['kind']} {d['sign']}"
+        join(mesh, ("wheel", d["wheel_p"]), "wheel")
+        join(mesh, ("wheel", d["wheel_q"]), "wheel")
+        join(mesh, ("body", d["carrier"]), "carrier")
+    return labels, adjacency
 
 
 def labelled_graph(mechanism: Mechanism) -> nx.Graph:
@@ -27,93 +66,175 @@ def labelled_graph(mechanism: Mechanism) -> nx.Graph:
     >>> sorted(d["label"] for _, d in g.nodes(data=True))
     ['gear', 'link 0', 'link 1', 'link 2', 'mesh external -1', 'pair 1 0', 'pair 1 1', 'pair 2 0', 'wheel', 'wheel']
     """
+    labels, adjacency = _labels(mechanism)
     g = nx.Graph()
-    links = {link(i): i for i in range(mechanism.dof + 1)}
-    for b in mechanism.bodies():
-        g.add_node(("body", b), label=f"link {links[b]}" if b in links else "gear")
-    for d in mechanism.turning_pairs():
-        drives = sum(1 for a in mechanism.actuators if a == (d["parent"], d["child"]))
-        axis = d["axis"] if d["axis"].isdigit() else "own"
-        pair = ("pair", d["parent"], d["child"])
-        g.add_node(pair, label=f"pair {axis} {drives}")
-        g.add_edge(pair, ("body", d["parent"]), label="parent")
-        g.add_edge(pair, ("body", d["child"]), label="child")
-    for w, b in wheel_bodies(mechanism).items():
-        g.add_node(("wheel", w), label="wheel")
-        g.add_edge(("wheel", w), ("body", b), label="on")
-    for d in mechanism.meshes():
-        mesh = ("mesh", d["wheel_p"], d["wheel_q"])
-        g.add_node(mesh, label=f"mesh {d['kind']} {d['sign']}")
-        g.add_edge(mesh, ("wheel", d["wheel_p"]), label="wheel")
-        g.add_edge(mesh, ("wheel", d["wheel_q"]), label="wheel")
-        g.add_edge(mesh, ("body", d["carrier"]), label="carrier")
+    g.add_nodes_from((v, {"label": label}) for v, label in labels.items())
+    g.add_edges_from((v, u, {"label": label}) for v, near in adjacency.items() for u, label in near.items())
     return g
 
 
-def _fixed(g: nx.Graph, v) -> bool:
+def _fixed(labels: dict, adjacency: dict, v) -> bool:
     """Links, and the arm's joint pairs (between two links): their labels name them."""
-    if g.nodes[v]["label"].startswith("link "):
+    if labels[v].startswith("link "):
         return True
-    return v[0] == "pair" and all(g.nodes[u]["label"].startswith("link ") for u in g[v])
+    return v[0] == "pair" and all(labels[u].startswith("link ") for u in adjacency[v])
 
 
-def _refine(adjacency: dict, colour: dict) -> dict:
-    """Colour refinement: split classes by the labelled colours of the neighbours until stable."""
-    classes = len(set(colour.values()))
+class _Partition:
+    """An ordered partition of the vertices 0 … n−1: each cell named by the place of its first vertex.
+
+    A vertex's colour is its cell's name, so splitting one cell leaves every
+    other vertex's colour as it was, and colours compare as the cells' order.
+    """
+
+    def __init__(self, cells: list[list[int]]):
+        self.cells: dict[int, list[int]] = {}
+        self.colour = [0] * sum(len(c) for c in cells)
+        place = 0
+        for members in cells:
+            self._put(place, members)
+            place += len(members)
+
+    def _put(self, place: int, members: list[int]) -> None:
+        self.cells[place] = members
+        for v in members:
+            self.colour[v] = place
+
+    def copy(self) -> _Partition:
+        new = _Partition.__new__(_Partition)
+        new.cells, new.colour = dict(self.cells), list(self.colour)
+        return new
+
+    def split(self, place: int, parts: list[list[int]]) -> list[int]:
+        """Replace a cell by its parts, in order; the vertices whose colour changed."""
+        changed = []
+        for members in parts:
+            self._put(place, members)
+            if members is not parts[0]:
+                changed += members
+            place += len(members)
+        return changed
+
+
+def _refine(adjacency: list, partition: _Partition, changed) -> _Partition:
+    """Colour refinement: split cells by the labelled colours of the neighbours until stable.
+
+    Each round splits every cell whose vertices differ in the sorted
+    ``(edge label, colour)`` of their neighbours, the parts in the order of
+    those lists, all cells against the colours of the round before (the
+    classic synchronous refinement, and its result).  Only a cell next to a
+    vertex whose colour changed in the round before can split (the others'
+    neighbour lists are those that were equal then), so only those are
+    compared; ``changed`` is None in the first round (every cell compared).
+    """
+    colour, cells = partition.colour, partition.cells
     while True:
-        signature = {v: (colour[v], tuple(sorted((label, colour[u]) for u, label in adjacency[v]))) for v in colour}
-        rank = {s: i for i, s in enumerate(sorted(set(signature.values())))}
-        colour = {v: rank[signature[v]] for v in colour}
-        if len(rank) == classes:
-            return colour
-        classes = len(rank)
+        if changed is None:
+            touched = {c: members for c, members in cells.items() if len(members) > 1}
+        else:
+            touched = {}
+            for u in {u for v in changed for u, _ in adjacency[v]}:
+                if len(cells[colour[u]]) > 1:
+                    touched.setdefault(colour[u], []).append(u)
+        splits = [(c, parts) for c, near in touched.items() if (parts := _split(adjacency, colour, cells[c], near))]
+        if not splits:
+            return partition
+        changed = [v for c, parts in splits for v in partition.split(c, parts)]
 
 
-def _encode(adjacency: dict, start: dict, colour: dict) -> tuple:
-    order = sorted(colour, key=colour.get)
-    place = {v: i for i, v in enumerate(order)}
-    edges = sorted({(min(place[v], place[u]), max(place[v], place[u]), label)
-                    for v in order for u, label in adjacency[v]})
-    return tuple(start[v] for v in order), tuple(edges)
+def _split(adjacency: list, colour: list, members: list[int], touched: list[int]) -> list[list[int]] | None:
+    """The parts of a cell by neighbour lists, in their order (None if one part).
+
+    Only the ``touched`` members (next to a changed vertex) are looked at one
+    by one: the others keep the list they all had, read from one of them.
+    """
+    def signature(v: int) -> tuple:
+        return tuple(sorted((label, colour[u]) for u, label in adjacency[v]))
+
+    found = {v: signature(v) for v in touched}
+    if len(touched) < len(members):
+        rest = [v for v in members if v not in found]
+        part = {signature(rest[0]): rest}
+    else:
+        part = {}
+    for v, s in found.items():
+        part.setdefault(s, []).append(v)
+    if len(part) == 1:
+        return None
+    return [part[s] for s in sorted(part)]
 
 
-def _least(adjacency: dict, start: dict, colour: dict) -> tuple:
-    """The least encoding over the individualisation-refinement search tree."""
-    colour = _refine(adjacency, colour)
-    cells: dict = {}
-    for v, c in colour.items():
-        cells.setdefault(c, []).append(v)
-    ambiguous = [c for c, members in cells.items() if len(members) > 1]
-    if not ambiguous:
-        return _encode(adjacency, start, colour)
-    target = min(ambiguous)
-    return min(
-        _least(adjacency, start, {u: 2 * c + (c == target and u != v) for u, c in colour.items()})
-        for v in cells[target]
-    )
+def _least(adjacency: list, start: list, partition: _Partition, changed) -> tuple:
+    """The least encoding over the individualisation-refinement search tree.
+
+    Refine; if every cell is one vertex, encode the vertices in cell order
+    (each vertex's start label, then the sorted edges by place and label);
+    otherwise take the first cell of several vertices and, for each of them
+    in turn, put it in a cell of its own before the rest of its cell, and
+    keep the least encoding of the branches.
+    """
+    partition = _refine(adjacency, partition, changed)
+    cells = partition.cells
+    target = min((c for c, members in cells.items() if len(members) > 1), default=None)
+    if target is None:
+        place = partition.colour
+        order = sorted(range(len(place)), key=place.__getitem__)
+        edges = sorted({(min(place[v], place[u]), max(place[v], place[u]), label)
+                        for v in order for u, label in adjacency[v]})
+        return tuple(start[v] for v in order), tuple(edges)
+    best = None
+    for v in cells[target]:
+        branch = partition.copy()
+        found = _least(adjacency, start, branch,
+                       branch.split(target, [[v], [u for u in cells[target] if u != v]]))
+        best = found if best is None else min(best, found)
+    return best
 
 
-def _component_code(g: nx.Graph, component: set) -> str:
-    """The canonical code of one component, its edges to fixed vertices written with their labels."""
-    adjacency, start = {}, {}
+def _component_code(labels: dict, adjacency: dict, component: list) -> str:
+    """The canonical code of one component, its edges to fixed vertices written with their labels.
+
+    The labels are numbered in their sorted order (the numbers compare as
+    the labels do) for the search and written back in the code.
+    """
+    number = {v: i for i, v in enumerate(component)}
+    start, inside = [], []
     for v in component:
-        inside = [(u, g.edges[v, u]["label"]) for u in g[v] if u in component]
-        outside = sorted((g.edges[v, u]["label"], g.nodes[u]["label"]) for u in g[v] if u not in component)
-        adjacency[v] = inside
-        start[v] = (g.nodes[v]["label"], tuple(outside))
-    rank = {s: i for i, s in enumerate(sorted(set(start.values())))}
-    labels, edges = _least(adjacency, start, {v: rank[start[v]] for v in component})
-    return json.dumps([labels, edges], separators=(",", ":"))
+        near = adjacency[v]
+        start.append((labels[v], tuple(sorted((label, labels[u]) for u, label in near.items() if u not in number))))
+        inside.append([(number[u], label) for u, label in near.items() if u in number])
+    edge_labels = sorted({label for near in inside for _, label in near})
+    edge_rank = {label: i for i, label in enumerate(edge_labels)}
+    inside = [[(u, edge_rank[label]) for u, label in near] for near in inside]
+    start_labels = sorted(set(start))
+    start_rank = {s: i for i, s in enumerate(start_labels)}
+    cells: dict = {}
+    for v, s in enumerate(start):
+        cells.setdefault(start_rank[s], []).append(v)
+    ranks, edges = _least(inside, [start_rank[s] for s in start], _Partition([cells[c] for c in sorted(cells)]), None)
+    code = [[start_labels[r] for r in ranks], [(i, j, edge_labels[label]) for i, j, label in edges]]
+    return json.dumps(code, separators=(",", ":"))
 
 
 def codes(mechanism: Mechanism) -> tuple[list[str], dict[int, int]]:
     """The component codes and the actuators on each arm joint."""
-    g = labelled_graph(mechanism)
-    fixed = {v for v in g if _fixed(g, v)}
-    joints = {int(g.nodes[v]["label"].split()[1]): int(g.nodes[v]["label"].split()[2])
-              for v in fixed if v[0] == "pair"}
-    rest = g.subgraph(v for v in g if v not in fixed)
-    return [_component_code(g, c) for c in nx.connected_components(rest)], joints
+    labels, adjacency = _labels(mechanism)
+    fixed = {v for v in labels if _fixed(labels, adjacency, v)}
+    joints = {int(labels[v].split()[1]): int(labels[v].split()[2]) for v in fixed if v[0] == "pair"}
+    found, seen = [], set(fixed)
+    for v in labels:
+        if v in seen:
+            continue
+        seen.add(v)
+        component, i = [v], 0
+        while i < len(component):
+            for u in adjacency[component[i]]:
+                if u not in seen:
+                    seen.add(u)
+                    component.append(u)
+            i += 1
+        found.append(_component_code(labels, adjacency, component))
+    return found, joints
 
 
 def certificate_text(dof: int, components: list[str], joints: dict[int, int]) -> str:
