@@ -14,14 +14,17 @@ mechanisms, and networkx.
    (:func:`invariant`: label counts, the degree sequence by label, and the
    multiset of Weisfeiler–Lehman node colours over node and edge labels,
    :func:`colour`).  Graphs in different buckets are certainly not isomorphic.
-3. Inside a bucket each graph is compared with the classes found so far by
-   VF2 (``networkx.is_isomorphic`` with node and edge matches on the labels,
-   and on the colours, which only prunes its search); VF2 alone decides.
+3. Inside a bucket each graph is compared with the classes found so far:
+   first by an explicit isomorphism, built greedily along the colours and
+   checked edge by edge (:func:`matching`; one that checks is a proof), and
+   where none is found by VF2 (``networkx.is_isomorphic`` with node and edge
+   matches on the labels, and on the colours, which only prunes its search).
+   So a merge is proved by a checked map, and VF2 alone decides the rest.
 
 The cost (``benchmarks/bench_atlas.py --brute-force``) is in applying the
-operations (graph copies), the keys and VF2, one call for nearly every
-distinct graph; g4-1 at m = 2: 50 176 operations, 6 144 distinct graphs,
-475 classes.
+operations (graph copies), the keys and the comparisons, one for nearly
+every distinct graph; g4-1 at m = 2: 50 176 operations, 6 144 distinct
+graphs, 475 classes.
 
 The graph (:func:`vf2_graph`) is a model of our own: bodies and wheels as
 vertices (a link labelled by its name, so the links are fixed; every other
@@ -42,7 +45,8 @@ from synthesis import InputError
 from synthesis.construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
 from synthesis.mechanism import Mechanism, wheels
 
-__all__ = ["graph_key", "vf2_graph", "colour", "invariant", "same", "operations", "brute_force", "Classes"]
+__all__ = ["graph_key", "vf2_graph", "colour", "invariant", "matching", "same", "vf2_same", "operations", "brute_force",
+           "Classes"]
 
 
 def graph_key(m: Mechanism) -> tuple:
@@ -131,8 +135,73 @@ _NODE = iso.categorical_node_match(["label", "colour"], [None, None])
 _EDGE = iso.categorical_edge_match("label", None)
 
 
+def matching(g: nx.Graph, h: nx.Graph) -> dict | None:
+    """A candidate isomorphism g → h, built greedily; returned only if it keeps every label and edge.
+
+    A node whose label and colour no other node of g has goes to the one node
+    of h with them (the links, labelled by name, among them).  The others are
+    walked breadth first, never through those hubs, so that the walk follows
+    one line at a time: each node goes to a free node of h with its label and
+    colour that is joined, by edges of the same labels, to the images of its
+    neighbours mapped so far.  The map is then checked edge by edge: a
+    bijection that keeps the node labels and takes every edge to an edge of h
+    with the same label, between graphs with as many edges, is an
+    isomorphism.  None says only that the greedy walk found none (VF2 decides
+    then).
+    """
+    if len(g) != len(h) or g.number_of_edges() != h.number_of_edges():
+        return None
+    key = lambda G, v: (G.nodes[v]["label"], G.nodes[v]["colour"])  # noqa: E731
+    free: dict = {}
+    for u in h:
+        free.setdefault(key(h, u), set()).add(u)
+    image: dict = {}
+
+    def take(v, candidates) -> bool:
+        fits = sorted(w for w in candidates if all(
+            image[u] in h[w] and h[w][image[u]]["label"] == d["label"] for u, d in g[v].items() if u in image))
+        if fits:
+            image[v] = fits[0]
+            free[key(g, v)].remove(fits[0])
+        return bool(fits)
+
+    counts = Counter(key(g, v) for v in g)
+    hubs = {v for v in g if counts[key(g, v)] == 1}
+    for v in hubs:
+        if not take(v, free.get(key(g, v), ())):
+            return None
+    for root in sorted(g, key=lambda v: (counts[key(g, v)], v)):
+        if root in image:
+            continue
+        if not take(root, free.get(key(g, root), ())):
+            return None
+        queue = deque([root])
+        while queue:
+            v = queue.popleft()
+            for u in g[v]:
+                if u in image:  # the hubs among them
+                    continue
+                if not take(u, [w for w in h[image[v]] if w in free.get(key(g, u), ())]):
+                    return None
+                queue.append(u)
+    for a, b, d in g.edges(data=True):
+        e = h.get_edge_data(image[a], image[b])
+        if e is None or e["label"] != d["label"]:
+            return None
+    return image
+
+
 def same(g: nx.Graph, h: nx.Graph) -> bool:
-    """VF2 on coloured graphs: an isomorphism keeping every node and edge label (links are labelled by name: fixed)."""
+    """Whether coloured graphs are isomorphic, keeping every node and edge label (links are labelled by name: fixed).
+
+    True if :func:`matching` finds an isomorphism; otherwise VF2 decides
+    (:func:`vf2_same`).
+    """
+    return matching(g, h) is not None or vf2_same(g, h)
+
+
+def vf2_same(g: nx.Graph, h: nx.Graph) -> bool:
+    """VF2 on coloured graphs: an isomorphism keeping every node and edge label."""
     return nx.is_isomorphic(g, h, node_match=_NODE, edge_match=_EDGE)
 
 
@@ -162,13 +231,17 @@ class Classes:
         Operations applied (each the last step of a sequence; those that built a graph met before included).
     distinct : int
         Distinct graphs (exact keys) met.
+    comparisons : int
+        Pairs of graphs compared (a distinct graph with a class of its bucket).
     vf2_calls : int
+        Comparisons VF2 decided (those where :func:`matching` found no isomorphism).
     """
 
     members: list = field(default_factory=list)
     added: list = field(default_factory=list)
     applied: int = 0
     distinct: int = 0
+    comparisons: int = 0
     vf2_calls: int = 0
 
     def __len__(self) -> int:
@@ -200,10 +273,13 @@ def brute_force(pattern, budget: int, bevel: bool = False) -> Classes:
         found.distinct += 1
         bucket = buckets.setdefault(invariant(colour(g)), [])
         for h, c in bucket:
-            found.vf2_calls += 1
-            if same(g, h):
-                found.members[c].append(m)
-                return True
+            found.comparisons += 1
+            if matching(g, h) is None:
+                found.vf2_calls += 1
+                if not vf2_same(g, h):
+                    continue
+            found.members[c].append(m)
+            return True
         bucket.append((g, len(found.members)))
         found.members.append([m])
         found.added.append(added)

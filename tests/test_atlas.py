@@ -11,7 +11,7 @@ from pathlib import Path
 import networkx as nx
 import pytest
 import sympy
-from atlas_brute_force import brute_force, colour, graph_key, same, vf2_graph
+from atlas_brute_force import brute_force, colour, graph_key, matching, same, vf2_graph, vf2_same
 
 from synthesis import InputError
 from synthesis.analysis import analyze
@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
 
-# --- the counts against an independent brute force (tests/atlas_brute_force.py: every sequence, VF2) ------
+# --- the counts against an independent brute force (tests/atlas_brute_force.py: every sequence, checked maps, VF2)
 
 
 def check_against_brute_force(pattern, budget, bevel=False):
@@ -65,7 +65,16 @@ def test_the_brute_force_keeps_identical_graphs_apart_from_isomorphic_ones():
     steps = basic_mechanism(pattern_from_name("g2se-6"))  # idlers in two steps of one line, either order: one graph
     assert graph_key(add_idler(add_idler(steps, 1, 1), 1, 2)) == graph_key(add_idler(add_idler(steps, 1, 2), 1, 1))
     found = brute_force(g, 1)
-    assert found.distinct > len(found) and found.vf2_calls >= found.distinct - len(found)
+    assert found.distinct > len(found) and found.comparisons >= found.distinct - len(found)
+    # a merge is proved by a map: relabelling the graph by it gives the class's first graph, labels and all
+    for first, *rest in found.members:
+        for m in rest:
+            g1, g2 = coloured(m), coloured(first)
+            image = matching(g1, g2)
+            moved = nx.relabel_nodes(g1, image)
+            assert nx.utils.nodes_equal(moved.nodes(data="label"), g2.nodes(data="label"))
+            assert nx.utils.edges_equal(moved.edges(data="label"), g2.edges(data="label")) and vf2_same(g1, g2)
+    assert matching(coloured(sc), coloured(cs)) is None  # no map between different trains: VF2 says no
 
 
 @pytest.mark.parametrize("budget", [0, 1, 2, 3])
