@@ -80,6 +80,7 @@ synthesis.analysis : μ and Eq. 17 for numeric A.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import json
 from collections import Counter
@@ -111,6 +112,7 @@ def _sign_char(x) -> str:
     return "+" if x > 0 else "-" if x < 0 else "0"
 
 
+@functools.cache
 def _mu_signs(signs: tuple[tuple[int, ...], ...]) -> tuple[str, ...] | None:
     """The signs of μ_j ∝ (−1)^j |A_j| from the sign pattern of A (k = n + 1), ``±`` where the teeth decide."""
     n, k = len(signs), len(signs[0])
@@ -517,7 +519,7 @@ def derived_mechanisms(pattern, *, wheels: int = 2, bevel: bool = False, on_mech
             continue
         signs = tuple(zip(*(data["signs"] for data in picked)))
         mu = _mu_signs(signs)
-        A = sympy.ImmutableMatrix([list(row) for row in zip(*(data["column"] for data in picked))])
+        A = sympy.ImmutableMatrix(p.dof, len(picked), [x for row in zip(*(data["column"] for data in picked)) for x in row])
         found[text] = DerivedMechanism(digest(text), p, tuple(states[j][i] for j, i in enumerate(chosen)),
                                        A, signs, mu, _mu_positive(mu))
     return tuple(found.values())
