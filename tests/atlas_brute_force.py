@@ -1,11 +1,13 @@
-"""A brute force for the atlas (issue 24): every operation sequence, isomorphism decided by VF2.
+"""A brute force for the atlas (issue 24): every operation sequence, isomorphism proved by a checked map or VF2.
 
 Nothing here calls :mod:`synthesis.atlas` (its line states, codes or
 certificate): only the operations of :mod:`synthesis.construction` on whole
 mechanisms, and networkx.
 
 1. Every operation sequence within the budget is applied, breadth first: each
-   distinct graph met is extended by every operation on every line and step.
+   distinct graph met is extended by every operation on every line and step
+   (but a mesh set to the kind and sign it has: that gives the same graph
+   back).
    Sequences that build the *identical* graph are met once (:func:`graph_key`:
    the labelled graph with the wheels named by their tooth symbols, which
    depend only on the finished mechanism, and each gear body by its wheels),
@@ -23,7 +25,7 @@ mechanisms, and networkx.
 
 The cost (``benchmarks/bench_atlas.py --brute-force``) is in applying the
 operations (graph copies), the keys and the comparisons, one for nearly
-every distinct graph; g4-1 at m = 2: 50 176 operations, 6 144 distinct
+every distinct graph; g4-1 at m = 2: 28 928 operations, 6 144 distinct
 graphs, 475 classes.
 
 The graph (:func:`vf2_graph`) is a model of our own: bodies and wheels as
@@ -67,27 +69,27 @@ def graph_key(m: Mechanism) -> tuple:
     """
     links = {f"L{i}" for i in range(m.dof + 1)}
     driven = Counter(m.actuators)
-    mounted, edges = {}, []
+    mounted, edges, pairs = {}, [], []
     for _, _, k, d in m.graph.edges(keys=True, data=True):
-        if k != "pair":
-            assert d["carrier"] in links  # every carrier the operations make is an arm link
-            mounted.setdefault(d["p"], set()).add(d["wheel_p"])
-            mounted.setdefault(d["q"], set()).add(d["wheel_q"])
-            label = f"mesh {d['kind']} {d['sign']} {d['carrier']}"
-            edges.append((("wheel", d["wheel_p"]), ("wheel", d["wheel_q"]), label))
+        if k == "pair":
+            pairs.append(d)
+            continue
+        assert d["carrier"] in links  # every carrier the operations make is an arm link
+        mounted.setdefault(d["p"], set()).add(d["wheel_p"])
+        mounted.setdefault(d["q"], set()).add(d["wheel_q"])
+        edges.append((("wheel", d["wheel_p"]), ("wheel", d["wheel_q"]), f"mesh {d['kind']} {d['sign']} {d['carrier']}"))
     by_number = lambda w: int(w[1:])  # noqa: E731
     name = {b: ("body", b if b in links else "+".join(sorted(ws, key=by_number))) for b, ws in mounted.items()}
     assert set(m.graph) - links <= set(name)  # every gear body carries a wheel
     name.update({b: ("body", b) for b in links})
-    for _, _, k, d in m.graph.edges(keys=True, data=True):
-        if k == "pair":
-            assert d["parent"] in links  # a pair's parent is a link (an undirected edge loses nothing)
-            axis = d["axis"] if d["axis"].isdigit() else "own"
-            edges.append((name[d["parent"]], name[d["child"]], f"pair {axis} {driven[(d['parent'], d['child'])]}"))
+    for d in pairs:
+        assert d["parent"] in links  # a pair's parent is a link (an undirected edge loses nothing)
+        axis = d["axis"] if d["axis"].isdigit() else "own"
+        edges.append((name[d["parent"]], name[d["child"]], f"pair {axis} {driven[(d['parent'], d['child'])]}"))
     edges += [(("wheel", w), name[b], "on") for b, ws in mounted.items() for w in ws]
     nodes = [(name[b], b if b in links else "gear") for b in m.graph]
     nodes += [(("wheel", w), "wheel") for ws in mounted.values() for w in ws]
-    return tuple(sorted(nodes)), tuple(sorted((*sorted((u, v)), label) for u, v, label in edges))
+    return tuple(sorted(nodes)), tuple(sorted((u, v, label) if u <= v else (v, u, label) for u, v, label in edges))
 
 
 def vf2_graph(key: tuple) -> nx.Graph:
@@ -206,15 +208,28 @@ def vf2_same(g: nx.Graph, h: nx.Graph) -> bool:
 
 
 def operations(pattern, bevel: bool = False):
-    """Every single operation of the construction module on every line and step, with the wheels it adds."""
+    """Every single operation of the construction module on every line and step: (wheels it adds, operation, mesh).
+
+    ``mesh`` is ``(drive, link, kind, sign)`` for a mesh kind set on a step, None otherwise.
+    """
     kinds = [("internal", 1)] + ([("bevel", -1), ("bevel", 1)] if bevel else [])
     for j, (s, e) in enumerate(pattern.columns, start=1):
-        yield 2, lambda m, j=j: add_reduction(m, j)
+        yield 2, lambda m, j=j: add_reduction(m, j), None
         for seg in range(s, e):
-            yield 1, lambda m, j=j, seg=seg: add_idler(m, j, seg, "simple")
-            yield 2, lambda m, j=j, seg=seg: add_idler(m, j, seg, "compound")
+            yield 1, lambda m, j=j, seg=seg: add_idler(m, j, seg, "simple"), None
+            yield 2, lambda m, j=j, seg=seg: add_idler(m, j, seg, "compound"), None
             for kind, sign in kinds:
-                yield 0, lambda m, j=j, seg=seg, kind=kind, sign=sign: set_mesh_kind(m, j, seg, kind, sign)
+                yield 0, lambda m, j=j, seg=seg, kind=kind, sign=sign: set_mesh_kind(m, j, seg, kind, sign), \
+                    (j, seg, kind, sign)
+
+
+def _steps(m: Mechanism) -> dict:
+    """The (kind, sign) of every mesh of each step of each line: ``{(drive, link): [(kind, sign), ...]}``."""
+    found: dict = {}
+    for _, _, k, d in m.graph.edges(keys=True, data=True):
+        if k != "pair":
+            found.setdefault((d["line"], d["segment"]), []).append((d["kind"], d["sign"]))
+    return found
 
 
 @dataclass
@@ -228,7 +243,8 @@ class Classes:
     added : list of int
         Each class's added wheels.
     applied : int
-        Operations applied (each the last step of a sequence; those that built a graph met before included).
+        Operations applied (each the last step of a sequence; those that built a graph met before included;
+        a mesh set to the kind and sign it has is not applied).
     distinct : int
         Distinct graphs (exact keys) met.
     comparisons : int
@@ -289,9 +305,12 @@ def brute_force(pattern, budget: int, bevel: bool = False) -> Classes:
     queue = deque([(start, 0)])
     while queue:
         m, added = queue.popleft()
-        for cost, op in ops:
+        steps = _steps(m)
+        for cost, op, mesh in ops:
             if added + cost > budget:
                 continue
+            if mesh is not None and steps.get(mesh[:2]) == [mesh[2:]]:
+                continue  # the step's one mesh has that kind and sign already: the same graph again, met before
             try:
                 m2 = op(m)
             except InputError:
