@@ -1,5 +1,6 @@
 """The atlas of derived mechanisms (synthesis.atlas): counts against a VF2 brute force, A against the graphs, IDs."""
 
+import functools
 import json
 import random
 import shutil
@@ -23,6 +24,7 @@ from synthesis.atlas import (
     derived_mechanisms,
     mechanism_id,
 )
+from synthesis.cli import main
 from synthesis.construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
 from synthesis.kinematics import circuit_equations, joint_angles, structure_matrix_ratios, tooth_symbol
 from synthesis.mechanism import Mechanism, wheels
@@ -36,9 +38,15 @@ EXAMPLES = ROOT / "examples"
 # --- the counts against an independent brute force (tests/atlas_brute_force.py: every sequence, checked maps, VF2)
 
 
+@functools.cache
+def atlas_of(name, wheels, bevel=False):
+    """derived_mechanisms of a named pattern, once a process: several tests read one atlas (and its graphs)."""
+    return derived_mechanisms(pattern_from_name(name), wheels=wheels, bevel=bevel)
+
+
 def check_against_brute_force(pattern, budget, bevel=False):
     found = brute_force(pattern, budget, bevel)
-    atlas = derived_mechanisms(pattern, wheels=budget, bevel=bevel)
+    atlas = atlas_of(pattern.name, budget, bevel)
     assert len(atlas) == len(found), pattern.name
     assert Counter(m.added_wheels for m in atlas) == Counter(found.added)
     ids = [{mechanism_id(m) for m in members} for members in found.members]
@@ -133,7 +141,7 @@ def check_circuits(m):
 
 def test_every_entry_matches_the_circuit_equations_n2():
     for p in admissible_patterns(2):
-        for m in derived_mechanisms(p, wheels=2):
+        for m in atlas_of(p.name, 2):
             check_circuits(m)
 
 
@@ -150,7 +158,7 @@ def test_sampled_3dof_entries_match_the_circuit_equations():
 def test_every_entry_matches_the_circuit_equations(name, wheels, bevel):
     # the issue's budgets, n = 2 at m = 3 (with bevel meshes) and n = 3 at m = 2; one test a pattern, so that
     # the cores share them (one sympy linsolve an entry)
-    for m in derived_mechanisms(pattern_from_name(name), wheels=wheels, bevel=bevel):
+    for m in atlas_of(name, wheels, bevel):
         check_circuits(m)
 
 
@@ -166,7 +174,7 @@ def test_mu_positive_as_built_agrees_with_the_analysis_of_numeric_matrices():
     rng = random.Random(17)
     seen = Counter()
     for p, budget in [(p, 2) for p in admissible_patterns(2)] + [(pattern_from_name("g2se-6"), 1)]:
-        for m in derived_mechanisms(p, wheels=budget):
+        for m in atlas_of(p.name, budget):
             outcomes = set()
             for _ in range(6 if m.mu_positive is None else 2):
                 a = analyze(numeric(m, rng))
@@ -333,17 +341,24 @@ def run(*args):
     return subprocess.run([sys.executable, "-m", "synthesis", "atlas", *args], capture_output=True, text=True, cwd=ROOT)
 
 
+def run_here(capsys, *args):
+    """``synthesis atlas`` in this process (for its output, where the process itself is not what is checked)."""
+    status = main(["atlas", *args])
+    out, err = capsys.readouterr()
+    return subprocess.CompletedProcess(["synthesis", "atlas", *args], status, out, err)
+
+
 @pytest.mark.slow
-def test_cli_formats_and_errors(tmp_path):
-    text = run("g2s-2", "--wheels", "2")
+def test_cli_formats_and_errors(tmp_path, capsys):
+    text = run_here(capsys, "g2s-2", "--wheels", "2")
     assert text.returncode == 0 and "11 mechanisms, 8 sign patterns" in text.stdout
-    data = json.loads(run("[[1,1,0],[1,0,1]]", "--wheels", "2", "--format", "json").stdout)
+    data = json.loads(run_here(capsys, "[[1,1,0],[1,0,1]]", "--wheels", "2", "--format", "json").stdout)
     assert data["count"] == 11 and data["mechanisms"][0]["definitions"] == {"rho1_1": "N2/N1"}
     assert [m["id"] for m in data["mechanisms"]] == [m.id for m in derived_mechanisms("g2s-2", wheels=2)]
     for bad in (["g2s-2", "--wheels", "30"], ["g2s-9"], ["[[1,0,0],[0,1,1]]"], ["g2s-2", "--wheels", "-2"]):
         r = run(*bad)
         assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr, bad
-    tex = run("g2s-2", "--wheels", "2", "--format", "latex").stdout
+    tex = run_here(capsys, "g2s-2", "--wheels", "2", "--format", "latex").stdout
     if shutil.which("pdflatex"):
         from synthesis.render.latex import compile_latex
 
@@ -352,16 +367,16 @@ def test_cli_formats_and_errors(tmp_path):
 
 
 @pytest.mark.slow
-def test_cli_out_folder(tmp_path):
+def test_cli_out_folder(tmp_path, capsys):
     out = tmp_path / "atlas"
-    r = run("g2s-2", "--wheels", "1", "--out", str(out))
+    r = run_here(capsys, "g2s-2", "--wheels", "1", "--out", str(out))
     assert r.returncode == 0, r.stderr
     ids = [m.id for m in derived_mechanisms("g2s-2", wheels=1)]
     assert sorted(p.stem for p in (out / "sketches").iterdir()) == sorted(ids)
     assert {p.name for p in (out / "graphs").iterdir()} == {f"{i}.{x}" for i in ids for x in ("dot", "svg")}
     assert (out / "atlas.txt").read_text().startswith("atlas of g2s-2")
     first = {p.name: p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    assert run("g2s-2", "--wheels", "1", "--out", str(out)).returncode == 0  # its own folder: replaced
+    assert run_here(capsys, "g2s-2", "--wheels", "1", "--out", str(out)).returncode == 0  # its own folder: replaced
     assert {p.name: p.read_bytes() for p in out.rglob("*") if p.is_file()} == first  # the same bytes
     mine = tmp_path / "mine"
     mine.mkdir()
@@ -384,9 +399,9 @@ def test_catalog_atlas_hook(tmp_path):
 
 
 @pytest.mark.slow
-def test_guide_table_and_example_are_current():
+def test_guide_table_and_example_are_current(capsys):
     r = subprocess.run([sys.executable, "scripts/atlas_table.py", "--check"], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stderr
     guide = (ROOT / "docs" / "guides" / "mechanisms.md").read_text()
     block = guide.split("$ synthesis atlas g2s-2 --wheels 2\n", 1)[1].split("\n...\n", 1)[0]
-    assert run("g2s-2", "--wheels", "2").stdout.startswith(block + "\n")
+    assert run_here(capsys, "g2s-2", "--wheels", "2").stdout.startswith(block + "\n")
