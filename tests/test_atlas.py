@@ -257,6 +257,54 @@ def test_isomorphic_mechanisms_get_one_id():
         assert mechanism_id(relabelled(m.mechanism, rng)) == m.id
 
 
+def classic_refinement(adjacency, colour):
+    """Colour refinement in its textbook form: every vertex every round, colours ranked by (colour, neighbours)."""
+    classes = len(set(colour.values()))
+    while True:
+        signature = {v: (colour[v], tuple(sorted((label, colour[u]) for u, label in adjacency[v]))) for v in colour}
+        rank = {s: i for i, s in enumerate(sorted(set(signature.values())))}
+        colour = {v: rank[signature[v]] for v in colour}
+        if len(rank) == classes:
+            return colour
+        classes = len(rank)
+
+
+def test_refinement_gives_the_classic_partitions():
+    # the codes (and so the pinned IDs) rest on the ordered partitions of colour refinement: the canonical
+    # module's refinement, which compares only the cells next to a changed colour, must give those of the
+    # textbook refinement, on whole labelled graphs (identical lines: cells of several vertices) and after
+    # putting each vertex of the first such cell before the rest of it (the search's branches)
+    from synthesis.atlas import canonical
+
+    graphs = [m.mechanism for m in atlas_of("g3e-1", 2)[::9]] + [m.mechanism for m in atlas_of("g2se-6", 2)]
+    branched = 0
+    for mech in graphs:
+        labels, near = canonical._labels(mech)
+        number = {v: i for i, v in enumerate(labels)}
+        adjacency = [[(number[u], label) for u, label in near[v].items()] for v in labels]
+        rank = {s: i for i, s in enumerate(sorted(set(labels.values())))}
+        start = {number[v]: rank[label] for v, label in labels.items()}
+
+        def ranks(partition):
+            order = sorted(set(partition.colour))
+            return {v: order.index(c) for v, c in enumerate(partition.colour)}
+
+        cells = [[v for v in start if start[v] == c] for c in sorted(set(start.values()))]
+        partition = canonical._refine(adjacency, canonical._Partition(cells), None)
+        stable = classic_refinement(dict(enumerate(adjacency)), start)
+        assert ranks(partition) == stable
+        first = min((c for c in set(stable.values()) if list(stable.values()).count(c) > 1), default=None)
+        for v in [u for u in stable if stable[u] == first]:
+            branch = partition.copy()
+            target = partition.colour[v]
+            changed = branch.split(target, [[v], [u for u in partition.cells[target] if u != v]])
+            expected = classic_refinement(dict(enumerate(adjacency)),
+                                          {u: 2 * c + (c == first and u != v) for u, c in stable.items()})
+            assert ranks(canonical._refine(adjacency, branch, changed)) == expected
+            branched += 1
+    assert branched > 0
+
+
 def test_ids_are_pinned():
     # the ID is a function of the graph alone: these values must never change
     # (another run, platform, Python or networkx version gives the same bytes)
