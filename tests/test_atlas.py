@@ -339,7 +339,8 @@ def test_fig3_train_is_in_the_atlas():
 def test_experimental_arm_of_eq15_is_in_the_atlas():
     spec = load_spec(EXAMPLES / "experimental-arm.toml")
     atlas = derived_mechanisms("g2s-2", wheels=16)
-    (hit,) = [m for m in atlas if m.id == mechanism_id(spec.mechanism)]
+    arm = mechanism_id(spec.mechanism)  # once, not once an entry
+    (hit,) = [m for m in atlas if m.id == arm]
     assert hit.added_wheels == 16 and hit.wheels == 18
     assert hit.structure_matrix() == spec.structure_matrix()  # Eq. 15, the same tooth symbols
     A = hit.structure_matrix().xreplace({tooth_symbol(k): v for k, v in spec.teeth.items()})
