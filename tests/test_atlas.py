@@ -1,5 +1,6 @@
 """The atlas of derived mechanisms (synthesis.atlas): counts against a VF2 brute force, A against the graphs, IDs."""
 
+import functools
 import json
 import random
 import shutil
@@ -11,7 +12,7 @@ from pathlib import Path
 import networkx as nx
 import pytest
 import sympy
-from atlas_brute_force import brute_force, colour, graph_key, same, vf2_graph
+from atlas_brute_force import brute_force, colour, graph_key, matching, same, vf2_graph, vf2_same
 
 from synthesis import InputError
 from synthesis.analysis import analyze
@@ -23,6 +24,7 @@ from synthesis.atlas import (
     derived_mechanisms,
     mechanism_id,
 )
+from synthesis.cli import main
 from synthesis.construction import add_idler, add_reduction, basic_mechanism, set_mesh_kind
 from synthesis.kinematics import circuit_equations, joint_angles, structure_matrix_ratios, tooth_symbol
 from synthesis.mechanism import Mechanism, wheels
@@ -33,12 +35,18 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
 
-# --- the counts against an independent brute force (tests/atlas_brute_force.py: every sequence, VF2) ------
+# --- the counts against an independent brute force (tests/atlas_brute_force.py: every sequence, checked maps, VF2)
+
+
+@functools.cache
+def atlas_of(name, wheels, bevel=False):
+    """derived_mechanisms of a named pattern, once a process: several tests read one atlas (and its graphs)."""
+    return derived_mechanisms(pattern_from_name(name), wheels=wheels, bevel=bevel)
 
 
 def check_against_brute_force(pattern, budget, bevel=False):
     found = brute_force(pattern, budget, bevel)
-    atlas = derived_mechanisms(pattern, wheels=budget, bevel=bevel)
+    atlas = atlas_of(pattern.name, budget, bevel)
     assert len(atlas) == len(found), pattern.name
     assert Counter(m.added_wheels for m in atlas) == Counter(found.added)
     ids = [{mechanism_id(m) for m in members} for members in found.members]
@@ -65,7 +73,16 @@ def test_the_brute_force_keeps_identical_graphs_apart_from_isomorphic_ones():
     steps = basic_mechanism(pattern_from_name("g2se-6"))  # idlers in two steps of one line, either order: one graph
     assert graph_key(add_idler(add_idler(steps, 1, 1), 1, 2)) == graph_key(add_idler(add_idler(steps, 1, 2), 1, 1))
     found = brute_force(g, 1)
-    assert found.distinct > len(found) and found.vf2_calls >= found.distinct - len(found)
+    assert found.distinct > len(found) and found.comparisons >= found.distinct - len(found)
+    # a merge is proved by a map: relabelling the graph by it gives the class's first graph, labels and all
+    for first, *rest in found.members:
+        for m in rest:
+            g1, g2 = coloured(m), coloured(first)
+            image = matching(g1, g2)
+            moved = nx.relabel_nodes(g1, image)
+            assert nx.utils.nodes_equal(moved.nodes(data="label"), g2.nodes(data="label"))
+            assert nx.utils.edges_equal(moved.edges(data="label"), g2.edges(data="label")) and vf2_same(g1, g2)
+    assert matching(coloured(sc), coloured(cs)) is None  # no map between different trains: VF2 says no
 
 
 @pytest.mark.parametrize("budget", [0, 1, 2, 3])
@@ -124,7 +141,7 @@ def check_circuits(m):
 
 def test_every_entry_matches_the_circuit_equations_n2():
     for p in admissible_patterns(2):
-        for m in derived_mechanisms(p, wheels=2):
+        for m in atlas_of(p.name, 2):
             check_circuits(m)
 
 
@@ -141,7 +158,7 @@ def test_sampled_3dof_entries_match_the_circuit_equations():
 def test_every_entry_matches_the_circuit_equations(name, wheels, bevel):
     # the issue's budgets, n = 2 at m = 3 (with bevel meshes) and n = 3 at m = 2; one test a pattern, so that
     # the cores share them (one sympy linsolve an entry)
-    for m in derived_mechanisms(pattern_from_name(name), wheels=wheels, bevel=bevel):
+    for m in atlas_of(name, wheels, bevel):
         check_circuits(m)
 
 
@@ -157,7 +174,7 @@ def test_mu_positive_as_built_agrees_with_the_analysis_of_numeric_matrices():
     rng = random.Random(17)
     seen = Counter()
     for p, budget in [(p, 2) for p in admissible_patterns(2)] + [(pattern_from_name("g2se-6"), 1)]:
-        for m in derived_mechanisms(p, wheels=budget):
+        for m in atlas_of(p.name, budget):
             outcomes = set()
             for _ in range(6 if m.mu_positive is None else 2):
                 a = analyze(numeric(m, rng))
@@ -240,6 +257,54 @@ def test_isomorphic_mechanisms_get_one_id():
         assert mechanism_id(relabelled(m.mechanism, rng)) == m.id
 
 
+def classic_refinement(adjacency, colour):
+    """Colour refinement in its textbook form: every vertex every round, colours ranked by (colour, neighbours)."""
+    classes = len(set(colour.values()))
+    while True:
+        signature = {v: (colour[v], tuple(sorted((label, colour[u]) for u, label in adjacency[v]))) for v in colour}
+        rank = {s: i for i, s in enumerate(sorted(set(signature.values())))}
+        colour = {v: rank[signature[v]] for v in colour}
+        if len(rank) == classes:
+            return colour
+        classes = len(rank)
+
+
+def test_refinement_gives_the_classic_partitions():
+    # the codes (and so the pinned IDs) rest on the ordered partitions of colour refinement: the canonical
+    # module's refinement, which compares only the cells next to a changed colour, must give those of the
+    # textbook refinement, on whole labelled graphs (identical lines: cells of several vertices) and after
+    # putting each vertex of the first such cell before the rest of it (the search's branches)
+    from synthesis.atlas import canonical
+
+    graphs = [m.mechanism for m in atlas_of("g3e-1", 2)[::9]] + [m.mechanism for m in atlas_of("g2se-6", 2)]
+    branched = 0
+    for mech in graphs:
+        labels, near = canonical._labels(mech)
+        number = {v: i for i, v in enumerate(labels)}
+        adjacency = [[(number[u], label) for u, label in near[v].items()] for v in labels]
+        rank = {s: i for i, s in enumerate(sorted(set(labels.values())))}
+        start = {number[v]: rank[label] for v, label in labels.items()}
+
+        def ranks(partition):
+            order = sorted(set(partition.colour))
+            return {v: order.index(c) for v, c in enumerate(partition.colour)}
+
+        cells = [[v for v in start if start[v] == c] for c in sorted(set(start.values()))]
+        partition = canonical._refine(adjacency, canonical._Partition(cells), None)
+        stable = classic_refinement(dict(enumerate(adjacency)), start)
+        assert ranks(partition) == stable
+        first = min((c for c in set(stable.values()) if list(stable.values()).count(c) > 1), default=None)
+        for v in [u for u in stable if stable[u] == first]:
+            branch = partition.copy()
+            target = partition.colour[v]
+            changed = branch.split(target, [[v], [u for u in partition.cells[target] if u != v]])
+            expected = classic_refinement(dict(enumerate(adjacency)),
+                                          {u: 2 * c + (c == first and u != v) for u, c in stable.items()})
+            assert ranks(canonical._refine(adjacency, branch, changed)) == expected
+            branched += 1
+    assert branched > 0
+
+
 def test_ids_are_pinned():
     # the ID is a function of the graph alone: these values must never change
     # (another run, platform, Python or networkx version gives the same bytes)
@@ -274,7 +339,8 @@ def test_fig3_train_is_in_the_atlas():
 def test_experimental_arm_of_eq15_is_in_the_atlas():
     spec = load_spec(EXAMPLES / "experimental-arm.toml")
     atlas = derived_mechanisms("g2s-2", wheels=16)
-    (hit,) = [m for m in atlas if m.id == mechanism_id(spec.mechanism)]
+    arm = mechanism_id(spec.mechanism)  # once, not once an entry
+    (hit,) = [m for m in atlas if m.id == arm]
     assert hit.added_wheels == 16 and hit.wheels == 18
     assert hit.structure_matrix() == spec.structure_matrix()  # Eq. 15, the same tooth symbols
     A = hit.structure_matrix().xreplace({tooth_symbol(k): v for k, v in spec.teeth.items()})
@@ -324,17 +390,24 @@ def run(*args):
     return subprocess.run([sys.executable, "-m", "synthesis", "atlas", *args], capture_output=True, text=True, cwd=ROOT)
 
 
+def run_here(capsys, *args):
+    """``synthesis atlas`` in this process (for its output, where the process itself is not what is checked)."""
+    status = main(["atlas", *args])
+    out, err = capsys.readouterr()
+    return subprocess.CompletedProcess(["synthesis", "atlas", *args], status, out, err)
+
+
 @pytest.mark.slow
-def test_cli_formats_and_errors(tmp_path):
-    text = run("g2s-2", "--wheels", "2")
+def test_cli_formats_and_errors(tmp_path, capsys):
+    text = run_here(capsys, "g2s-2", "--wheels", "2")
     assert text.returncode == 0 and "11 mechanisms, 8 sign patterns" in text.stdout
-    data = json.loads(run("[[1,1,0],[1,0,1]]", "--wheels", "2", "--format", "json").stdout)
+    data = json.loads(run_here(capsys, "[[1,1,0],[1,0,1]]", "--wheels", "2", "--format", "json").stdout)
     assert data["count"] == 11 and data["mechanisms"][0]["definitions"] == {"rho1_1": "N2/N1"}
     assert [m["id"] for m in data["mechanisms"]] == [m.id for m in derived_mechanisms("g2s-2", wheels=2)]
     for bad in (["g2s-2", "--wheels", "30"], ["g2s-9"], ["[[1,0,0],[0,1,1]]"], ["g2s-2", "--wheels", "-2"]):
         r = run(*bad)
         assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr, bad
-    tex = run("g2s-2", "--wheels", "2", "--format", "latex").stdout
+    tex = run_here(capsys, "g2s-2", "--wheels", "2", "--format", "latex").stdout
     if shutil.which("pdflatex"):
         from synthesis.render.latex import compile_latex
 
@@ -343,16 +416,16 @@ def test_cli_formats_and_errors(tmp_path):
 
 
 @pytest.mark.slow
-def test_cli_out_folder(tmp_path):
+def test_cli_out_folder(tmp_path, capsys):
     out = tmp_path / "atlas"
-    r = run("g2s-2", "--wheels", "1", "--out", str(out))
+    r = run_here(capsys, "g2s-2", "--wheels", "1", "--out", str(out))
     assert r.returncode == 0, r.stderr
     ids = [m.id for m in derived_mechanisms("g2s-2", wheels=1)]
     assert sorted(p.stem for p in (out / "sketches").iterdir()) == sorted(ids)
     assert {p.name for p in (out / "graphs").iterdir()} == {f"{i}.{x}" for i in ids for x in ("dot", "svg")}
     assert (out / "atlas.txt").read_text().startswith("atlas of g2s-2")
     first = {p.name: p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    assert run("g2s-2", "--wheels", "1", "--out", str(out)).returncode == 0  # its own folder: replaced
+    assert run_here(capsys, "g2s-2", "--wheels", "1", "--out", str(out)).returncode == 0  # its own folder: replaced
     assert {p.name: p.read_bytes() for p in out.rglob("*") if p.is_file()} == first  # the same bytes
     mine = tmp_path / "mine"
     mine.mkdir()
@@ -375,9 +448,9 @@ def test_catalog_atlas_hook(tmp_path):
 
 
 @pytest.mark.slow
-def test_guide_table_and_example_are_current():
+def test_guide_table_and_example_are_current(capsys):
     r = subprocess.run([sys.executable, "scripts/atlas_table.py", "--check"], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stderr
     guide = (ROOT / "docs" / "guides" / "mechanisms.md").read_text()
     block = guide.split("$ synthesis atlas g2s-2 --wheels 2\n", 1)[1].split("\n...\n", 1)[0]
-    assert run("g2s-2", "--wheels", "2").stdout.startswith(block + "\n")
+    assert run_here(capsys, "g2s-2", "--wheels", "2").stdout.startswith(block + "\n")
