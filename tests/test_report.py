@@ -60,11 +60,6 @@ def expanded(text: str, definitions: dict) -> sympy.Expr:
     return x
 
 
-def same(a, b) -> bool:
-    """a = b identically, as rational functions (:func:`identities.is_identity`)."""
-    return is_identity(a, b)
-
-
 @pytest.fixture(scope="module")
 def example_report(tmp_path_factory):
     """The experimental arm's report folder as ``build_report`` writes it (with its PDF), built once for
@@ -84,7 +79,7 @@ def test_stage_ratios_multiply_back_to_a_of_n(name, spec):
     for ratio_row, teeth_row, normalized_row, numeric_row in zip(
             data["structure_matrix_ratios"], data["symbolic"], data["normalized_ratios"], data["normalized"]):
         for r, a, rn, x in zip(ratio_row, teeth_row, normalized_row, numeric_row):
-            assert same(expanded(r, legend), parsed(a)), (r, a)
+            assert is_identity(expanded(r, legend), parsed(a)), (r, a)
             assert expanded(rn, legend).xreplace(teeth) == parsed(x), (rn, x)
     for r in data["ratio_legend"]:
         assert parsed(r["teeth"]).xreplace(teeth) == parsed(r["value"])
@@ -142,8 +137,8 @@ def test_named_domain_substitutes_back_to_the_determinants(name, spec):
         at = lambda key: expanded(row[key], data["definitions"]).xreplace(teeth).xreplace(dict(zip(xi, plain)))  # noqa: E731
         scale = sympy.Poly(at("expression"), *tau).coeffs()[0] / next(x for x in q.normal if x != 0)
         assert scale > 0
-        assert same(at("expression"), scale * q.expression(tau))
-        assert same(at("lower"), scale * q.lower) and same(at("upper"), scale * q.upper)
+        assert is_identity(at("expression"), scale * q.expression(tau))
+        assert is_identity(at("lower"), scale * q.lower) and is_identity(at("upper"), scale * q.upper)
 
 
 def test_report_data_reproduces_eq_15_to_19_and_25():
