@@ -38,6 +38,7 @@ import contextlib
 import json
 import os
 import re
+import select
 import shutil
 import signal
 import sys
@@ -148,6 +149,11 @@ def checkpoint(stage: str) -> None:
     if wanted and (wanted == "all" or stage in wanted.split(",")):
         sys.stderr.write(f"synthesis-pause: {stage}\n")
         sys.stderr.flush()
+        # wait in short polls, not one blocking read: a signal the kernel hands to another thread
+        # (a process pool's) does not interrupt this thread's read, and its handler runs only when
+        # this thread runs Python again
+        while not select.select([sys.stdin], [], [], 0.1)[0]:
+            pass
         sys.stdin.readline()
 
 
