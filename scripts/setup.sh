@@ -26,7 +26,15 @@ if [ ${#need[@]} -gt 0 ]; then
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
 fi
 
-[ -x .venv/bin/python ] || python3 -m venv --system-site-packages .venv
+# The venv sees the system's packages; where those include pip, the venv uses it and skips
+# ensurepip's copy of pip.
+if [ ! -x .venv/bin/python ]; then
+    if python3 -m pip --version >/dev/null 2>&1; then
+        python3 -m venv --system-site-packages --without-pip .venv
+    else
+        python3 -m venv --system-site-packages .venv
+    fi
+fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test,docs]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
 katex=0.16.47  # synthesis.browser copies its dist/ files into catalogs: pinned, so the bytes are the same
 grep -qs "\"version\": \"$katex\"" .cache/katex/node_modules/katex/package.json ||
