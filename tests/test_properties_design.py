@@ -93,6 +93,9 @@ def lp_ratings(A: np.ndarray, box: np.ndarray, objective: str) -> float:
 
     The zonotope is convex, so holding the corners is holding the box.
     Variables: ξ̂ (k), then ξ^(v) (k per corner), then t (the max objective).
+    For k = n + 1 the senses whose null vector has entries of both strict
+    signs are not solved: by Gordan's theorem no ξ > 0 has Aσξ = 0, so
+    {Aσξ : ξ ≥ 0} is not all of R^n and misses some corner (the LP is infeasible).
     """
     n, k = A.shape
     corners = list(itertools.product(*[(-t, t) for t in box]))
@@ -100,6 +103,8 @@ def lp_ratings(A: np.ndarray, box: np.ndarray, objective: str) -> float:
     best = np.inf
     for flips in itertools.product((1, -1), repeat=k - 1):
         As = A * np.array((1,) + flips)
+        if k == n + 1 and _null_vector_changes_sign(As):
+            continue
         size = k + m * k + 1
         eq = np.zeros((m * n, size))
         ub = []
@@ -119,6 +124,14 @@ def lp_ratings(A: np.ndarray, box: np.ndarray, objective: str) -> float:
         if res.status == 0:
             best = min(best, res.fun)
     return best
+
+
+def _null_vector_changes_sign(A: np.ndarray) -> bool:
+    """An n × (n + 1) A's null vector μ_j = (−1)^j det(A without column j) has a clearly positive and a clearly negative entry."""
+    k = A.shape[1]
+    mu = np.array([(-1) ** j * np.linalg.det(np.delete(A, j, axis=1)) for j in range(k)])
+    tol = 1e-9 * np.max(np.abs(mu))
+    return bool(mu.max() > tol and mu.min() < -tol)
 
 
 def speed_limited(pattern, V: float, W: np.ndarray, shares, signs) -> np.ndarray:
