@@ -32,14 +32,10 @@ def requirement_text(box="[100, 50]", speed="[1, 1]", max_speed="50", extra_moto
 
 
 @pytest.fixture(scope="module")
-def example_json():
-    from synthesis.cli import main
-    import contextlib
-    import io
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        status = main(["design", str(EXAMPLE), "--format", "json"])
-    return status, json.loads(buf.getvalue())
+def example_json(readme_design):
+    """What ``synthesis design EXAMPLE --format json`` prints and returns, from the session's one search of EXAMPLE."""
+    from synthesis.cli._common import to_json
+    return (0 if readme_design.feasible else 1), json.loads(to_json(readme_design.to_dict()))
 
 
 def paper_total():
@@ -269,9 +265,10 @@ def test_a_missing_requirement_file_is_status_2(capsys, tmp_path):
 
 
 @pytest.mark.slow
-def test_the_out_folder_and_jobs(capsys, tmp_path, example_json):
-    out = tmp_path / "designs"
-    status, _, _ = run(capsys, "design", str(EXAMPLE), "--out", str(out), "--top", "1", "--jobs", "2")
+def test_the_out_folder_and_jobs(readme_design_folder, example_json):
+    """``design EXAMPLE --out DIR --top 1 --jobs 2`` (the session's one run, read only): the folder's files, and the
+    same answer as one job."""
+    status, out = readme_design_folder
     assert status == 0
     names = sorted(p.name for p in out.iterdir())
     first = example_json[1]["designs"][0]

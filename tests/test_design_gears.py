@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from synthesis.design import design, read_requirement, requirement_from_text
+from synthesis.design import design, requirement_from_text
 from synthesis.gears.geometry import min_shift, undercut_limit
 from synthesis.io import InputError
 from test_cli_patterns import run_exit as run
@@ -16,8 +16,9 @@ TODAYS_BEST_WHEELS = 22
 
 
 @pytest.fixture(scope="module")
-def readme_result():
-    return design(read_requirement(EXAMPLE))
+def readme_result(readme_design):
+    """design(read_requirement(EXAMPLE)), the session's one search of it."""
+    return readme_design
 
 
 @pytest.mark.slow
@@ -72,13 +73,16 @@ def test_bad_gear_keys_are_one_line(extra, message):
 
 
 @pytest.mark.slow
-def test_the_designs_document(readme_result, tmp_path):
-    from synthesis.design import plot_pareto, write_design_folder
+def test_the_designs_document(readme_result, readme_design_folder):
+    """The Pareto plot's axes, and the folder write_design_folder(top=1) writes (read from the session's one
+    ``design EXAMPLE --out DIR --top 1`` run): designs.tex's contents, its PDF and the drawing."""
+    from synthesis.design import plot_pareto
     fig = plot_pareto(readme_result)
     ax = fig.axes[0]
     assert all(float(t).is_integer() for t in ax.get_xticks())
     assert "[N m]" in ax.get_ylabel() and "wheels" in ax.get_xlabel()
-    out = write_design_folder(readme_result, tmp_path / "out", top=1)
+    status, out = readme_design_folder
+    assert status == 0
     tex = (out / "designs.tex").read_text()
     assert "pattern" in tex and "[N\\,m]" in tex and "~total" not in tex and "textasciitilde" not in tex
     assert "\\displaystyle" in tex and "pareto.pdf" in tex and "01-" in tex and "drawing.pdf" in tex
