@@ -118,9 +118,33 @@ def test_the_closed_form_ratings_agree_with_a_linear_programme(mags, signs):
     assert float(np.sum(float_ratings(A, box))) == pytest.approx(lp_ratings(A, box), rel=1e-6)
 
 
-def corner_lp_total(A, box):
-    """min Σξ̂ over box corners (per corner some 0 <= ξ <= ξ̂ with A ξ = τ), by HiGHS; inf when infeasible."""
+def cone_misses_a_corner(A):
+    """Some hyperplane through n − 1 columns of A has every other column strictly on one side.
+
+    Then {Aξ : ξ >= 0} lies in a closed half-space y·τ >= 0 (or <= 0), and the box corner of the signs opposite
+    to y is outside it: no ξ >= 0 reaches that corner (Farkas), so the corner LP is infeasible.
+    """
     n, k = A.shape
+    for subset in itertools.combinations(range(k), n - 1):
+        u, sigma, _ = np.linalg.svd(A[:, list(subset)].reshape(n, n - 1), full_matrices=True)
+        if n > 1 and sigma[-1] <= 1e-9 * sigma[0]:
+            continue  # the n − 1 columns span no hyperplane
+        y = u[:, -1]
+        others = [j for j in range(k) if j not in subset]
+        side = y @ A[:, others] / np.linalg.norm(A[:, others], axis=0)
+        if np.all(side > 1e-9) or np.all(side < -1e-9):
+            return True
+    return False
+
+
+def corner_lp_total(A, box):
+    """min Σξ̂ over box corners (per corner some 0 <= ξ <= ξ̂ with A ξ = τ), by HiGHS; inf when infeasible.
+
+    The LP is not solved where :func:`cone_misses_a_corner` shows it infeasible.
+    """
+    n, k = A.shape
+    if cone_misses_a_corner(A):
+        return np.inf
     corners = [np.array(s) * box for s in itertools.product((-1, 1), repeat=n)]
     size = k + k * len(corners)
     A_eq, b_eq, A_ub = [], [], []
