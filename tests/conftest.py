@@ -33,19 +33,3 @@ def readme_design():
 
     return design(read_requirement(README_REQUIREMENT))
 
-
-@pytest.fixture(scope="session")
-def readme_design_folder(tmp_path_factory):
-    """``synthesis design examples/requirement-2dof.toml --out DIR --top 1 --jobs 2``, run once in process.
-
-    Returns (exit status, DIR).  The tests that use it only read the folder.
-    """
-    import contextlib
-    import io
-
-    from synthesis.cli import main
-
-    out = tmp_path_factory.mktemp("readme-design") / "designs"
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-        status = main(["design", str(README_REQUIREMENT), "--out", str(out), "--top", "1", "--jobs", "2"])
-    return status, out

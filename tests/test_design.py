@@ -289,10 +289,9 @@ def test_a_missing_requirement_file_is_status_2(capsys, tmp_path):
 
 
 @pytest.mark.slow
-def test_the_out_folder_and_jobs(readme_design_folder, example_json):
-    """``design EXAMPLE --out DIR --top 1 --jobs 2`` (the session's one run, read only): the folder's files, and the
-    same answer as one job."""
-    status, out = readme_design_folder
+def test_the_out_folder_and_jobs(capsys, tmp_path, example_json):
+    out = tmp_path / "designs"
+    status, _, _ = run(capsys, "design", str(EXAMPLE), "--out", str(out), "--top", "1", "--jobs", "2")
     assert status == 0
     names = sorted(p.name for p in out.iterdir())
     first = example_json[1]["designs"][0]

@@ -73,16 +73,13 @@ def test_bad_gear_keys_are_one_line(extra, message):
 
 
 @pytest.mark.slow
-def test_the_designs_document(readme_result, readme_design_folder):
-    """The Pareto plot's axes, and the folder write_design_folder(top=1) writes (read from the session's one
-    ``design EXAMPLE --out DIR --top 1`` run): designs.tex's contents, its PDF and the drawing."""
-    from synthesis.design import plot_pareto
+def test_the_designs_document(readme_result, tmp_path):
+    from synthesis.design import plot_pareto, write_design_folder
     fig = plot_pareto(readme_result)
     ax = fig.axes[0]
     assert all(float(t).is_integer() for t in ax.get_xticks())
     assert "[N m]" in ax.get_ylabel() and "wheels" in ax.get_xlabel()
-    status, out = readme_design_folder
-    assert status == 0
+    out = write_design_folder(readme_result, tmp_path / "out", top=1)
     tex = (out / "designs.tex").read_text()
     assert "pattern" in tex and "[N\\,m]" in tex and "~total" not in tex and "textasciitilde" not in tex
     assert "\\displaystyle" in tex and "pareto.pdf" in tex and "01-" in tex and "drawing.pdf" in tex
