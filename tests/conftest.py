@@ -21,3 +21,15 @@ def vertical_example(tmp_path):
     path = tmp_path / "experimental-arm-vertical.toml"
     path.write_text(text.replace(old, "gravity = [0, -9.81] "))
     return str(path)
+
+
+README_REQUIREMENT = Path(__file__).parent.parent / "examples" / "requirement-2dof.toml"
+
+
+@pytest.fixture(scope="session")
+def readme_design():
+    """``design()`` of examples/requirement-2dof.toml, searched once per process (a frozen DesignResult: read it only)."""
+    from synthesis.design import design, read_requirement
+
+    return design(read_requirement(README_REQUIREMENT))
+

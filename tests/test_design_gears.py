@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from synthesis.design import design, read_requirement, requirement_from_text
+from synthesis.design import design, requirement_from_text
 from synthesis.gears.geometry import min_shift, undercut_limit
 from synthesis.io import InputError
 from test_cli_patterns import run_exit as run
@@ -16,8 +16,9 @@ TODAYS_BEST_WHEELS = 22
 
 
 @pytest.fixture(scope="module")
-def readme_result():
-    return design(read_requirement(EXAMPLE))
+def readme_result(readme_design):
+    """design(read_requirement(EXAMPLE)), the session's one search of it."""
+    return readme_design
 
 
 @pytest.mark.slow
