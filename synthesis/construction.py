@@ -58,6 +58,26 @@ def _arm(dof: int) -> nx.MultiGraph:
     return g
 
 
+def _copy(g: nx.MultiGraph) -> nx.MultiGraph:
+    """``g.copy()`` built on networkx's dicts: the same nodes, edges, keys, data and orders, a few times faster.
+
+    As ``MultiGraph.copy`` does, every node and edge data dict is copied
+    (shallow) and each pair's key dict is shared by its two directions; the
+    pairs are met in the same order, so every iteration order is the same.
+    """
+    h = nx.MultiGraph()
+    h.graph.update(g.graph)
+    h._node.update((n, d.copy()) for n, d in g._node.items())
+    adj = h._adj
+    adj.update((n, {}) for n in g._adj)
+    for u, nbrs in g._adj.items():
+        new = adj[u]
+        for v, keys in nbrs.items():
+            if v not in new:  # a pair not met from v before
+                new[v] = adj[v][u] = {k: d.copy() for k, d in keys.items()}
+    return h
+
+
 def _add_mesh(g, p, q, wheel_p, wheel_q, carrier, line, segment, kind="external", sign=-1) -> None:
     g.add_edge(
         p, q, f"mesh:{p}-{q}", p=p, q=q, wheel_p=wheel_p, wheel_q=wheel_q, carrier=carrier,
@@ -149,7 +169,7 @@ def add_idler(mechanism: Mechanism, drive: int, segment: int, kind: str = "simpl
     old = _line_meshes(mechanism, drive, segment)[-1]
     if old["kind"] != "external":
         raise InputError(f"line {drive}, link {segment}: idlers go into external meshes, not a {old['kind']} one")
-    g = mechanism.graph.copy()
+    g = _copy(mechanism.graph)
     idler = f"I{drive}.{sum(1 for b in g if b.startswith(f'I{drive}.')) + 1}"
     c = old["carrier"]
     g.remove_edge(old["p"], old["q"], f"mesh:{old['p']}-{old['q']}")
@@ -176,7 +196,7 @@ def add_reduction(mechanism: Mechanism, drive: int) -> Mechanism:
     if not 1 <= drive <= mechanism.drives:
         raise InputError(f"drive {drive} does not exist: the mechanism has drives 1..{mechanism.drives}")
     mount, driven = mechanism.actuators[drive - 1]
-    g = mechanism.graph.copy()
+    g = _copy(mechanism.graph)
     motor = f"M{drive}.{sum(1 for b in g if b.startswith(f'M{drive}.')) + 1}"
     g.add_edge(mount, motor, "pair", parent=mount, child=motor, axis=motor)
     _add_mesh(g, motor, driven, f"{motor}:out", f"{driven}:from-{motor}", mount, drive, 0)
@@ -206,7 +226,7 @@ def set_mesh_kind(mechanism: Mechanism, drive: int, segment: int, kind: str, sig
     if len(found) != 1:
         raise InputError(f"line {drive}, link {segment}: set the mesh kind before adding idlers")
     d = found[0]
-    g = mechanism.graph.copy()
+    g = _copy(mechanism.graph)
     g.edges[d["p"], d["q"], f"mesh:{d['p']}-{d['q']}"].update(kind=kind, sign=sign)
     return Mechanism(mechanism.dof, g, mechanism.actuators)
 
