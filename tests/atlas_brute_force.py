@@ -105,18 +105,31 @@ def vf2_graph(key: tuple) -> nx.Graph:
 #: Weisfeiler–Lehman rounds for the node colours (the graphs' diameter is small: the links are hubs).
 ROUNDS = 5
 
+#: Every colour signature met in this process, numbered in order met: one table for all graphs, so that colours
+#: of different graphs compare (a signature is a node's colour and its neighbours' edge labels and colours).
+_COLOURS: dict = {}
+
 
 def colour(g: nx.Graph) -> nx.Graph:
-    """Give every node a ``colour``: its Weisfeiler–Lehman hash over node and edge labels.
+    """Give every node a ``colour``: its Weisfeiler–Lehman colour over node and edge labels after :data:`ROUNDS`.
 
-    The colour is an isomorphism invariant of the node (any label-keeping
-    isomorphism maps a node to one of the same colour), so VF2 may match on it
-    too: it finds an isomorphism exactly when one keeping the labels exists,
-    and it no longer tries to match the gear bodies of lines that differ
-    further out (the cause of its slowness on g4-1's four identical lines).
+    A node starts with its label; each round its colour becomes the number of
+    the signature (its colour, the sorted (edge label, neighbour colour) pairs)
+    in one table for the whole process, so equal signatures in any two graphs
+    get equal numbers.  The colour is an isomorphism invariant of the node (any
+    label-keeping isomorphism maps a node to one of the same colour), so VF2
+    may match on it too: it finds an isomorphism exactly when one keeping the
+    labels exists, and it no longer tries to match the gear bodies of lines
+    that differ further out (the cause of its slowness on g4-1's four
+    identical lines).
     """
-    hashes = nx.weisfeiler_lehman_subgraph_hashes(g, node_attr="label", edge_attr="label", iterations=ROUNDS)
-    nx.set_node_attributes(g, {v: h[-1] for v, h in hashes.items()}, "colour")
+    number = lambda signature: _COLOURS.setdefault(signature, len(_COLOURS))  # noqa: E731
+    colours = {v: number(label) for v, label in g.nodes(data="label")}
+    around = {v: [(d["label"], u) for u, d in g[v].items()] for v in g}
+    for _ in range(ROUNDS):
+        colours = {v: number((colours[v], tuple(sorted((label, colours[u]) for label, u in around[v]))))
+                   for v in g}
+    nx.set_node_attributes(g, colours, "colour")
     return g
 
 
@@ -124,7 +137,7 @@ def invariant(g: nx.Graph) -> tuple:
     """Isomorphism invariants to bucket coloured graphs: different values mean not isomorphic (VF2 decides the rest).
 
     The label counts, the degree sequence by label and the multiset of node
-    colours (what ``networkx.weisfeiler_lehman_graph_hash`` hashes, here kept whole).
+    colours (what a Weisfeiler–Lehman graph hash would hash, here kept whole).
     """
     labels = Counter(d["label"] for _, d in g.nodes(data=True))
     edge_labels = Counter(d["label"] for *_, d in g.edges(data=True))
