@@ -121,7 +121,8 @@ def colour(g: nx.Graph) -> nx.Graph:
     may match on it too: it finds an isomorphism exactly when one keeping the
     labels exists, and it no longer tries to match the gear bodies of lines
     that differ further out (the cause of its slowness on g4-1's four
-    identical lines).
+    identical lines).  The graph's ``plain`` attribute keeps its edge labels
+    and the (label, colour) of each node as plain dicts, for :func:`matching`.
     """
     number = lambda signature: _COLOURS.setdefault(signature, len(_COLOURS))  # noqa: E731
     colours = {v: number(label) for v, label in g.nodes(data="label")}
@@ -130,6 +131,9 @@ def colour(g: nx.Graph) -> nx.Graph:
         colours = {v: number((colours[v], tuple(sorted((label, colours[u]) for label, u in around[v]))))
                    for v in g}
     nx.set_node_attributes(g, colours, "colour")
+    g.graph["plain"] = (  # for matching: the edge labels and the (label, colour) of every node, as plain dicts
+        {v: {u: d["label"] for u, d in g[v].items()} for v in g},
+        {v: (d["label"], colours[v]) for v, d in g.nodes(data=True)})
     return g
 
 
@@ -166,42 +170,41 @@ def matching(g: nx.Graph, h: nx.Graph) -> dict | None:
     """
     if len(g) != len(h) or g.number_of_edges() != h.number_of_edges():
         return None
-    key = lambda G, v: (G.nodes[v]["label"], G.nodes[v]["colour"])  # noqa: E731
+    (near_g, key_g), (near_h, key_h) = g.graph["plain"], h.graph["plain"]
     free: dict = {}
     for u in h:
-        free.setdefault(key(h, u), set()).add(u)
+        free.setdefault(key_h[u], set()).add(u)
     image: dict = {}
 
     def take(v, candidates) -> bool:
         fits = sorted(w for w in candidates if all(
-            image[u] in h[w] and h[w][image[u]]["label"] == d["label"] for u, d in g[v].items() if u in image))
+            near_h[w].get(image[u]) == label for u, label in near_g[v].items() if u in image))
         if fits:
             image[v] = fits[0]
-            free[key(g, v)].remove(fits[0])
+            free[key_g[v]].remove(fits[0])
         return bool(fits)
 
-    counts = Counter(key(g, v) for v in g)
-    hubs = {v for v in g if counts[key(g, v)] == 1}
+    counts = Counter(key_g.values())
+    hubs = {v for v in g if counts[key_g[v]] == 1}
     for v in hubs:
-        if not take(v, free.get(key(g, v), ())):
+        if not take(v, free.get(key_g[v], ())):
             return None
-    for root in sorted(g, key=lambda v: (counts[key(g, v)], v)):
+    for root in sorted(g, key=lambda v: (counts[key_g[v]], v)):
         if root in image:
             continue
-        if not take(root, free.get(key(g, root), ())):
+        if not take(root, free.get(key_g[root], ())):
             return None
         queue = deque([root])
         while queue:
             v = queue.popleft()
-            for u in g[v]:
+            for u in near_g[v]:
                 if u in image:  # the hubs among them
                     continue
-                if not take(u, [w for w in h[image[v]] if w in free.get(key(g, u), ())]):
+                if not take(u, [w for w in near_h[image[v]] if w in free.get(key_g[u], ())]):
                     return None
                 queue.append(u)
     for a, b, d in g.edges(data=True):
-        e = h.get_edge_data(image[a], image[b])
-        if e is None or e["label"] != d["label"]:
+        if near_h[image[a]].get(image[b]) != d["label"]:
             return None
     return image
 
