@@ -6,6 +6,7 @@ labelled graph and the canonical form.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from collections import Counter
@@ -194,15 +195,28 @@ def _least(adjacency: list, start: list, partition: _Partition, changed) -> tupl
 def _component_code(labels: dict, adjacency: dict, component: list) -> str:
     """The canonical code of one component, its edges to fixed vertices written with their labels.
 
-    The labels are numbered in their sorted order (the numbers compare as
-    the labels do) for the search and written back in the code.
+    The component is written as plain values, each vertex by its place in
+    ``component``: its start label (its own label and its labelled edges to
+    fixed vertices) and its edges inside; :func:`_code` is a function of
+    those alone.
     """
     number = {v: i for i, v in enumerate(component)}
     start, inside = [], []
     for v in component:
         near = adjacency[v]
         start.append((labels[v], tuple(sorted((label, labels[u]) for u, label in near.items() if u not in number))))
-        inside.append([(number[u], label) for u, label in near.items() if u in number])
+        inside.append(tuple((number[u], label) for u, label in near.items() if u in number))
+    return _code(tuple(start), tuple(inside))
+
+
+@functools.lru_cache(maxsize=1 << 14)
+def _code(start: tuple, inside: tuple) -> str:
+    """The canonical code of a component given as plain values (see :func:`_component_code`).
+
+    The labels are numbered in their sorted order (the numbers compare as
+    the labels do) for the search and written back in the code.  Cached:
+    the lines a set of mechanisms share give equal values again and again.
+    """
     edge_labels = sorted({label for near in inside for _, label in near})
     edge_rank = {label: i for i, label in enumerate(edge_labels)}
     inside = [[(u, edge_rank[label]) for u, label in near] for near in inside]
