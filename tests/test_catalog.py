@@ -42,6 +42,35 @@ def two_dof(tmp_path_factory):
     return build_catalog(2, tmp_path_factory.mktemp("c") / "2dof")
 
 
+@pytest.fixture(scope="module")
+def fresh_build(tmp_path_factory):
+    """``fresh_build(n)``: a fresh build of the n-DOF catalog (jobs=2, once a module) and pdflatex's log of its
+    catalog.tex, kept aside (the folder is the build's own: the log leaves it before it is renamed into place)."""
+    import synthesis.catalog_build as catalog_build
+
+    built = {}
+
+    def build(dof: int) -> tuple[Path, str]:
+        if dof not in built:
+            home = tmp_path_factory.mktemp(f"fresh{dof}")
+            compiled = []
+
+            def compile_keeping_the_log(tex, **options):
+                pdf = compile_latex(tex, keep_log=True, **options)
+                os.replace(tex.with_suffix(".log"), home / "catalog.log")
+                compiled.append(tex.name)
+                return pdf
+
+            with pytest.MonkeyPatch.context() as patch:
+                patch.setattr(catalog_build, "compile_latex", compile_keeping_the_log)
+                fresh = build_catalog(dof, home / f"{dof}dof", jobs=2)
+            assert compiled == ["catalog.tex"]  # compiled once, by the build
+            built[dof] = fresh, (home / "catalog.log").read_text(errors="replace")
+        return built[dof]
+
+    return build
+
+
 def test_catalog_json_validates_and_holds_table_1(two_dof):
     data = json.loads((two_dof / "catalog.json").read_text())
     jsonschema.validate(data, catalog_schema())
@@ -465,8 +494,8 @@ def test_cli_catalog(tmp_path, capsys):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("dof", [2, 3])
-def test_committed_catalogs_are_up_to_date(tmp_path, dof):
-    fresh = build_catalog(dof, tmp_path / f"{dof}dof", jobs=2)
+def test_committed_catalogs_are_up_to_date(fresh_build, dof):
+    fresh, _ = fresh_build(dof)
     committed = ROOT / "catalogs" / f"{dof}dof"
     assert digest(fresh) == digest(committed), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
 
@@ -486,24 +515,20 @@ def test_notebook_representations():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("dof", [3, 4])
-def test_no_line_of_the_committed_catalogs_is_too_wide(tmp_path, dof):
-    # read pdflatex's own log: no overfull box (nothing is scaled down, so none may overflow); one pass
-    # as a build compiles it, in draft mode (the same pages typeset, the graphs' sizes read, no PDF written)
+def test_no_line_of_the_committed_catalogs_is_too_wide(fresh_build, dof):
+    # read pdflatex's own log: no overfull box (nothing is scaled down, so none may overflow); the log of the
+    # one pass a fresh build makes of the same catalog.tex, graphs and templates as the committed folder's
     from synthesis.render.latex import overfull_boxes
 
-    folder = ROOT / "catalogs" / f"{dof}dof"
-    tex = tmp_path / "catalog.tex"
-    tex.write_text((folder / "catalog.tex").read_text().replace("{graphs/", "{" + str(folder / "graphs") + "/"))
-    subprocess.run(["pdflatex", "-draftmode", "-interaction=nonstopmode", "-halt-on-error", tex.name], cwd=tmp_path,
-                   capture_output=True, check=True)
-    log = (tmp_path / "catalog.log").read_text(errors="replace")
-    assert "pdfdraftmode enabled, not changing output pdf" in log  # the pass ran to its end
+    fresh, log = fresh_build(dof)
+    assert digest(fresh) == digest(ROOT / "catalogs" / f"{dof}dof"), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
+    assert "Output written on catalog.pdf" in log  # the pass ran to its end
     assert overfull_boxes(log) == []
 
 
 @pytest.mark.slow
-def test_committed_4dof_catalog_is_up_to_date(tmp_path):
-    fresh = build_catalog(4, tmp_path / "4dof", jobs=2)
+def test_committed_4dof_catalog_is_up_to_date(fresh_build):
+    fresh, _ = fresh_build(4)
     assert digest(fresh) == digest(ROOT / "catalogs" / "4dof"), "catalogs/4dof is stale: run bash scripts/main.sh"
 
 
