@@ -134,16 +134,14 @@ def _dask(fn: Callable[..., bytes], tasks: dict, scheduler: str):
     """(file, bytes) of each task as it finishes on a Dask cluster: ``local:N`` (a LocalCluster of
     N worker processes on the loopback interface) or a scheduler's address."""
     import dask
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import Client, as_completed
 
     cluster = None
     if scheduler.startswith("local:"):
         workers = scheduler.removeprefix("local:")
         if not workers.isdigit() or int(workers) < 1:
             raise InputError(f"--scheduler local:N needs a positive number of workers, got {scheduler!r}")
-        cluster = LocalCluster(n_workers=int(workers), processes=True, threads_per_worker=1,
-                               host="127.0.0.1", dashboard_address=None)
-        address = cluster
+        cluster = address = _local_cluster(int(workers))
     else:
         address = scheduler
     try:
@@ -160,6 +158,15 @@ def _dask(fn: Callable[..., bytes], tasks: dict, scheduler: str):
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def _local_cluster(workers: int):
+    """The Dask LocalCluster of ``--scheduler local:N``: ``workers`` processes of one thread each, on the
+    loopback interface, no dashboard (a context manager; its ``scheduler_address`` takes tasks)."""
+    from dask.distributed import LocalCluster
+
+    return LocalCluster(n_workers=workers, processes=True, threads_per_worker=1, host="127.0.0.1",
+                        dashboard_address=None)
 
 
 def _digest(text: str) -> str:
