@@ -92,7 +92,8 @@ def run_tasks(fn: Callable[..., bytes], tasks: dict, *, jobs: int = 1,
         Processes of the local pool (1: this process); ignored with ``scheduler``.
     scheduler : str, optional
         ``"local:N"`` (a Dask LocalCluster of N worker processes, one thread each, on the
-        loopback interface) or a Dask scheduler's address (``"tcp://host:8786"``).  A scheduler
+        loopback interface, forked from a fork server that has imported ``fn``'s module) or a
+        Dask scheduler's address (``"tcp://host:8786"``).  A scheduler
         not reached within 10 s is an :class:`InputError`; Dask's configuration key
         ``synthesis.scheduler-timeout`` (``DASK_SYNTHESIS__SCHEDULER_TIMEOUT=30s``) sets that time.
 
@@ -141,7 +142,7 @@ def _dask(fn: Callable[..., bytes], tasks: dict, scheduler: str):
         workers = scheduler.removeprefix("local:")
         if not workers.isdigit() or int(workers) < 1:
             raise InputError(f"--scheduler local:N needs a positive number of workers, got {scheduler!r}")
-        cluster = address = _local_cluster(int(workers))
+        cluster = address = _local_cluster(int(workers), fn.__module__)
     else:
         address = scheduler
     try:
@@ -160,13 +161,23 @@ def _dask(fn: Callable[..., bytes], tasks: dict, scheduler: str):
             cluster.close()
 
 
-def _local_cluster(workers: int):
+def _local_cluster(workers: int, preload: str):
     """The Dask LocalCluster of ``--scheduler local:N``: ``workers`` processes of one thread each, on the
-    loopback interface, no dashboard (a context manager; its ``scheduler_address`` takes tasks)."""
-    from dask.distributed import LocalCluster
+    loopback interface, no dashboard (a context manager; its ``scheduler_address`` takes tasks).
 
-    return LocalCluster(n_workers=workers, processes=True, threads_per_worker=1, host="127.0.0.1",
-                        dashboard_address=None)
+    The workers are forked from a fork server that has imported ``distributed`` and ``preload`` (the
+    module of the task function) once, instead of spawned: a spawned worker imports both again, seconds
+    of CPU each.  The fork server is the process's own (one for every cluster it starts); a worker
+    that Dask restarts later is spawned as by default.
+    """
+    import dask
+    from dask.distributed import LocalCluster
+    from distributed.utils import get_mp_context
+
+    with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
+        get_mp_context().set_forkserver_preload(["distributed", preload])  # read when the server starts
+        return LocalCluster(n_workers=workers, processes=True, threads_per_worker=1, host="127.0.0.1",
+                            dashboard_address=None)
 
 
 def _digest(text: str) -> str:

@@ -521,7 +521,8 @@ def test_no_line_of_the_committed_catalogs_is_too_wide(fresh_build, dof):
     from synthesis.render.latex import overfull_boxes
 
     fresh, log = fresh_build(dof)
-    assert digest(fresh) == digest(ROOT / "catalogs" / f"{dof}dof"), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
+    committed = ROOT / "catalogs" / f"{dof}dof"
+    assert digest(fresh) == digest(committed), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
     assert "Output written on catalog.pdf" in log  # the pass ran to its end
     assert overfull_boxes(log) == []
 

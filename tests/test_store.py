@@ -153,7 +153,7 @@ def cluster():
     (synthesis.shards._local_cluster), shared by the builds below that are not about a cluster's own life."""
     from synthesis.shards import _local_cluster
 
-    with _local_cluster(2) as local:
+    with _local_cluster(2, "synthesis.catalog_build") as local:
         yield local.scheduler_address
 
 
@@ -187,7 +187,8 @@ def test_a_killed_dask_worker_loses_nothing(three, tmp_path):
 
     from synthesis.shards import _local_cluster
 
-    with _local_cluster(2) as cluster, Client(cluster) as client:  # its own: a worker of it is killed
+    # a cluster of its own (one of its workers is killed)
+    with _local_cluster(2, "synthesis.catalog_build") as cluster, Client(cluster) as client:
         pids = list(client.run(os.getpid).values())
         killed = []
 
