@@ -147,29 +147,19 @@ def test_where_values_are_bound_not_pasted():
 # --- builds through Dask ------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    """The address of a Dask LocalCluster of two worker processes, the one ``--scheduler local:2`` starts
-    (synthesis.shards._local_cluster), shared by the builds below that are not about a cluster's own life."""
-    from synthesis.shards import _local_cluster
-
-    with _local_cluster(2, "synthesis.catalog_build") as local:
-        yield local.scheduler_address
-
-
 @pytest.mark.slow
-def test_a_dask_local_cluster_build_equals_the_local_build(three, cluster, tmp_path):
-    dask = build_catalog(3, tmp_path / "c3", pdf=False, scheduler=cluster)
+def test_a_dask_local_cluster_build_equals_the_local_build(three, tmp_path):
+    dask = build_catalog(3, tmp_path / "c3", pdf=False, scheduler="local:2")
     assert digest(dask) == digest(three)
     assert query(dask, "nonzeros <= 8") == query(three, "nonzeros <= 8")
 
 
 @pytest.mark.slow
-def test_a_5dof_sample_through_dask_equals_the_local_build(cluster, tmp_path):
+def test_a_5dof_sample_through_dask_equals_the_local_build(tmp_path):
     # two small 5-DOF families, cut into shards of 16: the store is the output, documents for one family
     sample = dict(only=["6.0.0.0.0", "5.0.0.0.1"], families=["5.0.0.0.1"], pdf=False, shard_size=16)
     local = build_catalog(5, tmp_path / "local", jobs=2, **sample)
-    dask = build_catalog(5, tmp_path / "dask", scheduler=cluster, **sample)
+    dask = build_catalog(5, tmp_path / "dask", scheduler="local:2", **sample)
     assert digest(dask) == digest(local)
     assert len(list((local / STORE).iterdir())) == 6 and not (local / "catalog.json").exists()
     assert (local / "families" / "5.0.0.0.1" / "index.md").read_text().count("\n## 5.0.0.0.1-") == 42
@@ -187,7 +177,7 @@ def test_a_killed_dask_worker_loses_nothing(three, tmp_path):
 
     from synthesis.shards import _local_cluster
 
-    # a cluster of its own (one of its workers is killed)
+    # the cluster of --scheduler local:2, its own here (one of its workers is killed)
     with _local_cluster(2, "synthesis.catalog_build") as cluster, Client(cluster) as client:
         pids = list(client.run(os.getpid).values())
         killed = []
