@@ -173,10 +173,12 @@ def test_a_5dof_sample_through_dask_equals_the_local_build(tmp_path):
 @pytest.mark.slow
 def test_a_killed_dask_worker_loses_nothing(three, tmp_path):
     # shards of 2 entries: one worker is killed (SIGKILL) when the first shard is in; its task runs again elsewhere
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
-    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1, host="127.0.0.1",
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    from synthesis.shards import _local_cluster
+
+    # the cluster of --scheduler local:2, its own here (one of its workers is killed)
+    with _local_cluster(2, "synthesis.catalog_build") as cluster, Client(cluster) as client:
         pids = list(client.run(os.getpid).values())
         killed = []
 
