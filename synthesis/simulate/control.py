@@ -64,6 +64,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import sympy
@@ -213,7 +214,8 @@ class Controller:
         keep, sigma, A, low, mu, inverse = self.remaining(lost)
         xi = np.zeros(self.A.shape[1])
         if self.bidirectional or len(keep) == A.shape[0]:
-            xi[keep] = np.linalg.lstsq(A, tau, rcond=None)[0] * sigma
+            # A = I (one drive per joint, none lost) solves to ξ = τ: no least squares needed
+            xi[keep] = (tau if self.identity and not lost else np.linalg.lstsq(A, tau, rcond=None)[0]) * sigma
             return xi
         if mu is not None:
             p = inverse @ tau
@@ -222,6 +224,15 @@ class Controller:
         xi_s, self._warm[lost] = least_norm_allocation(A, tau, low, self._warm.get(lost))
         xi[keep] = xi_s * sigma
         return xi
+
+    @cached_property
+    def identity(self) -> bool:
+        """Whether A is the identity (the conventional controller's one drive per joint).
+
+        >>> conventional_controller(2).identity, redundant_controller([[1, -1]]).identity
+        (True, False)
+        """
+        return self.A.shape[0] == self.A.shape[1] and bool((self.A == np.eye(len(self.A))).all())
 
     def remaining(self, lost: tuple[int, ...] = ()) -> tuple:
         """What :meth:`allocate` needs of the drives left with ``lost`` gone, worked out once per ``lost``.
@@ -356,21 +367,25 @@ def drive_law(model: Model, control: Controller, trajectory: Trajectory, *,
     if lose_drive is not None:  # the plan after the loss, differentiated on its own (no step at T)
         plans[lost] = np.hstack(_plan(arm, control, trajectory, step, lost, carried[lost]))
     B, last = model.A.T, len(plans[()]) - 1.000001
+    # what every call reads, looked up once
+    reference, allocate, kp, kd = trajectory.reference, control.allocate, control.kp, control.kd
+    inertia, stiffness, line_gain = model.inertia, model.stiffness, control.line_gain
+    motor_rates = slice(2 * n + k, 2 * n + 2 * k)
 
     def drive(t, y, M, h):
-        ref, rate, acc = trajectory.reference(t)
+        ref, rate, acc = reference(t)
         omega = y[n:2 * n]
-        u = acc + control.kd * (rate - omega) + control.kp * (ref - y[:n])
+        u = acc + kd * (rate - omega) + kp * (ref - y[:n])
         gone = lost if t >= lost_from else ()
         plan = plans[gone]
         x = min(max((t - start) / step, 0.0), last)
-        i, w = int(x), x - int(x)
+        i = int(x)
+        w = x - i
         planned = (1 - w) * plan[i] + w * plan[i + 1]
-        rate_p, acc_p = planned[:k], planned[k:]
         # a lost drive's motor still rides on the arm: its reflected inertia joins M
-        xi = control.allocate((M + carried[gone]) @ u + h, gone)
-        xi += model.inertia * (B @ u + acc_p / model.stiffness)
-        xi -= control.line_gain * (y[2 * n + k:2 * n + 2 * k] - B @ omega - rate_p / model.stiffness)
+        xi = allocate((M + carried[gone]) @ u + h, gone)
+        xi += inertia * (B @ u + planned[k:] / stiffness)
+        xi -= line_gain * (y[motor_rates] - B @ omega - planned[:k] / stiffness)
         if gone:
             xi[list(gone)] = 0.0
         return xi

@@ -68,6 +68,12 @@ class Trajectory:
         """The waypoints as a float array (one row each)."""
         return np.array(self.waypoints, dtype=float)
 
+    @functools.cached_property
+    def moves(self) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+        """Each move's start a and span b − a (the waypoints before and after it)."""
+        points = self.points
+        return tuple((a, b - a) for a, b in zip(points[:-1], points[1:]))
+
     @property
     def duration(self) -> float:
         return (len(self.waypoints) - 1) * (self.move_time + self.dwell)
@@ -75,13 +81,14 @@ class Trajectory:
     def reference(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """θ_d, θ̇_d, θ̈_d at time t."""
         period = self.move_time + self.dwell
-        s = min(max(int(t // period), 0), len(self.waypoints) - 2)
-        a, b = self.points[s], self.points[s + 1]
-        u = min(max((t - s * period) / self.move_time, 0.0), 1.0)
+        moves = self.moves
+        s = min(max(int(t // period), 0), len(moves) - 1)
+        a, span = moves[s]
         T = self.move_time
-        return (a + (b - a) * (10 * u**3 - 15 * u**4 + 6 * u**5),
-                (b - a) * (30 * u**2 - 60 * u**3 + 30 * u**4) / T,
-                (b - a) * (60 * u - 180 * u**2 + 120 * u**3) / T**2)
+        u = min(max((t - s * period) / T, 0.0), 1.0)
+        return (a + span * (10 * u**3 - 15 * u**4 + 6 * u**5),
+                span * (30 * u**2 - 60 * u**3 + 30 * u**4) / T,
+                span * (60 * u - 180 * u**2 + 120 * u**3) / T**2)
 
     def arrivals(self, goal) -> list[float]:
         """The times at the end of each dwell at ``goal``.
