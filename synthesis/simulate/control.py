@@ -212,16 +212,17 @@ class Controller:
         """
         tau = np.asarray(torque, dtype=float)
         keep, sigma, A, low, mu, inverse = self.remaining(lost)
-        xi = np.zeros(self.A.shape[1])
         if self.bidirectional or len(keep) == A.shape[0]:
             # A = I (one drive per joint, none lost) solves to ξ = τ: no least squares needed
-            xi[keep] = (tau if self.identity and not lost else np.linalg.lstsq(A, tau, rcond=None)[0]) * sigma
-            return xi
-        if mu is not None:
+            xi_s = tau if self.identity and not lost else np.linalg.lstsq(A, tau, rcond=None)[0]
+        elif mu is not None:
             p = inverse @ tau
-            xi[keep] = (p + ((low - p) / mu).max() * mu) * sigma
-            return xi
-        xi_s, self._warm[lost] = least_norm_allocation(A, tau, low, self._warm.get(lost))
+            xi_s = p + np.maximum.reduce((low - p) / mu) * mu
+        else:
+            xi_s, self._warm[lost] = least_norm_allocation(A, tau, low, self._warm.get(lost))
+        if not lost:  # every drive kept: ξ is the remaining drives' torques
+            return xi_s * sigma
+        xi = np.zeros(self.A.shape[1])
         xi[keep] = xi_s * sigma
         return xi
 
@@ -373,6 +374,7 @@ def drive_law(model: Model, control: Controller, trajectory: Trajectory, *,
     motor_rates = slice(2 * n + k, 2 * n + 2 * k)
 
     def drive(t, y, M, h):
+        t = float(t)
         ref, rate, acc = reference(t)
         omega = y[n:2 * n]
         u = acc + kd * (rate - omega) + kp * (ref - y[:n])

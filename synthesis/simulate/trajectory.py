@@ -80,6 +80,7 @@ class Trajectory:
 
     def reference(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """θ_d, θ̇_d, θ̈_d at time t."""
+        t = float(t)  # the scalar work in Python floats (numpy's scalars are slower, their digits the same)
         period = self.move_time + self.dwell
         moves = self.moves
         s = min(max(int(t // period), 0), len(moves) - 1)
