@@ -463,6 +463,17 @@ def test_the_conventional_controller_is_one_bidirectional_drive_per_joint():
     assert c.senses().tolist() == [1.0, 1.0, 1.0]
 
 
+def test_a_conventional_controller_losing_a_drive_allocates_by_least_squares():
+    """With drive 2 of A = I (3 joints) gone, the columns left are e₁, e₃: the least-squares ξ (by hand) is
+    τ₁ and τ₃ on them, 0 on the lost drive, and τ₂ is not produced.
+
+    Catches ξ = τ taken for the identity also with a drive lost (τ does not fit the two drives left), or
+    least squares skipped by a test of a lost drive instead of none."""
+    c = conventional_controller(3)
+    np.testing.assert_allclose(c.allocate([3.0, -1.0, 0.5], lost=(1,)), [3.0, 0.0, 0.5], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(c.allocate([3.0, -1.0, 0.5]), [3.0, -1.0, 0.5], rtol=0, atol=1e-12)
+
+
 def _quintic(t: float, a: float, b: float, T: float):
     """θ_d and its first four derivatives for s = 10u³ − 15u⁴ + 6u⁵, u = t/T (by hand)."""
     u = t / T
