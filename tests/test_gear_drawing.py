@@ -109,12 +109,11 @@ def test_no_two_texts_of_the_arm_drawing_overlap_and_all_lie_in_the_view():
 
 
 @pytest.mark.slow
-def test_no_two_texts_of_the_design_drawings_overlap():
+def test_no_two_texts_of_the_design_drawings_overlap(readme_design):
     """The same text-box check for the drawing of every design of examples/requirement-2dof.toml (design --out)."""
-    from synthesis.design import design, read_requirement
     from synthesis.spec import spec_from_text
 
-    designs = design(read_requirement(Path(synthesis.__file__).parents[1] / "examples" / "requirement-2dof.toml")).designs
+    designs = readme_design.designs
     assert designs
     for d in designs:
         _assert_texts_clear(train_drawing(spec_from_text(d.spec), d.gear_table, title=f"design {d.rank}: {d.pattern}").svg)
