@@ -172,3 +172,16 @@ def test_the_catalog_usage_shows_its_sub_command_as_optional(capsys, tmp_path):
         main(["catalog", "bogus"])
     err = capsys.readouterr().err.splitlines()
     assert stop.value.code == 2 and "invalid choice: 'bogus' (choose from 'query', 'browse')" in err[-1]
+
+
+@pytest.mark.parametrize("option, value, says", [
+    ("--parameters", '{"backlash": []}', "parameter backlash must be a number, got []"),
+    ("--trajectory", '{"move_time": []}', "trajectory move_time must be a number, got []"),
+])
+def test_an_empty_list_for_a_simulation_number_is_one_line(capsys, option, value, says):
+    """A number given as ``[]`` is one line and status 2, like any other non-number.
+
+    Would catch: the first entry of an empty list taken, an IndexError traceback
+    (tests/test_fuzz_cli.py's simulate fuzz drew ``{"backlash": []}``).
+    """
+    assert fails(capsys, "simulate", ARM, option, value).endswith(says)

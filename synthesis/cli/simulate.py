@@ -127,6 +127,14 @@ def _floats(value, what):
         raise InputError(f"{what} must be numbers, got {value!r}") from None
 
 
+def _float(value, what):
+    """One number: ``value``, or the first of a list of numbers; an empty list is refused."""
+    values = _floats(value, what)
+    if not values:
+        raise InputError(f"{what} must be a number, got {value!r}")
+    return values[0]
+
+
 def trajectory_option(text, n):
     """The --trajectory JSON as bidirectional moves for n joints."""
     from ..simulate import bidirectional_moves
@@ -139,7 +147,7 @@ def trajectory_option(text, n):
     cycles = spec.get("cycles", 2)
     if not isinstance(cycles, int) or isinstance(cycles, bool):
         raise InputError(f"trajectory cycles must be an integer, got {cycles!r}")
-    times = {k: _floats(spec[k], f"trajectory {k}")[0] for k in ("move_time", "dwell") if k in spec}
+    times = {k: _float(spec[k], f"trajectory {k}") for k in ("move_time", "dwell") if k in spec}
     return bidirectional_moves(start, goal, cycles, **times)
 
 
@@ -154,10 +162,10 @@ def parameters_option(text, mesh: bool = False):
         if key in value:
             given = value.pop(key)
             if isinstance(given, dict) and key != "gear_inertia":
-                meshes[key.removeprefix("mesh_")] = {m: _floats(x, f"parameter {key}.{m}")[0] for m, x in given.items()}
+                meshes[key.removeprefix("mesh_")] = {m: _float(x, f"parameter {key}.{m}") for m, x in given.items()}
             else:
-                meshes[key.removeprefix("mesh_")] = _floats(given, f"parameter {key}")[0]
-    return Parameters(**{k: _floats(v, f"parameter {k}")[0] for k, v in value.items()}), MeshParameters(**meshes)
+                meshes[key.removeprefix("mesh_")] = _float(given, f"parameter {key}")
+    return Parameters(**{k: _float(v, f"parameter {k}") for k, v in value.items()}), MeshParameters(**meshes)
 
 
 def lose_drive_option(text):
