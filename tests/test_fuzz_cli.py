@@ -181,6 +181,14 @@ SIMULATE = [
     ("--trajectory", {"start": [0, 0], "goal": [0.5, 0.25]}),
     ("--parameters", {"backlash": 0.001}),
 ]
+# A valid input (``{}``, a mutated one still valid) simulates one short cycle, 0.14 s, not the default
+# 2 x (0.4 + 0.3) s: what is fuzzed is the option's value; the keys a drawn trajectory object gives
+# override these; the default timing is simulated by tests/test_readme.py (README: synthesis simulate ...).
+SHORT = {"cycles": 1, "move_time": 0.05, "dwell": 0.02}
+
+
+def _short(value):
+    return {**SHORT, **value} if isinstance(value, dict) else value
 
 
 @pytest.mark.slow
@@ -189,7 +197,8 @@ SIMULATE = [
 @given(data=st.data())
 def test_simulate_options_never_crash(option, valid, data):
     value = data.draw(st.one_of(json_values, mutated(valid)))
-    check(["simulate", str(SPECS[0]), "--controller", "redundant", "--format", "json", option, dump(value)])
+    timing = [dump(_short(value))] if option == "--trajectory" else [dump(value), "--trajectory", dump(SHORT)]
+    check(["simulate", str(SPECS[0]), "--controller", "redundant", "--format", "json", option, *timing])
 
 
 # TOML specs ----------------------------------------------------------------------
