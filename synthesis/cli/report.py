@@ -28,9 +28,9 @@ def register(commands) -> None:
 
 
 def run_report(args: argparse.Namespace) -> int:
-    from ..report import build_report
-
     with claim_folder(args.out, args.force):
+        from ..report import build_report  # loaded once --out is claimed: a refused folder is refused at once
+
         out = build_report(args.spec, args.out, templates=args.templates, pdf=args.pdf)
     print(f"{out}: report.md, report.tex, report.json" + (", report.pdf" if (out / "report.pdf").exists() else ""))
     return 0
