@@ -130,7 +130,9 @@ def null_basis(A: sympy.ImmutableMatrix) -> sympy.ImmutableMatrix:
     basis = A.nullspace(simplify=True)
     if len(basis) != k - n:
         raise InputError(f"the structure matrix has rank below {n}: some joint torques cannot be produced")
-    return sympy.ImmutableMatrix.hstack(*[sympy.ImmutableMatrix(primitive_vector(v, orient=False)) for v in basis])
+    # the columns made as the rows of one matrix, then transposed: not entry by entry through Matrix
+    # indexing, nor one matrix a column joined one by one (a 300-drive A: 1 s, not 5)
+    return sympy.ImmutableMatrix([primitive_vector([x for x, in v.tolist()], orient=False) for v in basis]).T
 
 
 def sign_flips(mu: MatrixLike) -> tuple[tuple[int, ...], str | None]:
@@ -165,13 +167,26 @@ def sense_matrix(flipped: Sequence[int], k: int) -> sympy.ImmutableMatrix:
     return sympy.ImmutableMatrix(sympy.diag(*[-1 if j in flipped else 1 for j in range(1, k + 1)]))
 
 
+def _in_senses(A: sympy.ImmutableMatrix, flipped: Sequence[int]) -> sympy.ImmutableMatrix:
+    """A S (Eq. 17): A with the flipped (1-based) drives' columns negated, S = :func:`sense_matrix`.
+
+    The entries are negated in place of the product with S (a 300-drive A in
+    milliseconds, not seconds); the matrix is the same.
+
+    >>> A = sympy.ImmutableMatrix([[1, 1, 0], [0, 1, 1]])
+    >>> _in_senses(A, (2,)) == A * sense_matrix((2,), 3)
+    True
+    """
+    return sympy.ImmutableMatrix([[-x if j in flipped else x for j, x in enumerate(row, start=1)] for row in A.tolist()])
+
+
 def _drives(drives: Sequence[int]) -> str:
     """``drive 2`` or ``drives 1, 3``."""
     return ("drive " if len(drives) == 1 else "drives ") + ", ".join(map(str, drives))
 
 
 def _dead(N: sympy.ImmutableMatrix) -> tuple[int, ...]:
-    return tuple(j + 1 for j in range(N.rows) if all(is_zero(x) for x in N[j, :]))
+    return tuple(j for j, row in enumerate(N.tolist(), start=1) if all(is_zero(x) for x in row))
 
 
 def _positive_null_vector(A: sympy.ImmutableMatrix, N: sympy.ImmutableMatrix) -> tuple[tuple[int, ...], sympy.ImmutableMatrix | None, str | None]:
@@ -355,9 +370,9 @@ class Analysis:
             raise InputError(self.why_not)
         if not self.flipped_drives:
             return self
-        k = self.shape[1]
-        signs = sense_matrix(self.flipped_drives, k)
-        N = sympy.ImmutableMatrix(signs * self.null_space)
+        flipped = self.flipped_drives
+        N = sympy.ImmutableMatrix([[-x for x in row] if j in flipped else row
+                                   for j, row in enumerate(self.null_space.tolist(), start=1)])  # S N
         return Analysis(self.normalized_matrix, N, self.dead_drives, (), self.normalized_matrix, None,
                         self.normalized_null_vector, redefined=self.flipped_drives)
 
@@ -434,5 +449,5 @@ def analyze(A: Analysis | MatrixLike) -> Analysis:
         flipped, positive, why_not = _positive_null_vector(A, N)
     normalized = None
     if why_not is None:
-        normalized = sympy.ImmutableMatrix(A * sense_matrix(flipped, k))
+        normalized = _in_senses(A, flipped)
     return Analysis(A, N, _dead(N), flipped, normalized, why_not, positive)

@@ -186,7 +186,8 @@ def primitive_vector(v: Sequence, *, orient: bool = True) -> list:
     v = [sympy.sympify(x) for x in v]
     if all(x.is_rational for x in v) and any(x != 0 for x in v):
         q = [sympy.Rational(x) for x in v]
-        v = [x * math.lcm(*[y.q for y in q]) for x in q]
+        m = math.lcm(*[y.q for y in q])  # once, not once an entry
+        v = [x * m for x in q]
         g = math.gcd(*[int(x) for x in v])
         v = [sympy.Integer(x / g) for x in v]
     else:
