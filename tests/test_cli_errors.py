@@ -119,19 +119,18 @@ def test_design_text_counts_the_designs_not_shown_and_explains_its_columns(capsy
     the top design's teeth and limits, the legend.
 
     The search runs once: its result is kept and printed as ``--format json`` prints it
-    (``to_json(result.to_dict())``), so both views read the one result instead of searching twice.
+    (``json.dumps(result.to_dict())`` read back: the data the CLI's JSON holds), so both views read the one result instead of searching twice.
     """
     import json
 
     import synthesis.design
-    from synthesis.cli._common import to_json
 
     results, search = [], synthesis.design.design
     monkeypatch.setattr(synthesis.design, "design", lambda *a, **k: results.append(search(*a, **k)) or results[-1])
     assert main(["design", str(REQUIREMENT), "--top", "1"]) == 0
     text = capsys.readouterr().out
     assert len(results) == 1
-    designs = json.loads(to_json(results[0].to_dict()))["designs"]
+    designs = json.loads(json.dumps(results[0].to_dict()))["designs"]
     lines = text.splitlines()
     assert lines[2] == f"... and {len(designs) - 1} more: --top {len(designs)} or --format json"
     best = designs[0]

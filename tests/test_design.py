@@ -34,8 +34,7 @@ def requirement_text(box="[100, 50]", speed="[1, 1]", max_speed="50", extra_moto
 @pytest.fixture(scope="module")
 def example_json(readme_design):
     """What ``synthesis design EXAMPLE --format json`` prints and returns, from the session's one search of EXAMPLE."""
-    from synthesis.cli._common import to_json
-    return (0 if readme_design.feasible else 1), json.loads(to_json(readme_design.to_dict()))
+    return (0 if readme_design.feasible else 1), json.loads(json.dumps(readme_design.to_dict()))
 
 
 def paper_total():
