@@ -50,12 +50,16 @@ def render_dot(dot: str, fmt: str) -> bytes:
     >>> render_dot("graph { a -- b }", "svg").lstrip().startswith(b"<?xml")
     True
     """
-    done = subprocess.run(
-        ["dot", f"-T{fmt}"], input=dot.encode(), capture_output=True, env={**os.environ, **REPRODUCIBLE_ENV}
-    )
+    return _date_fixed(_dot([f"-T{fmt}"], f"-T{fmt}", dot.encode()))
+
+
+def _dot(arguments: list[str], what: str, dot: bytes | None = None) -> bytes:
+    """``dot`` run with ``arguments`` (and ``dot`` on its standard input) in the reproducible
+    environment: its standard output, or a RuntimeError quoting its message (``dot <what> failed``)."""
+    done = subprocess.run(["dot", *arguments], input=dot, capture_output=True, env={**os.environ, **REPRODUCIBLE_ENV})
     if done.returncode != 0:
-        raise RuntimeError(f"dot -T{fmt} failed: {done.stderr.decode(errors='replace').strip()}")
-    return _date_fixed(done.stdout)
+        raise RuntimeError(f"dot {what} failed: {done.stderr.decode(errors='replace').strip()}")
+    return done.stdout
 
 
 _ANONYMOUS = re.compile(r"\s*(strict\s+)?(di)?graph\s*\{", re.IGNORECASE)
@@ -104,10 +108,7 @@ def render_dots(dots: list[str], formats: tuple[str, ...]) -> list[tuple[bytes, 
         files = [Path(tmp) / f"{i}.gv" for i in range(len(dots))]
         for file, dot in zip(files, dots):
             file.write_text(dot)
-        done = subprocess.run(["dot", *(f"-T{fmt}" for fmt in formats), "-O", *map(str, files)],
-                              capture_output=True, env={**os.environ, **REPRODUCIBLE_ENV})
-        if done.returncode != 0:
-            raise RuntimeError(f"dot -T{'/'.join(formats)} failed: {done.stderr.decode(errors='replace').strip()}")
+        _dot([*(f"-T{fmt}" for fmt in formats), "-O", *map(str, files)], f"-T{'/'.join(formats)}")
         return [tuple(_as_alone(Path(f"{file}.{fmt}").read_bytes(), fmt) for fmt in formats) for file in files]
 
 
