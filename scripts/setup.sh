@@ -35,7 +35,15 @@ if [ ! -x .venv/bin/python ]; then
         python3 -m venv --system-site-packages .venv
     fi
 fi
-.venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test,docs]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
+# KaTeX and the Python packages download side by side (each mostly waits on the network).
 katex=0.16.47  # synthesis.browser copies its dist/ files into catalogs: pinned, so the bytes are the same
-grep -qs "\"version\": \"$katex\"" .cache/katex/node_modules/katex/package.json ||
-    npm install --silent --no-audit --no-fund --prefix .cache/katex "katex@$katex" >/dev/null
+katex_job=""
+if ! grep -qs "\"version\": \"$katex\"" .cache/katex/node_modules/katex/package.json; then
+    npm install --silent --no-audit --no-fund --prefix .cache/katex "katex@$katex" >/dev/null &
+    katex_job=$!
+fi
+.venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test,docs]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
+[ -z "$katex_job" ] || wait "$katex_job"
+# The toolkit's bytecode, compiled once: where PYTHONDONTWRITEBYTECODE is set (this machine sets it), every
+# process would otherwise compile synthesis's modules afresh (~0.1 s of CPU per command the tests run).
+.venv/bin/python -m compileall -q -j 0 synthesis
