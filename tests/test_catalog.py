@@ -493,8 +493,10 @@ def test_cli_catalog(tmp_path, capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("dof", [2, 3])
+@pytest.mark.parametrize("dof", [2])
 def test_committed_catalogs_are_up_to_date(fresh_build, dof):
+    # catalogs/3dof and catalogs/4dof: their staleness is the first check of
+    # test_no_line_of_the_committed_catalogs_is_too_wide[3, 4] (the same fresh build and digest, made once)
     fresh, _ = fresh_build(dof)
     committed = ROOT / "catalogs" / f"{dof}dof"
     assert digest(fresh) == digest(committed), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
@@ -516,6 +518,7 @@ def test_notebook_representations():
 @pytest.mark.slow
 @pytest.mark.parametrize("dof", [3, 4])
 def test_no_line_of_the_committed_catalogs_is_too_wide(fresh_build, dof):
+    # a fresh build equals the committed folder (the one staleness check of catalogs/3dof and catalogs/4dof), and
     # read pdflatex's own log: no overfull box (nothing is scaled down, so none may overflow); the log of the
     # one pass a fresh build makes of the same catalog.tex, graphs and templates as the committed folder's
     from synthesis.render.latex import overfull_boxes
@@ -525,12 +528,6 @@ def test_no_line_of_the_committed_catalogs_is_too_wide(fresh_build, dof):
     assert digest(fresh) == digest(committed), f"catalogs/{dof}dof is stale: run bash scripts/main.sh"
     assert "Output written on catalog.pdf" in log  # the pass ran to its end
     assert overfull_boxes(log) == []
-
-
-@pytest.mark.slow
-def test_committed_4dof_catalog_is_up_to_date(fresh_build):
-    fresh, _ = fresh_build(4)
-    assert digest(fresh) == digest(ROOT / "catalogs" / "4dof"), "catalogs/4dof is stale: run bash scripts/main.sh"
 
 
 def test_4dof_catalog_json_is_under_3_mb_with_short_boundary_lines():
