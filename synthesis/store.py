@@ -33,9 +33,12 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
+import os
 import re
+import threading
 from pathlib import Path
 
 from .inputs import InputError  # no sympy: `catalog query --help` stays light
@@ -198,25 +201,52 @@ def _quoted(path: Path) -> str:
     return str(Path(path).absolute()).replace("'", "''")
 
 
-def _connect(folder):
-    """A read-only connection whose ``entries`` are the folder's rows (see the module notes)."""
+_LOCK = threading.Lock()
+_INSTANCE: list = []  # [(pid, the in-memory DuckDB)]: the one each query opens a cursor on
+
+
+def _instance():
+    """This process's in-memory DuckDB (a new one after a fork): a cursor on it costs microseconds, a
+    ``duckdb.connect`` some 20 ms of CPU, and a query of the 3-DOF store about 5 ms."""
     import duckdb
 
+    if not _INSTANCE or _INSTANCE[0][0] != os.getpid():
+        _INSTANCE[:] = [(os.getpid(), duckdb.connect(":memory:"))]
+    return _INSTANCE[0][1]
+
+
+@contextlib.contextmanager
+def _connect(folder):
+    """A cursor whose ``entries`` are the folder's rows (see the module notes).
+
+    Its own session: the folder's ``file_search_path`` and a temporary view ``entries``, over the
+    folder's ``catalog.duckdb`` attached read-only (detached again at the end), or over the Parquet
+    shards, or over the rows of catalog.json.  One query at a time per process (the lock): a database
+    file is attached once.
+    """
     folder = Path(folder)
-    if (folder / DATABASE).is_file():
-        connection = duckdb.connect(str(folder / DATABASE), read_only=True)
-        connection.execute(f"SET file_search_path = '{_quoted(folder)}'")
-        return connection
-    connection = duckdb.connect(":memory:")
-    connection.execute(f"SET file_search_path = '{_quoted(folder)}'")
-    if any((folder / STORE).glob("*.parquet")):
-        connection.execute(_VIEW)
-    elif (folder / "catalog.json").is_file():
-        connection.register("catalog_rows", _rows_of_catalog_json(folder / "catalog.json"))
-        connection.execute("CREATE VIEW entries AS SELECT * FROM catalog_rows")
-    else:
-        raise InputError(f"{folder} is not a catalog folder (no {STORE}/*.parquet, no catalog.json)")
-    return connection
+    with _LOCK:
+        connection = _instance().cursor()
+        try:
+            connection.execute(f"SET file_search_path = '{_quoted(folder)}'")
+            if (folder / DATABASE).is_file():
+                connection.execute(f"ATTACH '{_quoted(folder / DATABASE)}' AS catalog_index (READ_ONLY)")
+                try:
+                    connection.execute("CREATE TEMP VIEW entries AS SELECT * FROM catalog_index.entries")
+                    yield connection
+                finally:
+                    connection.execute("DETACH catalog_index")
+            else:
+                if any((folder / STORE).glob("*.parquet")):
+                    connection.execute(_VIEW.replace("CREATE VIEW", "CREATE TEMP VIEW"))
+                elif (folder / "catalog.json").is_file():
+                    connection.register("catalog_rows", _rows_of_catalog_json(folder / "catalog.json"))
+                    connection.execute("CREATE TEMP VIEW entries AS SELECT * FROM catalog_rows")
+                else:
+                    raise InputError(f"{folder} is not a catalog folder (no {STORE}/*.parquet, no catalog.json)")
+                yield connection
+        finally:
+            connection.close()
 
 
 def _rows_of_catalog_json(path: Path):
@@ -409,14 +439,11 @@ def query(folder, where: str | None = None, *, columns=None, family: str | None 
     sql, params = parse_where(where) if where is not None else ("TRUE", [])
     if family is not None:
         sql, params = f"({sql}) AND family = ?", params + [family]
-    connection = _connect(folder)
-    try:
+    with _connect(folder) as connection:
         names = _columns(connection, columns)
         select = ", ".join(f'"{c}"' for c in names)
         result = connection.execute(f"SELECT {select} FROM entries WHERE {sql} ORDER BY position", params)
         return [dict(zip(names, row)) for row in result.fetchall()]
-    finally:
-        connection.close()
 
 
 def read_entries(folder, family: str | None = None) -> list[dict]:
