@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterator
 
-from .io import InputError
+from .inputs import InputError  # not synthesis.io, which loads sympy: `synthesis catalog` plans before it
 from .patterns import count_patterns, family_name, wanted_family
 
 __all__ = ["SHARD_SIZE", "Shard", "shards", "run_tasks", "shard_folder", "claim_shard_folder",

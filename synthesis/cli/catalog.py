@@ -67,21 +67,23 @@ def _entry_done(bar):
 
 
 def run_catalog(args: argparse.Namespace) -> int:
-    from ..catalog_build import DOCUMENTS_DOF, build_catalog
     from ..shards import shards
 
     if args.dof is None or args.out is None:
         args.parser.error("the following arguments are required to build a catalog: --dof, --out")
-    if args.dof <= DOCUMENTS_DOF:
-        from ..browser import katex_dist
-
-        katex_dist()  # the page needs KaTeX: say so before the build, not after it
     total = sum(s.stop - s.start for s in shards(args.dof, args.drives, only=args.only))
-    folder = claim_folder(args.out, args.force)
-    with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar, folder:
-        build_catalog(args.dof, args.out, drives=args.drives, jobs=args.jobs, scheduler=args.scheduler,
-                      resume=args.resume, only=args.only, families=args.family, templates=args.templates,
-                      pdf=args.pdf, sketches=args.sketches, on_entry=_entry_done(bar), atlas=args.atlas)
+    # --out is claimed (a user's folder refused, or set aside with --force) before the build's
+    # modules (sympy, networkx, pyarrow) are loaded: a refused folder is refused at once
+    with claim_folder(args.out, args.force):
+        from ..browser import katex_dist
+        from ..catalog_build import DOCUMENTS_DOF, build_catalog
+
+        if args.dof <= DOCUMENTS_DOF:
+            katex_dist()  # the page needs KaTeX: say so before the build, not after it
+        with Progress(f"catalog of {args.dof}-DOF mechanisms", total) as bar:
+            build_catalog(args.dof, args.out, drives=args.drives, jobs=args.jobs, scheduler=args.scheduler,
+                          resume=args.resume, only=args.only, families=args.family, templates=args.templates,
+                          pdf=args.pdf, sketches=args.sketches, on_entry=_entry_done(bar), atlas=args.atlas)
     print(f"{args.out}: {total} entries")
     return 0
 
