@@ -15,6 +15,9 @@ best of ``--repeat`` runs, wall and CPU (the child's user + system time from
   JSON to a file: mostly the imports of the simulate stage, which load
   matplotlib only for ``--format png`` since issue 26 (compare with
   ``--base 4568cd1``);
+- ``catalog --dof 2 --out DIR`` on a user's folder (refused, exit status 2): since speed3-cli the
+  folder is claimed before the build's modules (sympy, networkx, pyarrow) load
+  (compare with ``--base d740e34``);
 - with ``--n7``, ``enumerate --dof 7 --format json --out FILE`` and
   ``enumerate --dof 7 --format json > FILE`` (target under 20 s; 1.7 GB
   written each time, into the system's temporary folder, deleted after).
@@ -37,21 +40,25 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def run(argv: list[str], env: dict) -> tuple[float, float]:
-    """Wall and CPU seconds of one child process; a last argument ``>FILE`` sends its standard output there."""
+def run(argv: list[str], env: dict, status: int = 0) -> tuple[float, float]:
+    """Wall and CPU seconds of one child process, which must end with ``status``; a last argument ``>FILE``
+    sends its standard output there."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     target = argv[-1][1:] if argv[-1].startswith(">") else None
     with open(target or os.devnull, "w") as stdout:
         # run from a neutral folder: a child's sys.path[0] is its working folder, which must not hold a synthesis/
-        subprocess.run(argv[:-1] if target else argv, check=True, env=env, stdout=stdout, cwd=tempfile.gettempdir())
+        done = subprocess.run(argv[:-1] if target else argv, env=env, stdout=stdout, stderr=subprocess.PIPE,
+                              cwd=tempfile.gettempdir())
+    if done.returncode != status:
+        raise SystemExit(f"{argv}: exit status {done.returncode}, not {status}: {done.stderr.decode()}")
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def best(argv: list[str], env: dict, repeat: int) -> tuple[float, float]:
-    runs = [run(argv, env) for _ in range(repeat)]
+def best(argv: list[str], env: dict, repeat: int, status: int = 0) -> tuple[float, float]:
+    runs = [run(argv, env, status) for _ in range(repeat)]
     return min(w for w, _ in runs), min(c for _, c in runs)
 
 
@@ -74,6 +81,9 @@ def main() -> None:
         base = export(args.base, tmp / "base")
         trees = {"base": base, "this": ROOT}
         out = tmp / "out.json"
+        mine = tmp / "mine"  # a user's folder: refused without --force
+        mine.mkdir()
+        (mine / "notes.txt").write_text("mine\n")
         cases = [
             ("--version", ["--version"], 0.3),
             ("--help", ["--help"], 0.3),
@@ -82,6 +92,7 @@ def main() -> None:
             ("simulate one-dof.toml (short) json --out F",
              ["simulate", str(ROOT / "examples" / "one-dof.toml"), "--controller", "redundant", "--trajectory",
               '{"cycles": 1, "move_time": 0.05, "dwell": 0.02}', "--format", "json", "--out", str(out)], None),
+            ("catalog --dof 2 --out MINE (refused)", ["catalog", "--dof", "2", "--no-pdf", "--out", str(mine)], None),
         ]
         if args.n7:
             cases.append(("enumerate --dof 7 --format json --out F",
@@ -95,7 +106,7 @@ def main() -> None:
             for name, tree in trees.items():
                 env = dict(os.environ, PYTHONPATH=str(tree))
                 repeat = 1 if "--dof 7 --format" in label else args.repeat
-                row[name] = best([sys.executable, "-m", "synthesis", *argv], env, repeat)
+                row[name] = best([sys.executable, "-m", "synthesis", *argv], env, repeat, 2 if "refused" in label else 0)
             figures[label] = row
             (bw, bc), (tw, tc) = row["base"], row["this"]
             print(f"{label:<42} {bw:>9.3f} {bc:>9.3f} {tw:>9.3f} {tc:>9.3f} {'< %g s' % target if target else '':>7}",
