@@ -417,5 +417,15 @@ def parallel(a: Sequence, b: Sequence) -> bool:
     >>> parallel([b, -a], [2 * b, -2 * a]), parallel([b, -a], [a, -b])
     (True, False)
     """
-    return all(sympy.expand(sympy.cancel(a[r] * b[s] - a[s] * b[r])) == 0
-               for r in range(len(a)) for s in range(r + 1, len(a)))
+    return all(_vanishes(a[r] * b[s] - a[s] * b[r]) for r in range(len(a)) for s in range(r + 1, len(a)))
+
+
+def _vanishes(x) -> bool:
+    """Whether x is identically zero: expanded, a polynomial with exact coefficients is zero only
+    when it is the zero polynomial; anything else is first brought to one cancelled fraction."""
+    x = sympy.expand(x)
+    if x == 0:
+        return True
+    if x.is_polynomial() and not x.has(sympy.Float):
+        return False
+    return sympy.expand(sympy.cancel(x)) == 0
