@@ -364,7 +364,7 @@ def known_sign(x: sympy.Expr) -> int | None:
     """+1 or −1 when x has that sign for every value of its positive symbols, else None (0 for zero).
 
     A rational function is decided by its numerator and denominator, each a
-    polynomial whose terms all have one sign.
+    polynomial whose terms all have one sign (a polynomial is its own numerator).
 
     >>> N1, N2 = sympy.symbols("N1 N2", positive=True)
     >>> a = sympy.Symbol("a")
@@ -376,8 +376,10 @@ def known_sign(x: sympy.Expr) -> int | None:
         return 0
     if x.is_positive or x.is_negative:
         return 1 if x.is_positive else -1
+    full = sympy.expand(x)
+    exact_polynomial = full.is_polynomial() and not full.has(sympy.Float)
     signs = []
-    for part in sympy.fraction(sympy.cancel(x)):
+    for part in (full, sympy.Integer(1)) if exact_polynomial else sympy.fraction(sympy.cancel(x)):
         if not all(s.is_positive for s in part.free_symbols):
             return None
         terms = {sympy.sign(t.as_coeff_Mul()[0]) for t in sympy.Add.make_args(sympy.expand(part))}
