@@ -65,6 +65,7 @@ synthesis.gears.strength : the load capacity that uses this geometry.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -354,6 +355,19 @@ def mesh_geometry(z1: int, z2: int, module, *, kind: str = "external", pressure_
         problems += _internal_interference(z1, z2, r_a, r_b, a_w, alpha_w, line)
     return Mesh(kind, (z1, z2), m, alpha_deg, (x1, x2), d, d_a, d_f, tuple(2 * rb for rb in r_b), a, a_w,
                 math.degrees(alpha_w), eps, cone, tuple(problems))
+
+
+@functools.lru_cache(maxsize=1024, typed=True)
+def cached_mesh_geometry(z1: int, z2: int, module, kind: str = "external", pressure_angle=20,
+                         min_contact: float = MIN_CONTACT) -> Mesh:
+    """:func:`mesh_geometry` with the balanced shifts, remembered: the module searches of
+    :mod:`synthesis.gears.table` and :mod:`synthesis.gears.strength` ask for the same meshes again
+    (a :class:`Mesh` is frozen, so one value serves every caller; arguments of other types are other keys).
+
+    >>> cached_mesh_geometry(12, 24, 3) is cached_mesh_geometry(12, 24, 3) == mesh_geometry(12, 24, 3)
+    True
+    """
+    return mesh_geometry(z1, z2, module, kind=kind, pressure_angle=pressure_angle, min_contact=min_contact)
 
 
 def _helical(z1, z2, m, alpha_deg, beta_deg, shifts, min_contact, tip_shortening) -> Mesh:

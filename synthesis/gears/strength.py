@@ -93,7 +93,7 @@ from dataclasses import dataclass
 import sympy
 
 from ..io import InputError, exact_str
-from .geometry import HF, Mesh, involute, mesh_geometry
+from .geometry import HF, Mesh, cached_mesh_geometry, involute, mesh_geometry
 
 __all__ = ["Material", "MATERIALS", "MODULES", "Rating", "FaceLoad", "form_factors", "single_contact_factors",
            "mesh_rating", "mesh_stiffness", "dynamic_factor", "face_load_factor", "size_mesh", "mesh_torques",
@@ -514,7 +514,7 @@ def size_mesh(z1: int, z2: int, torque: float, *, kind: str = "external", pressu
     for m in candidates:
         if fits is not None and not fits(m):
             continue
-        mesh = mesh_geometry(z1, z2, m, kind=kind, pressure_angle=pressure_angle)
+        mesh = cached_mesh_geometry(z1, z2, m, kind=kind, pressure_angle=pressure_angle)
         for c in range(lo, hi + 1):
             rating = mesh_rating(mesh, torque, m * c, materials=materials, motor_speed=motor_speed)
             last = rating

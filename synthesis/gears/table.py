@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import sympy
 
 from ..io import InputError, exact_str
-from .geometry import MIN_CONTACT, mesh_geometry
+from .geometry import MIN_CONTACT, cached_mesh_geometry
 from .strength import MATERIALS, MODULES, S_F_MIN, S_H_MIN, Rating, mesh_rating, mesh_torques, size_mesh, wheel_inertia
 
 __all__ = ["GearRow", "GearTable", "gear_table", "joint_inertia", "GEAR_COLUMNS"]
@@ -247,7 +247,7 @@ def _size_step(spec, members, speeds, module, mats, pressure_angle, min_safety, 
     candidates = MODULES if module == "auto" else (module,)
     widest = None
     for m in candidates:
-        geometries = [mesh_geometry(z1, z2, m, kind=k, pressure_angle=pressure_angle, min_contact=min_contact)
+        geometries = [cached_mesh_geometry(z1, z2, m, kind=k, pressure_angle=pressure_angle, min_contact=min_contact)
                       for (z1, z2), k in zip(teeth, kinds)]
         if polygon and not _fits_polygon(geometries, offset):
             if module == "auto":
@@ -262,7 +262,7 @@ def _size_step(spec, members, speeds, module, mats, pressure_angle, min_safety, 
         widest = (m, geometries, found)
     if widest is None:
         m = candidates[0]
-        geometries = [mesh_geometry(z1, z2, m, kind=k, pressure_angle=pressure_angle, min_contact=min_contact)
+        geometries = [cached_mesh_geometry(z1, z2, m, kind=k, pressure_angle=pressure_angle, min_contact=min_contact)
                       for (z1, z2), k in zip(teeth, kinds)]
         widest = (m, geometries, ["no module of the series closes the centre-distance polygon"] * len(teeth))
     m, geometries, found = widest
