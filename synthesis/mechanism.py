@@ -81,8 +81,15 @@ class _EdgeView(Mapping):
 
     @classmethod
     def of(cls, data: dict):
-        """The view of one edge's attribute dict."""
-        return cls(**{name: data[name] for name in cls.__dataclass_fields__})
+        """The view of one edge's attribute dict.
+
+        The fields are set as the generated ``__init__`` sets them (these
+        dataclasses have no defaults and no ``__post_init__``), without its
+        call: views are made by the hundred thousand in an atlas brute force.
+        """
+        view = object.__new__(cls)
+        view.__dict__.update({name: data[name] for name in cls.__dataclass_fields__})
+        return view
 
 
 @dataclass(frozen=True, eq=False)
@@ -160,13 +167,23 @@ class Mechanism:
 
     def turning_pairs(self) -> list[TurningPair]:
         """The thin edges, by (parent, child) name."""
-        pairs = [TurningPair.of(d) for _, _, k, d in self.graph.edges(keys=True, data=True) if k == "pair"]
+        pairs = [TurningPair.of(d) for k, d in _edges(self.graph) if k == "pair"]
         return sorted(pairs, key=lambda d: (_body_key(d.child), d.parent))
 
     def meshes(self) -> list[Mesh]:
         """The thick edges, line by line, from the motor outward."""
-        found = [Mesh.of(d) for _, _, k, d in self.graph.edges(keys=True, data=True) if k != "pair"]
+        found = [Mesh.of(d) for k, d in _edges(self.graph) if k != "pair"]
         return sorted(found, key=lambda d: d.order)
+
+
+def _edges(g: nx.MultiGraph) -> Iterator[tuple[str, dict]]:
+    """``(key, data)`` of every edge once, in the order of ``g.edges(keys=True, data=True)``, read off its dicts."""
+    seen = set()
+    for u, nbrs in g._adj.items():
+        for v, keys in nbrs.items():
+            if v not in seen:
+                yield from keys.items()
+        seen.add(u)
 
 
 def _body_key(name: str):

@@ -124,12 +124,12 @@ def colour(g: nx.Graph) -> nx.Graph:
     identical lines).  The graph's ``plain`` attribute keeps its edge labels
     and the (label, colour) of each node as plain dicts, for :func:`matching`.
     """
-    number = lambda signature: _COLOURS.setdefault(signature, len(_COLOURS))  # noqa: E731
-    colours = {v: number(label) for v, label in g.nodes(data="label")}
-    around = {v: [(d["label"], u) for u, d in g[v].items()] for v in g}
+    table, number = _COLOURS, _COLOURS.setdefault  # number(signature, len(table)): its number, a new one if new
+    colours = {v: number(label, len(table)) for v, label in g.nodes(data="label")}
+    around = {v: [(d["label"], u) for u, d in near.items()] for v, near in g.adj.items()}
     for _ in range(ROUNDS):
-        colours = {v: number((colours[v], tuple(sorted((label, colours[u]) for label, u in around[v]))))
-                   for v in g}
+        colours = {v: number((colours[v], tuple(sorted([(label, colours[u]) for label, u in near]))), len(table))
+                   for v, near in around.items()}
     nx.set_node_attributes(g, colours, "colour")
     g.graph["plain"] = (  # for matching: the edge labels and the (label, colour) of every node, as plain dicts
         {v: {u: d["label"] for u, d in g[v].items()} for v in g},
