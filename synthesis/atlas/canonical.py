@@ -150,7 +150,7 @@ def _split(adjacency: list, colour: list, members: list[int], touched: list[int]
     by one: the others keep the list they all had, read from one of them.
     """
     def signature(v: int) -> tuple:
-        return tuple(sorted((label, colour[u]) for u, label in adjacency[v]))
+        return tuple(sorted([(label, colour[u]) for u, label in adjacency[v]]))
 
     found = {v: signature(v) for v in touched}
     if len(touched) < len(members):
@@ -204,7 +204,7 @@ def _component_code(labels: dict, adjacency: dict, component: list) -> str:
     start, inside = [], []
     for v in component:
         near = adjacency[v]
-        start.append((labels[v], tuple(sorted((label, labels[u]) for u, label in near.items() if u not in number))))
+        start.append((labels[v], tuple(sorted([(label, labels[u]) for u, label in near.items() if u not in number]))))
         inside.append(tuple((number[u], label) for u, label in near.items() if u in number))
     return _code(tuple(start), tuple(inside))
 
