@@ -198,13 +198,9 @@ class DerivedMechanism:
         """Motors mounted on a moving link (a line starting beyond axis 1)."""
         return sum(1 for line in self.lines if line.column[0] > 1)
 
-    @property
+    @cached_property
     def mechanism(self) -> Mechanism:
-        """The mechanism graph (basic mechanism, then each line's operations, as a spec builds it).
-
-        Built anew at each call, not kept: an atlas holds thousands of entries,
-        and their graphs (networkx dicts) would stay alive with them.
-        """
+        """The mechanism graph (basic mechanism, then each line's operations, as a spec builds it)."""
         m = basic_mechanism(self.pattern)
         for line in self.lines:
             m = line.apply(m)

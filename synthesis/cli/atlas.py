@@ -55,11 +55,11 @@ def run_atlas(args: argparse.Namespace) -> int:
         for sub in ("sketches", "graphs", "specs"):
             (tmp / sub).mkdir()
         for m in atlas.mechanisms:
-            title, graph = f"{pattern.name} {m.id}", m.mechanism  # built once (not kept by the entry)
-            dot = to_dot(graph, name=title)
+            title = f"{pattern.name} {m.id}"
+            dot = to_dot(m.mechanism, name=title)
             (tmp / "graphs" / f"{m.id}.dot").write_text(dot)
             (tmp / "graphs" / f"{m.id}.svg").write_bytes(render_dot(dot, "svg"))
-            (tmp / "sketches" / f"{m.id}.svg").write_text(sketch_svg(graph, title=f"{title}: {m.describe()}"))
+            (tmp / "sketches" / f"{m.id}.svg").write_text(sketch_svg(m.mechanism, title=f"{title}: {m.describe()}"))
             (tmp / "specs" / f"{m.id}.toml").write_text(m.spec_text())
             bar.step()
         (tmp / _FILES[args.format]).write_text(_text(atlas, args.format))
