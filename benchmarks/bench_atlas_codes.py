@@ -12,11 +12,7 @@ and compares every ID in atlas order: the codes must give the same
 certificates, so the same IDs (exit status 1 if any differs).  With
 ``--brute-force NAME:M`` it also times ``check_against_brute_force`` of
 tests/test_atlas.py (the VF2 brute force of tests/atlas_brute_force.py and
-the ID checks) for that pattern and budget in each tree.  With ``--kept NAME:M``
-it builds that atlas, reads every entry's ``mechanism`` and ``structure_matrix()``
-(as the tests do) while holding the atlas, and prints the objects the garbage
-collector then tracks and the CPU of one full collection, in each tree: what a
-cached atlas costs every later collection of a test process.
+the ID checks) for that pattern and budget in each tree.
 """
 
 from __future__ import annotations
@@ -52,21 +48,6 @@ check_against_brute_force(pattern_from_name(sys.argv[1]), int(sys.argv[2]))
 print(json.dumps({"cpu": time.process_time() - t}))
 """
 
-_KEPT = """
-import gc, json, sys, time
-from synthesis.atlas import derived_mechanisms
-gc.collect()
-base = len(gc.get_objects())
-atlas = derived_mechanisms(sys.argv[1], wheels=int(sys.argv[2]))
-for m in atlas:
-    m.mechanism, m.structure_matrix()
-gc.collect()
-t = time.process_time()
-for _ in range(20):
-    gc.collect()
-print(json.dumps({"objects": len(gc.get_objects()) - base, "cpu": (time.process_time() - t) / 20}))
-"""
-
 
 def old_tree(revision: str, folder: Path) -> Path:
     """The files of ``revision`` (git archive), unpacked in ``folder``."""
@@ -90,7 +71,6 @@ def main() -> None:
     parser.add_argument("--pattern", default="g2s-2")
     parser.add_argument("--wheels", type=int, default=16)
     parser.add_argument("--brute-force", metavar="NAME:M", help="also time the tests' brute force, e.g. g4-1:2")
-    parser.add_argument("--kept", metavar="NAME:M", help="also count what a held atlas leaves to the GC, e.g. g4-1:2")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         old = old_tree(args.old, Path(folder))
@@ -105,12 +85,6 @@ def main() -> None:
             b, a = (run(tree, _BRUTE, name, budget) for tree in (old, ROOT))
             print(f"check_against_brute_force({name}, {budget}): {args.old} {b['cpu']:.2f} s CPU, "
                   f"this tree {a['cpu']:.2f} s CPU, ratio {b['cpu'] / a['cpu']:.2f}")
-        if args.kept:
-            name, budget = args.kept.split(":")
-            b, a = (run(tree, _KEPT, name, budget) for tree in (old, ROOT))
-            print(f"atlas {name} at m = {budget} held, graphs read: {args.old} {b['objects']} objects tracked, "
-                  f"a full collection {1000 * b['cpu']:.1f} ms; this tree {a['objects']} objects, "
-                  f"{1000 * a['cpu']:.1f} ms; ratio {b['cpu'] / a['cpu']:.2f}")
     if not same:
         sys.exit(1)
 
