@@ -44,6 +44,6 @@ if ! grep -qs "\"version\": \"$katex\"" .cache/katex/node_modules/katex/package.
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test,docs]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
 [ -z "$katex_job" ] || wait "$katex_job"
-# The toolkit's bytecode, compiled once: where PYTHONDONTWRITEBYTECODE is set (this machine sets it), every
+# The toolkit's bytecode, compiled once: where PYTHONDONTWRITEBYTECODE is set (the machine the suite was timed on sets it), every
 # process would otherwise compile synthesis's modules afresh (~0.1 s of CPU per command the tests run).
 .venv/bin/python -m compileall -q -j 0 synthesis
