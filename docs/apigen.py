@@ -137,8 +137,25 @@ def _attribute_doc(module, name: str) -> str:
 def _data_entry(module, name: str) -> list[str]:
     """A module constant: its value and its ``#:`` comment (autodata would show the docstring of ``int``)."""
     doc = _attribute_doc(module, name)
-    lines = [f".. py:data:: {module.__name__}.{name}", f"   :value: {getattr(module, name)!r}", ""]
+    lines = [f".. py:data:: {module.__name__}.{name}", f"   :value: {_value(getattr(module, name))}", ""]
     return lines + [f"   {line}" for line in doc.splitlines()] + [""]
+
+
+def _value(value) -> str:
+    """``repr(value)``, a set's members in sorted order: a set's own order follows the hash seed, and
+    the page would change from one build to the next.
+
+    >>> _value({"vel", "accel", "pose"}), _value(frozenset({10, 2})), _value(set()), _value(("b", "a"))
+    ("{'accel', 'pose', 'vel'}", 'frozenset({2, 10})', 'set()', "('b', 'a')")
+    """
+    if not isinstance(value, (set, frozenset)) or not value:
+        return repr(value)
+    try:
+        ordered = sorted(value)
+    except TypeError:  # members that do not compare: by their text
+        ordered = sorted(value, key=repr)
+    members = "{" + ", ".join(map(repr, ordered)) + "}"
+    return members if type(value) is set else f"{type(value).__name__}({members})"
 
 
 def write_api(folder: Path) -> list[str]:
