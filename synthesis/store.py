@@ -34,6 +34,7 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import json
 import os
@@ -202,17 +203,16 @@ def _quoted(path: Path) -> str:
 
 
 _LOCK = threading.Lock()
-_INSTANCE: list = []  # [(pid, the in-memory DuckDB)]: the one each query opens a cursor on
 
 
-def _instance():
-    """This process's in-memory DuckDB (a new one after a fork): a cursor on it costs microseconds, a
-    ``duckdb.connect`` some 20 ms of CPU, and a query of the 3-DOF store about 5 ms."""
+@functools.lru_cache(maxsize=1)
+def _instance(pid: int):
+    """The in-memory DuckDB of process ``pid`` (a forked child opens its own), which each query opens a
+    cursor on: a cursor costs microseconds, a ``duckdb.connect`` some 20 ms of CPU, and a query of the
+    3-DOF store about 5 ms."""
     import duckdb
 
-    if not _INSTANCE or _INSTANCE[0][0] != os.getpid():
-        _INSTANCE[:] = [(os.getpid(), duckdb.connect(":memory:"))]
-    return _INSTANCE[0][1]
+    return duckdb.connect(":memory:")
 
 
 @contextlib.contextmanager
@@ -226,7 +226,7 @@ def _connect(folder):
     """
     folder = Path(folder)
     with _LOCK:
-        connection = _instance().cursor()
+        connection = _instance(os.getpid()).cursor()
         try:
             connection.execute(f"SET file_search_path = '{_quoted(folder)}'")
             if (folder / DATABASE).is_file():
