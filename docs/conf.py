@@ -199,26 +199,7 @@ def _documented_names(obj, path):
     return names
 
 
-def _stem_each_word_once():
-    """The search index's English stemmer, memoised across pages (Sphinx memoises it per page only).
-
-    A stem is a function of the word alone (one Snowball stemmer), so the index is the same; the
-    pages repeat ~1500 words ~27000 times.
-    """
-    from sphinx.search.en import SearchEnglish
-
-    stem, stems = SearchEnglish.stem, {}
-
-    def stem_once(self, word: str) -> str:
-        if word not in stems:
-            stems[word] = stem(self, word)
-        return stems[word]
-
-    SearchEnglish.stem = stem_once
-
-
 def setup(app):
-    _stem_each_word_once()
     app.connect("autodoc-process-docstring", _escape_bars)
     app.connect("missing-reference", _resolve_by_import)
     import numpydoc.numpydoc
