@@ -1,7 +1,7 @@
 """Every ``--out`` command under SIGTERM, SIGHUP and SIGINT, at named moments of its build.
 
-Each run is a real process (``python -m synthesis``) started with the test
-hook ``SYNTHESIS_PAUSE_AT=STAGE`` (:func:`synthesis.files.checkpoint`): it
+Each run is a real process running ``python -m synthesis``, started with the
+test hook ``SYNTHESIS_PAUSE_AT=STAGE`` (:func:`synthesis.files.checkpoint`): it
 prints ``synthesis-pause: STAGE`` on stderr and waits on stdin there, so
 the signal arrives at a known moment, not after a sleep.  Each time the
 previous output (the tool's own earlier folder or file, or a user's folder
@@ -9,6 +9,13 @@ replaced with ``--force``) must be intact byte for byte, nothing else may
 be left beside it, the exit status is 128 + the signal, and stderr holds
 one line and no traceback.  Then a SIGKILLed run's leftovers are cleaned
 (or put back) by the next run, which says so.
+
+The runs are forked from a warm interpreter that has imported the toolkit
+(tests/warm_cli.py): a cold start spent most of a run's CPU on imports, two
+thirds of this file's.  Each is still its own process with its own pid, folder,
+environment, standard streams and signal handlers, and it exits as a cold run
+does.  test_a_warm_run_is_a_cold_run runs cases of each kind both ways and
+compares their statuses, messages and files.
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from warm_cli import WarmCLI
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -67,6 +75,13 @@ FILES = {
 SLOW = {"report", "design", "simulate", "gears", "size", "mechanism"}
 
 
+@pytest.fixture(scope="module")
+def warm():
+    cli = WarmCLI()
+    yield cli
+    cli.close()
+
+
 def digest(root: Path) -> dict:
     """Every file under ``root`` (or ``root`` itself) by relative path, with its bytes."""
     if root.is_file():
@@ -86,13 +101,19 @@ def earlier_output(target: Path, folder: bool, users: bool) -> None:
         (target / MANIFEST).write_text(json.dumps({"tool": "synthesis", "files": ["notes.txt", "sub/data.csv"]}))
 
 
-def signalled_run(argv: list[str], stage: str, sig: int, cwd: Path) -> tuple[int, list[str]]:
-    """Run ``synthesis ARGV`` until it pauses at ``stage``, send ``sig``; its status and stderr lines."""
+def signalled_run(argv: list[str], stage: str, sig: int, cwd: Path, warm: WarmCLI | None) -> tuple[int, list[str]]:
+    """Run ``synthesis ARGV`` until it pauses at ``stage``, send ``sig``; its status and stderr lines.
+
+    The run is forked from ``warm``; with None, it is a cold ``python -m synthesis``.
+    """
     env = dict(os.environ, SYNTHESIS_PAUSE_AT=stage, COLUMNS="200")
-    # -X faulthandler: a run still alive 120 s after the signal is aborted, and its threads' stacks
+    # faulthandler: a run still alive 120 s after the signal is aborted, and its threads' stacks
     # are the failure's message
-    proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "synthesis", *argv], cwd=cwd, env=env,
-                            text=True, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    streams = {"cwd": cwd, "env": env, "stdin": subprocess.PIPE, "stdout": subprocess.DEVNULL, "stderr": subprocess.PIPE}
+    if warm is None:
+        proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "synthesis", *argv], text=True, **streams)
+    else:
+        proc = warm.start(argv, faulthandler=True, **streams)
     try:
         said = []
         while True:
@@ -141,17 +162,31 @@ FOLDER_CASES = [
 ]
 
 
-@pytest.mark.parametrize("command, stage, sig, users", FOLDER_CASES)
-@pytest.mark.slow
-def test_a_signalled_folder_build_leaves_the_earlier_folder(tmp_path_factory, tmp_path, command, stage, sig, users):
+def folder_run(tmp_path_factory, home: Path, command: str, stage: str, sig: int, users: bool,
+               warm: WarmCLI | None) -> tuple[Path, dict, int, list[str]]:
+    """An earlier folder ``home/out``, then ``synthesis COMMAND --out home/out`` signalled at ``stage``."""
     requirement = tmp_path_factory.mktemp("requirement") / "requirement-1dof.toml"  # not beside the output
     requirement.write_text(REQUIREMENT_1DOF)
-    target = tmp_path / "out"
+    target = home / "out"
     earlier_output(target, folder=True, users=users)
     before = digest(target)
     argv = [a.format(requirement=requirement) for a in FOLDERS[command][0]]
     argv += ["--out", str(target)] + (["--force"] if users else [])
-    status, said = signalled_run(argv, stage, sig, tmp_path)
+    return (target, before, *signalled_run(argv, stage, sig, home, warm))
+
+
+def file_run(home: Path, command: str, sig: int, warm: WarmCLI | None) -> tuple[Path, dict, int, list[str]]:
+    """An earlier file ``home/out.txt``, then ``synthesis COMMAND --out home/out.txt`` signalled as it writes."""
+    target = home / "out.txt"
+    earlier_output(target, folder=False, users=False)
+    before = digest(target)
+    return (target, before, *signalled_run(FILES[command] + ["--out", str(target)], "file-written", sig, home, warm))
+
+
+@pytest.mark.parametrize("command, stage, sig, users", FOLDER_CASES)
+@pytest.mark.slow
+def test_a_signalled_folder_build_leaves_the_earlier_folder(tmp_path_factory, tmp_path, warm, command, stage, sig, users):
+    target, before, status, said = folder_run(tmp_path_factory, tmp_path, command, stage, sig, users, warm)
     check_untouched(tmp_path, target, before, status, said, sig, resumable=command == "catalog")
 
 
@@ -164,24 +199,56 @@ FILE_CASES = [
 
 @pytest.mark.parametrize("command, sig", FILE_CASES)
 @pytest.mark.slow
-def test_a_signalled_file_write_leaves_the_earlier_file(tmp_path, command, sig):
-    target = tmp_path / "out.txt"
-    earlier_output(target, folder=False, users=False)
-    before = digest(target)
-    status, said = signalled_run(FILES[command] + ["--out", str(target)], "file-written", sig, tmp_path)
+def test_a_signalled_file_write_leaves_the_earlier_file(tmp_path, warm, command, sig):
+    target, before, status, said = file_run(tmp_path, command, sig, warm)
     check_untouched(tmp_path, target, before, status, said, sig)
 
 
+@pytest.mark.parametrize("command, stage, sig, users", [
+    ("design", "folder-built", signal.SIGTERM, False),
+    ("catalog", "catalog-entry", signal.SIGINT, True),
+    ("report", "folder-set-aside", signal.SIGHUP, True),
+    ("simulate", "file-written", signal.SIGINT, False),
+    ("statics", "file-written", signal.SIGHUP, False),
+])
 @pytest.mark.slow
-def test_an_exception_puts_a_forced_folder_back(tmp_path):
+def test_a_warm_run_is_a_cold_run(tmp_path_factory, warm, command, stage, sig, users):
+    """The same signalled case as a cold ``python -m synthesis`` and forked warm: the same status, messages and files.
+
+    Would catch: a warm run unlike a cold start (a signal handler, a stream or the exit
+    left as the server had them), which would make the cases above test the harness, not the CLI.
+    """
+    seen = []
+    for cli in (None, warm):
+        home = tmp_path_factory.mktemp("cold" if cli is None else "warm")
+        if stage == "file-written":
+            target, before, status, said = file_run(home, command, sig, cli)
+        else:
+            target, before, status, said = folder_run(tmp_path_factory, home, command, stage, sig, users, cli)
+        check_untouched(home, target, before, status, said, sig, resumable=command == "catalog")
+        seen.append((status, said, digest(target), sorted(p.name for p in home.iterdir())))
+    assert seen[0] == seen[1]
+
+
+@pytest.mark.parametrize("argv, code", [(["--help"], 0), (["mechanism", "g2s-2", "--format", "json"], 0),
+                                        (["statics", "--matrix", "[[1, 1], [1]]", "--torque", "[1, 1]"], 2)])
+def test_a_warm_run_prints_what_a_cold_run_prints(tmp_path, warm, argv, code):
+    """Cold and warm runs to the end: the same status, stdout and stderr (the last, one line of bad input)."""
+    cold = subprocess.run([sys.executable, "-m", "synthesis", *argv], capture_output=True, text=True, cwd=tmp_path)
+    hot = warm.run(argv, cwd=tmp_path)
+    assert (hot.returncode, hot.stdout, hot.stderr) == (cold.returncode, cold.stdout, cold.stderr)
+    assert cold.returncode == code and (cold.stdout if code == 0 else cold.stderr.count("\n") == 1)
+
+
+@pytest.mark.slow
+def test_an_exception_puts_a_forced_folder_back(tmp_path, warm):
     # not a signal: a build that fails midway (a user's template with a syntax error) restores the folder
     target, mine = tmp_path / "out", tmp_path / "templates"
     earlier_output(target, folder=True, users=True)
     mine.mkdir()
     (mine / "catalog.md").write_text("<< broken\n")  # the delimiters are << >>
     before = digest(target)
-    run = subprocess.run([sys.executable, "-m", "synthesis", *FOLDERS["catalog"][0], "--out", str(target), "--force",
-                          "--templates", str(mine)], capture_output=True, text=True, cwd=tmp_path)
+    run = warm.run([*FOLDERS["catalog"][0], "--out", str(target), "--force", "--templates", str(mine)], cwd=tmp_path)
     assert run.returncode != 0
     left = sorted(p.name for p in tmp_path.iterdir())
     assert digest(target) == before and left in (["out", "templates"], [".out.shards", "out", "templates"])
@@ -191,13 +258,13 @@ def test_an_exception_puts_a_forced_folder_back(tmp_path):
 
 @pytest.mark.parametrize("stage", ["folder-set-aside", "catalog-entry", "folder-built"])
 @pytest.mark.slow
-def test_the_next_run_cleans_what_a_killed_run_left(tmp_path, stage):
+def test_the_next_run_cleans_what_a_killed_run_left(tmp_path, warm, stage):
     # SIGKILL: no clean-up can run; the next run puts the user's folder back (or removes the temporary) and says so
     target = tmp_path / "out"
     earlier_output(target, folder=True, users=True)
     before = digest(target)
     argv = FOLDERS["catalog"][0] + ["--out", str(target), "--force"]
-    status, _ = signalled_run(argv, stage, signal.SIGKILL, tmp_path)
+    status, _ = signalled_run(argv, stage, signal.SIGKILL, tmp_path, warm)
     assert status == -signal.SIGKILL
     left = sorted(p.name for p in tmp_path.iterdir())
     assert "out" not in left and any(name.startswith(".out.") and name.endswith(".aside") for name in left)
@@ -205,11 +272,9 @@ def test_the_next_run_cleans_what_a_killed_run_left(tmp_path, stage):
     (tmp_path / ".out.shards").mkdir(exist_ok=True)  # a killed build at these stages has left it already
     (tmp_path / ".out.shards" / "0.json").write_text("{}")
     left = sorted(p.name for p in tmp_path.iterdir())
-    run = subprocess.run([sys.executable, "-m", "synthesis", "enumerate", "--dof", "2", "--count"],
-                         capture_output=True, text=True, cwd=tmp_path)
+    run = warm.run(["enumerate", "--dof", "2", "--count"], cwd=tmp_path)
     assert run.returncode == 0 and sorted(p.name for p in tmp_path.iterdir()) == left  # only a run writing out cleans
-    run = subprocess.run([sys.executable, "-m", "synthesis", *FOLDERS["catalog"][0], "--out", str(target)],
-                         capture_output=True, text=True, cwd=tmp_path)
+    run = warm.run([*FOLDERS["catalog"][0], "--out", str(target)], cwd=tmp_path)
     said = run.stderr.splitlines()
     # the user's folder was set aside: it is put back (and then refused without --force), the temporaries removed
     assert run.returncode == 2 and "not a folder synthesis wrote" in said[-1]
