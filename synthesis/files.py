@@ -93,32 +93,48 @@ def handling_signals():
     finaliser (``__del__``, a weakref callback), where it drops an exception
     and only reports it to :func:`sys.unraisablehook`: there the signal would
     be lost and the run go on to the end.  So a :class:`Terminated` dropped
-    that way puts the handler back and sends the signal again, from a timer
-    thread, so that it is raised once the finaliser has returned.
+    that way puts the handler back, and a thread sends the signal again every
+    10 ms until it has been raised outside that hook: once the finaliser has
+    returned.  (A single resend could arrive while the hook still runs, on a
+    busy machine, and be dropped in turn.)
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     owner = os.getpid()
+    in_hook = threading.Event()  # set while the hook below runs: a raise there would be lost
+    raised = threading.Event()
 
     def handler(signum, frame):
         if os.getpid() != owner:  # a forked worker: die of the signal, silently
             signal.signal(signum, signal.SIG_DFL)
             os.kill(os.getpid(), signum)
             return
+        if in_hook.is_set():  # the resending thread will send it again
+            return
         for s in SIGNALS:
             signal.signal(s, signal.SIG_IGN)
+        raised.set()
         raise Terminated(signum)
+
+    def resend(signum):
+        while not raised.wait(0.01):
+            os.kill(owner, signum)
 
     previous_hook = sys.unraisablehook
 
     def dropped(unraisable):
-        if isinstance(unraisable.exc_value, Terminated) and os.getpid() == owner:
+        if not (isinstance(unraisable.exc_value, Terminated) and os.getpid() == owner):
+            previous_hook(unraisable)
+            return
+        in_hook.set()
+        try:
+            raised.clear()
             for s in SIGNALS:
                 signal.signal(s, handler)
-            threading.Timer(0.01, os.kill, (owner, unraisable.exc_value.signum)).start()
-        else:
-            previous_hook(unraisable)
+            threading.Thread(target=resend, args=(unraisable.exc_value.signum,), daemon=True).start()
+        finally:
+            in_hook.clear()
 
     before = {s: signal.signal(s, handler) for s in SIGNALS}
     sys.unraisablehook = dropped

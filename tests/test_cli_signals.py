@@ -25,6 +25,8 @@ import os
 import signal
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -284,17 +286,8 @@ def test_the_next_run_cleans_what_a_killed_run_left(tmp_path, warm, stage):
     assert digest(target) == before
 
 
-def test_a_signal_whose_exception_a_finaliser_drops_still_ends_the_run():
-    """A signal whose handler runs inside a finaliser (``__del__``): Python drops the exception there.
-
-    Here __del__ sends SIGINT to this process and runs on, so the handler raises inside it and
-    Python only reports the exception to sys.unraisablehook.  The run must still end with
-    Terminated (the handler is put back and the signal sent again).  Would catch: the signal lost
-    and the run going on to the end with status 0, as a 3-DOF catalog build did once in CI
-    (tests/test_store.py's interrupted build exited 0 after its SIGINT).
-    """
-    import time
-
+def finalised_signal() -> tuple[int, list[str]]:
+    """SIGINT sent and handled inside a finaliser (``__del__``), in a handling_signals block: its signum, how far it got."""
     from synthesis.files import Terminated, handling_signals
 
     class Finalised:
@@ -312,4 +305,33 @@ def test_a_signal_whose_exception_a_finaliser_drops_still_ends_the_run():
             end = time.monotonic() + 5
             while time.monotonic() < end:
                 pass
-    assert stop.value.signum == signal.SIGINT and reached == ["after the finaliser"]
+    return stop.value.signum, reached
+
+
+def test_a_signal_whose_exception_a_finaliser_drops_still_ends_the_run():
+    """A signal whose handler runs inside a finaliser (``__del__``): Python drops the exception there.
+
+    Here __del__ sends SIGINT to this process and runs on, so the handler raises inside it and
+    Python only reports the exception to sys.unraisablehook.  The run must still end with
+    Terminated (the handler is put back and the signal sent again).  Would catch: the signal lost
+    and the run going on to the end with status 0, as a 3-DOF catalog build did once in CI
+    (tests/test_store.py's interrupted build exited 0 after its SIGINT).
+    """
+    assert finalised_signal() == (signal.SIGINT, ["after the finaliser"])
+
+
+def test_a_resent_signal_that_arrives_while_the_hook_still_runs_is_sent_again(monkeypatch):
+    """As above, with the main thread held up in the hook after it has started the resending thread.
+
+    Would catch: one resend, 10 ms later, that arrives while the hook still runs (on a busy
+    machine, the main thread descheduled in Thread.start) and is dropped in turn, so that the
+    signal is lost: the test above failed so once in 15 runs beside four busy processes.
+    """
+    start = threading.Thread.start
+
+    def held_up(thread):
+        start(thread)
+        time.sleep(0.05)  # the handler runs in this sleep, inside the hook
+
+    monkeypatch.setattr(threading.Thread, "start", held_up)
+    assert finalised_signal() == (signal.SIGINT, ["after the finaliser"])
