@@ -42,8 +42,11 @@ if ! grep -qs "\"version\": \"$katex\"" .cache/katex/node_modules/katex/package.
     npm install --silent --no-audit --no-fund --prefix .cache/katex "katex@$katex" >/dev/null &
     katex_job=$!
 fi
-.venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test,docs]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
+# --no-compile: pip compiles the bytecode of what it installs on one core (~20 s of the setup); compileall
+# below does it on every core.
+.venv/bin/python -m pip install -q --no-compile --disable-pip-version-check -e '.[test,docs]' 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
 [ -z "$katex_job" ] || wait "$katex_job"
-# The toolkit's bytecode, compiled once: where PYTHONDONTWRITEBYTECODE is set (the machine the suite was timed on sets it), every
-# process would otherwise compile synthesis's modules afresh (~0.1 s of CPU per command the tests run).
-.venv/bin/python -m compileall -q -j 0 synthesis
+# The bytecode of the venv's packages and of the toolkit, compiled once: where PYTHONDONTWRITEBYTECODE is set (the machine
+# the suite was timed on sets it), every process would otherwise compile the modules it imports afresh (~0.1 s of CPU per
+# command the tests run for synthesis's alone).
+.venv/bin/python -m compileall -q -j 0 .venv/lib/python3*/site-packages synthesis >/dev/null
