@@ -1,5 +1,6 @@
 """End-effector sizing, Eq. 26–44 (synthesis.effector)."""
 
+import functools
 import struct
 from xml.etree import ElementTree
 
@@ -28,6 +29,26 @@ def eom():
     return equations_of_motion(ARM_2R)
 
 
+@pytest.fixture(scope="module")
+def right_angle_terms(eom):
+    """Eq. 13 of ARM_2R at q = (0, π/2), exact (a frozen value: read it only), for the tests that rate it there."""
+    return effector_terms(eom, [0, "pi/2"])
+
+
+@functools.cache
+def _exact_terms(arm, pose):
+    """``terms_at_pose(arm, pose, exact=True)``, once per process for each (arm, pose).
+
+    Three tests rate ARM_2R at the same exact poses (the sampled bound, the two routes, Eq. 44 by hand); the
+    terms are frozen values (sympy ImmutableMatrix), so each test still makes its own checks on its own ratings.
+    """
+    return terms_at_pose(arm, list(pose), exact=True)
+
+
+def _terms(arm, pose, exact):
+    return _exact_terms(arm, tuple(pose)) if exact else terms_at_pose(arm, pose, exact=False)
+
+
 def _ellipsoid(rng, count, n, radius, W):
     """Random points on xᵀWx = radius², uniform directions through W's Cholesky factor."""
     u = rng.normal(size=(count, n))
@@ -54,7 +75,7 @@ def _drive_torques(A, tau):
 @pytest.mark.slow
 def test_ratings_bound_sampled_motions_and_are_tight(pose, W_a, W_v, exact):
     a_s, v_s = 4, "3/2"
-    out = end_effector_ratings(EQ16, terms_at_pose(ARM_2R, pose, exact=exact), a_s, v_s, W_a=W_a, W_v=W_v)
+    out = end_effector_ratings(EQ16, _terms(ARM_2R, pose, exact), a_s, v_s, W_a=W_a, W_v=W_v)
     assert out.exact == exact
     terms = out.terms
     G = np.array([np.array(g, dtype=float).reshape(-1) for g in terms.G])
@@ -110,10 +131,10 @@ def test_eq_38_and_eq_44_against_direct_maximisation(seed):
     assert best(lambda t: on_ellipsoid(t, 1.25) @ Hn @ on_ellipsoid(t, 1.25)) == pytest.approx(vel_exact.real, rel=1e-7)
 
 
-def test_exact_terms_are_rational_at_a_rational_pose(eom):
+def test_exact_terms_are_rational_at_a_rational_pose(right_angle_terms):
     # At q = (0, π/2) the 2R arm's G, P and f are rational, so g and F are too;
     # the sums and roots stay exact sympy numbers.
-    out = end_effector_ratings(EQ16, effector_terms(eom, [0, "pi/2"]), 2, 1)
+    out = end_effector_ratings(EQ16, right_angle_terms, 2, 1)
     assert out.structure_matrix == EQ17 and out.flipped_drives == (2,)
     drive1 = out.drives[0]
     assert [f.other for f in drive1.facets] == [2, 3]
@@ -194,7 +215,7 @@ def _assert_routes_agree(exact, numeric):
 @pytest.mark.slow
 def test_exact_and_float_routes_agree_on_eq_38_and_eq_44(arm, A, pose):
     W_v = list(range(1, arm.dof + 1))
-    exact = end_effector_ratings(A, terms_at_pose(arm, pose, exact=True), 2, "1/2", W_v=W_v)
+    exact = end_effector_ratings(A, _terms(arm, pose, True), 2, "1/2", W_v=W_v)
     numeric = end_effector_ratings(A, terms_at_pose(arm, pose, exact=False), 2, "1/2", W_v=W_v)
     _assert_routes_agree(exact, numeric)
 
@@ -202,7 +223,7 @@ def test_exact_and_float_routes_agree_on_eq_38_and_eq_44(arm, A, pose):
 @pytest.mark.slow
 def test_eq_44_exact_at_half_a_radian_by_hand():
     # 2 × 2, W = I: λ_max of S = (H + Hᵀ)/2 is (tr S + √((S00 − S11)² + 4 S01²))/2, a form free of det S
-    out = end_effector_ratings(EQ16, terms_at_pose(ARM_2R, ["1/2", "6/5"], exact=True), 2, 1)
+    out = end_effector_ratings(EQ16, _terms(ARM_2R, ["1/2", "6/5"], True), 2, 1)
     for d in out.drives:
         for f in d.facets:
             S = np.array((f.H + f.H.T) / 2, dtype=float)
@@ -211,8 +232,8 @@ def test_eq_44_exact_at_half_a_radian_by_hand():
             assert value.imag == 0 and value.real == pytest.approx(lam, rel=1e-12, abs=1e-15)
 
 
-def test_weights_and_magnitudes_are_checked(eom):
-    terms = effector_terms(eom, [0, "pi/2"])
+def test_weights_and_magnitudes_are_checked(right_angle_terms):
+    terms = right_angle_terms
     with pytest.raises(InputError, match="W_a must be symmetric"):
         end_effector_ratings(EQ16, terms, 1, 1, W_a=[[1, 2], [0, 1]])
     with pytest.raises(InputError, match="W_v must be 2 × 2"):
