@@ -58,13 +58,18 @@ def _ellipsoid(rng, count, n, radius, W):
 
 
 def _drive_torques(A, tau):
-    """ξ = A⁺τ + λμ with the least λ that keeps every drive ≥ 0 (Eq. 11, DESIGN.md §4), by numpy alone."""
+    """ξ = A⁺τ + λμ with the least λ that keeps every drive ≥ 0 (Eq. 11, DESIGN.md §4), by numpy alone.
+
+    τ is N × n; the N × k result is the transpose of a k × N array, one contiguous row per drive, so that the
+    largest λ and each drive's largest torque are reductions along rows (3x faster on 2.25 million torques than
+    N × k rows, the same numbers: benchmarks/bench_test_effector_reference.py).
+    """
     A = np.asarray(A, dtype=float)
     mu = np.linalg.svd(A)[2][-1]
     mu = mu if mu[0] > 0 else -mu
-    particular = tau @ np.linalg.pinv(A).T
-    lam = np.max(-particular / mu, axis=1, keepdims=True)
-    return particular + lam * mu
+    particular = np.linalg.pinv(A) @ np.asarray(tau).T
+    lam = np.max(-particular / mu[:, None], axis=0)
+    return (particular + lam * mu[:, None]).T
 
 
 @pytest.mark.parametrize("exact", [True, False])
