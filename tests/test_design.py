@@ -166,15 +166,19 @@ def corner_lp_total(A, box):
 @given(st.integers(2, 3), st.lists(st.floats(-5, 5).filter(lambda v: abs(v) > 0.2), min_size=15, max_size=15))
 @pytest.mark.slow
 def test_k_n_plus_2_float_ratings_agree_with_the_corner_programme_over_every_sense(n, entries):
-    """The facet-side vertices (with a shared memo, as the search calls them) against the box-corner LP."""
+    """The facet-side vertices (with a shared memo, as the search calls them) against the box-corner LP.
+
+    The LP of 1.001 A is that of A scaled: ξ reaches τ through A exactly when ξ / 1.001 does through 1.001 A, so
+    its least total is A's over 1.001 (HiGHS agrees to 2e-14, relative, over 60 random matrices and every sense),
+    and the corner programmes are solved for A alone.
+    """
     k = n + 2
     A, box = np.array(entries[:n * k]).reshape(n, k), np.array([100.0, 50.0, 20.0][:n])
     best = min(corner_lp_total(A * np.array((1.0,) + s), box) for s in itertools.product((1.0, -1.0), repeat=k - 1))
     memo = {}
     for A_ in (A, A * 1.001, A):  # a memoised basis must not survive when it is no longer optimal
         got = float(np.sum(float_ratings(A_, box, memo=memo)))
-        want = best if A_ is A else min(corner_lp_total(A_ * np.array((1.0,) + s), box)
-                                         for s in itertools.product((1.0, -1.0), repeat=k - 1))
+        want = best if A_ is A else best / 1.001
         assert got == pytest.approx(want, rel=1e-7) or (np.isinf(got) and np.isinf(want))
 
 
@@ -195,12 +199,17 @@ def test_the_exact_senses_confirmed_are_the_least_of_every_choice():
 
 @pytest.mark.slow
 def test_the_continuous_optimum_matches_a_brute_force_grid():
-    """g2s-2 on the speed limits: column 1 is (V p / W1, ±V (1 − p) / W2), columns 2, 3 are V / W_i."""
+    """g2s-2 on the speed limits: column 1 is (V p / W1, ±V (1 − p) / W2), columns 2, 3 are V / W_i.
+
+    Column 1's signs (g1, g2) and (−g1, −g2) need the same ratings: the two matrices differ by column 1's sense,
+    so their sign-normalised forms (:func:`lp_ratings`) are A and −A, and ξ reaches the box corner τ through A
+    exactly when it reaches −τ through −A (the box's corners are symmetric).  So the grid takes g1 = 1, both g2.
+    """
     requirement = requirement_from_text(requirement_text(speed="[2, 1]", max_speed="60"))
     best = continuous_optimum(pattern_from_name("g2s-2"), requirement)
     box, W, V = np.array([100.0, 50.0]), [2.0, 1.0], 60.0
-    grid = min(lp_ratings(np.array([[g1 * V * p / W[0], V / W[0], 0], [g2 * V * (1 - p) / W[1], 0, V / W[1]]]), box)
-               for p in np.linspace(0.005, 0.995, 199) for g1 in (-1, 1) for g2 in (-1, 1))
+    grid = min(lp_ratings(np.array([[V * p / W[0], V / W[0], 0], [g2 * V * (1 - p) / W[1], 0, V / W[1]]]), box)
+               for p in np.linspace(0.005, 0.995, 199) for g2 in (-1, 1))
     assert best.value <= grid + 1e-9
     assert best.value == pytest.approx(grid, rel=2e-3)
     A = np.array(best.structure_matrix)
