@@ -120,15 +120,52 @@ def test_counts_for_every_3dof_pattern_equal_the_brute_force(name):
 # --- A(N) against the graph's own circuit equations -----------------------------------------------------------
 
 
+def solve_circuits(eqs, unknowns):
+    """The unique solution of linear equations for the unknowns: {unknown: value}, exactly.
+
+    Back-substitution, the textbook way for the sparse circuit equations: an equation with one unknown left
+    whose coefficient is a monomial (N1, -N3, 2) gives that unknown (the rest divided by the coefficient,
+    expanded: a sum of monomial quotients, exact), which is put into the other equations.  What is left (no
+    equation with a single unknown, or a coefficient that is a sum) goes to ``sympy.linsolve`` whole, with
+    the values found so far in it; so does a system that comes out contradictory or underdetermined.
+    Independent of synthesis.kinematics (which solves the same graph by its own forms).
+    """
+    eqs = [sympy.expand(e) for e in eqs]
+    pending = set(unknowns)
+    values = {}
+    progress = True
+    while progress:
+        progress = False
+        for i, e in enumerate(eqs):
+            left = e.free_symbols & pending
+            if len(left) != 1:
+                continue
+            (u,) = left
+            c = e.coeff(u)
+            if c == 0 or isinstance(c, sympy.Add) or c.free_symbols & pending:
+                continue
+            values[u] = sympy.expand(-(e - c * u) / c)
+            pending.discard(u)
+            eqs = [f for f in (sympy.expand(f.xreplace({u: values[u]})) if u in f.free_symbols else f
+                               for f in eqs[:i] + eqs[i + 1:]) if f != 0]
+            progress = True
+            break
+    if eqs or pending:  # the rest to linsolve, the values found so far with it: one solution or none
+        order = sorted(pending, key=str)
+        (rest,) = sympy.linsolve(eqs + [u - x for u, x in values.items()], order + sorted(values, key=str))
+        values = dict(zip(order + sorted(values, key=str), rest))
+    return values
+
+
 def check_circuits(m):
-    """Solve the circuit equations of the entry's graph (linsolve) and compare with its A(ρ)."""
+    """Solve the circuit equations of the entry's graph (solve_circuits) and compare with its A(ρ)."""
     mech = m.mechanism
     assert structure_matrix_ratios(mech) == m.structure_matrix_ratios
     thetas = joint_angles(mech.dof)
     eqs = circuit_equations(mech)
     unknowns = sorted({s for e in eqs for s in e.free_symbols if s.name.startswith("r_")}, key=str)
-    (solution,) = sympy.linsolve(eqs, unknowns)
-    values = dict(zip(unknowns, solution))
+    values = solve_circuits(eqs, unknowns)
+    assert set(values) == set(unknowns)
     A = m.structure_matrix()  # A(ρ) with ρ in the tooth numbers of the graph
     for j, (parent, child) in enumerate(mech.actuators):
         joint = child.startswith("L") and parent == f"L{int(child[1:]) - 1}"
