@@ -86,16 +86,20 @@ def _circuit_forms(mechanism: Mechanism) -> list[dict]:
     thetas = joint_angles(mechanism.dof)
     parent = {d["child"]: d for d in mechanism.turning_pairs()}
 
+    rotations: dict[str, dict] = {}
+
     def rotation(body: str) -> dict:
-        form = {}
-        while body in parent:
-            v = _pair_variable(parent[body], thetas)
-            form[v] = form.get(v, 0) + 1
-            body = parent[body]["parent"]
-        return form
+        if body not in rotations:
+            form, b = {}, body
+            while b in parent:
+                v = _pair_variable(parent[b], thetas)
+                form[v] = form.get(v, 0) + 1
+                b = parent[b]["parent"]
+            rotations[body] = form
+        return rotations[body]
 
     def relative(x: str, c: str) -> dict:
-        out = rotation(x)
+        out = dict(rotation(x))
         for v, n in rotation(c).items():
             out[v] = out.get(v, 0) - n
         return out
@@ -104,9 +108,13 @@ def _circuit_forms(mechanism: Mechanism) -> list[dict]:
     for d in mechanism.meshes():
         q, p = relative(d["q"], d["carrier"]), relative(d["p"], d["carrier"])
         n_q, n_p = tooth_symbol(d["wheel_q"]), -d["sign"] * tooth_symbol(d["wheel_p"])
-        form = {v: _combine(n_q, q.get(v, 0), n_p, p.get(v, 0)) for v in sorted(q.keys() | p.keys(), key=str)}
+        form = {v: _combine(n_q, q.get(v, 0), n_p, p.get(v, 0)) for v in sorted(q.keys() | p.keys(), key=_name)}
         forms.append({v: x for v, x in form.items() if x != 0})
     return forms
+
+
+def _name(symbol: sympy.Symbol) -> str:
+    return symbol.name  # str(symbol) of a plain symbol, without the printer
 
 
 def _combine(n_q: sympy.Expr, a: int, n_p: sympy.Expr, b: int) -> sympy.Expr:
