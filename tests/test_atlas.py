@@ -176,6 +176,22 @@ def check_circuits(m):
             for row in m.structure_matrix_ratios.tolist()] == [list(r) for r in m.sign_pattern]
 
 
+def test_solve_circuits_agrees_with_linsolve():
+    # the back-substitution of check_circuits against sympy.linsolve: on a sample of atlas entries (every one
+    # solved by substitution alone) and on systems that need linsolve (no equation with a single unknown; a
+    # coefficient that is a sum), the same values, exactly
+    x, y, a, b, n1, n2 = sympy.symbols("r_x r_y theta1 theta2 N1 N2")
+    systems = [([x + y - a, x - y - b], [x, y]), ([(n1 - n2) * x - n1 * a, n2 * y - x], [x, y])]
+    for m in atlas_of("g2se-6", 2)[::3] + atlas_of("g3e-1", 2)[::9]:
+        eqs = circuit_equations(m.mechanism)
+        systems.append((eqs, sorted({s for e in eqs for s in e.free_symbols if s.name.startswith("r_")}, key=str)))
+    for eqs, unknowns in systems:
+        (expected,) = sympy.linsolve(eqs, unknowns)
+        values = solve_circuits(eqs, unknowns)
+        assert set(values) == set(unknowns)
+        assert all(sympy.cancel(values[u] - e) == 0 for u, e in zip(unknowns, expected))
+
+
 def test_every_entry_matches_the_circuit_equations_n2():
     for p in admissible_patterns(2):
         for m in atlas_of(p.name, 2):
