@@ -130,26 +130,27 @@ def solve_circuits(eqs, unknowns):
     the values found so far in it; so does a system that comes out contradictory or underdetermined.
     Independent of synthesis.kinematics (which solves the same graph by its own forms).
     """
-    eqs = [sympy.expand(e) for e in eqs]
     pending = set(unknowns)
+    eqs = [(e, e.free_symbols & pending) for e in map(sympy.expand, eqs)]  # each with its unknowns left
     values = {}
-    progress = True
-    while progress:
-        progress = False
-        for i, e in enumerate(eqs):
-            left = e.free_symbols & pending
-            if len(left) != 1:
-                continue
-            (u,) = left
-            c = e.coeff(u)
-            if c == 0 or isinstance(c, sympy.Add) or c.free_symbols & pending:
-                continue
-            values[u] = sympy.expand(-(e - c * u) / c)
-            pending.discard(u)
-            eqs = [f for f in (sympy.expand(f.xreplace({u: values[u]})) if u in f.free_symbols else f
-                               for f in eqs[:i] + eqs[i + 1:]) if f != 0]
-            progress = True
+    while True:
+        found = None
+        for i, (e, left) in enumerate(eqs):
+            if len(left) == 1:
+                (u,) = left
+                c = e.coeff(u)
+                if c != 0 and not isinstance(c, sympy.Add) and not c.free_symbols & pending:
+                    found = i, u, c
+                    break
+        if found is None:
             break
+        i, u, c = found
+        e, _ = eqs.pop(i)
+        values[u] = sympy.expand(-(e - c * u) / c)  # free of unknowns: the others were put in before
+        pending.discard(u)
+        eqs = [(sympy.expand(f.xreplace({u: values[u]})), left - {u}) if u in left else (f, left) for f, left in eqs]
+        eqs = [(f, left) for f, left in eqs if f != 0]
+    eqs = [e for e, _ in eqs]
     if eqs or pending:  # the rest to linsolve, the values found so far with it: one solution or none
         order = sorted(pending, key=str)
         (rest,) = sympy.linsolve(eqs + [u - x for u, x in values.items()], order + sorted(values, key=str))
