@@ -103,7 +103,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--old", default="14427fc", help="the revision to compare with (default 14427fc)")
     parser.add_argument("--atlas", nargs="+", type=atlas_arg, metavar="NAME:M[:bevel]",
-                        default=[atlas_arg(a) for a in ("g3s-1:2", "g4-2:2", "g3e-1:2", "g2s-2:3:bevel", "g3-1:3:bevel")])
+                        default=[atlas_arg(a) for a in ("g3s-1:2", "g4-2:2", "g3e-1:2", "g2s-2:3:bevel",
+                                                        "g3-1:3:bevel")])
     args = parser.parse_args()
     atlases = json.dumps(args.atlas)
     with tempfile.TemporaryDirectory() as folder:
@@ -116,7 +117,8 @@ def main() -> None:
               f"ratio {before[key] / after[key]:.2f}")
     print(f"srepr of circuit_equations, structure_matrix, structure_matrix_ratios: "
           f"{'identical' if before['digest'] == after['digest'] else 'DIFFERENT'}")
-    print(f"solve_circuits against linsolve: {same['differ']} entries differ; {same['handed']} systems handed to linsolve")
+    print(f"solve_circuits against linsolve: {same['differ']} entries differ; "
+          f"{same['handed']} systems handed to linsolve")
     if before["digest"] != after["digest"] or same["differ"]:
         sys.exit(1)
 
