@@ -120,15 +120,53 @@ def test_counts_for_every_3dof_pattern_equal_the_brute_force(name):
 # --- A(N) against the graph's own circuit equations -----------------------------------------------------------
 
 
+def solve_circuits(eqs, unknowns):
+    """The unique solution of linear equations for the unknowns: {unknown: value}, exactly.
+
+    Back-substitution, the textbook way for the sparse circuit equations: an equation with one unknown left
+    whose coefficient is a monomial (N1, -N3, 2) gives that unknown (the rest divided by the coefficient,
+    expanded: a sum of monomial quotients, exact), which is put into the other equations.  What is left (no
+    equation with a single unknown, or a coefficient that is a sum) goes to ``sympy.linsolve`` whole, with
+    the values found so far in it; so does a system that comes out contradictory or underdetermined.
+    Independent of synthesis.kinematics (which solves the same graph by its own forms).
+    """
+    pending = set(unknowns)
+    eqs = [(e, e.free_symbols & pending) for e in map(sympy.expand, eqs)]  # each with its unknowns left
+    values = {}
+    while True:
+        found = None
+        for i, (e, left) in enumerate(eqs):
+            if len(left) == 1:
+                (u,) = left
+                c = e.coeff(u)
+                if c != 0 and not isinstance(c, sympy.Add) and not c.free_symbols & pending:
+                    found = i, u, c
+                    break
+        if found is None:
+            break
+        i, u, c = found
+        e, _ = eqs.pop(i)
+        values[u] = sympy.expand(-(e - c * u) / c)  # free of unknowns: the others were put in before
+        pending.discard(u)
+        eqs = [(sympy.expand(f.xreplace({u: values[u]})), left - {u}) if u in left else (f, left) for f, left in eqs]
+        eqs = [(f, left) for f, left in eqs if f != 0]
+    eqs = [e for e, _ in eqs]
+    if eqs or pending:  # the rest to linsolve, the values found so far with it: one solution or none
+        order = sorted(pending, key=str)
+        (rest,) = sympy.linsolve(eqs + [u - x for u, x in values.items()], order + sorted(values, key=str))
+        values = dict(zip(order + sorted(values, key=str), rest))
+    return values
+
+
 def check_circuits(m):
-    """Solve the circuit equations of the entry's graph (linsolve) and compare with its A(ρ)."""
+    """Solve the circuit equations of the entry's graph (solve_circuits) and compare with its A(ρ)."""
     mech = m.mechanism
     assert structure_matrix_ratios(mech) == m.structure_matrix_ratios
     thetas = joint_angles(mech.dof)
     eqs = circuit_equations(mech)
     unknowns = sorted({s for e in eqs for s in e.free_symbols if s.name.startswith("r_")}, key=str)
-    (solution,) = sympy.linsolve(eqs, unknowns)
-    values = dict(zip(unknowns, solution))
+    values = solve_circuits(eqs, unknowns)
+    assert set(values) == set(unknowns)
     A = m.structure_matrix()  # A(ρ) with ρ in the tooth numbers of the graph
     for j, (parent, child) in enumerate(mech.actuators):
         joint = child.startswith("L") and parent == f"L{int(child[1:]) - 1}"
@@ -137,6 +175,22 @@ def check_circuits(m):
         assert sympy.expand(d) == 0 or sympy.cancel(d) == 0  # equal rational functions (expand is the quick proof)
     assert [[1 if x.is_positive else -1 if x.is_negative else 0 for x in row]
             for row in m.structure_matrix_ratios.tolist()] == [list(r) for r in m.sign_pattern]
+
+
+def test_solve_circuits_agrees_with_linsolve():
+    # the back-substitution of check_circuits against sympy.linsolve: on a sample of atlas entries (every one
+    # solved by substitution alone) and on systems that need linsolve (no equation with a single unknown; a
+    # coefficient that is a sum), the same values, exactly
+    x, y, a, b, n1, n2 = sympy.symbols("r_x r_y theta1 theta2 N1 N2")
+    systems = [([x + y - a, x - y - b], [x, y]), ([(n1 - n2) * x - n1 * a, n2 * y - x], [x, y])]
+    for m in atlas_of("g2se-6", 2)[::3] + atlas_of("g3e-1", 2)[::9]:
+        eqs = circuit_equations(m.mechanism)
+        systems.append((eqs, sorted({s for e in eqs for s in e.free_symbols if s.name.startswith("r_")}, key=str)))
+    for eqs, unknowns in systems:
+        (expected,) = sympy.linsolve(eqs, unknowns)
+        values = solve_circuits(eqs, unknowns)
+        assert set(values) == set(unknowns)
+        assert all(sympy.cancel(values[u] - e) == 0 for u, e in zip(unknowns, expected))
 
 
 def test_every_entry_matches_the_circuit_equations_n2():
