@@ -22,13 +22,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
 import sys
-import tarfile
 import tempfile
-from io import BytesIO
 from pathlib import Path
+
+from bench_atlas_codes import old_tree, run  # the old tree from git archive; one JSON line from a tree's run
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -75,28 +73,6 @@ for a in json.loads(sys.argv[1]):
         differ += set(new) != set(unknowns) or any(sympy.expand(new[u] - x) != 0 for u, x in zip(unknowns, old))
 print(json.dumps({"differ": differ, "handed": len(handed)}))
 """
-
-
-def old_tree(revision: str, folder: Path) -> Path:
-    """The files of ``revision`` (git archive), unpacked in ``folder``."""
-    data = subprocess.run(["git", "archive", revision], cwd=ROOT, capture_output=True, check=True).stdout
-    with tarfile.open(fileobj=BytesIO(data)) as tar:
-        tar.extractall(folder, filter="data")
-    return folder
-
-
-def run(tree: Path, code: str, *args: str) -> dict:
-    """Run ``code`` in a subprocess with ``tree`` first on the path; its JSON line."""
-    env = {**os.environ, "PYTHONPATH": str(tree), "PYTHONDONTWRITEBYTECODE": "1"}
-    out = subprocess.run([sys.executable, "-c", code, *args], cwd=tree, env=env, capture_output=True, text=True,
-                         check=True).stdout
-    return json.loads(out.splitlines()[-1])
-
-
-def atlas_arg(text: str) -> list:
-    """``NAME:M`` or ``NAME:M:bevel`` as the arguments of tests/test_atlas.py's atlas_of."""
-    name, wheels, *bevel = text.split(":")
-    return [name, int(wheels), bevel == ["bevel"]]
 
 
 def main() -> None:
