@@ -29,18 +29,14 @@ def eom():
     return equations_of_motion(ARM_2R)
 
 
-@pytest.fixture(scope="module")
-def right_angle_terms(eom):
-    """Eq. 13 of ARM_2R at q = (0, π/2), exact (a frozen value: read it only), for the tests that rate it there."""
-    return effector_terms(eom, [0, "pi/2"])
-
-
 @functools.cache
 def _exact_terms(arm, pose):
     """``terms_at_pose(arm, pose, exact=True)``, once per process for each (arm, pose).
 
     Three tests rate ARM_2R at the same exact poses (the sampled bound, the two routes, Eq. 44 by hand); the
     terms are frozen values (sympy ImmutableMatrix), so each test still makes its own checks on its own ratings.
+    Only slow tests use it: the mutation harness runs the others, and it empties the package's caches
+    between a mutant's tests but not the tests' own.
     """
     return terms_at_pose(arm, list(pose), exact=True)
 
@@ -136,10 +132,10 @@ def test_eq_38_and_eq_44_against_direct_maximisation(seed):
     assert best(lambda t: on_ellipsoid(t, 1.25) @ Hn @ on_ellipsoid(t, 1.25)) == pytest.approx(vel_exact.real, rel=1e-7)
 
 
-def test_exact_terms_are_rational_at_a_rational_pose(right_angle_terms):
+def test_exact_terms_are_rational_at_a_rational_pose(eom):
     # At q = (0, π/2) the 2R arm's G, P and f are rational, so g and F are too;
     # the sums and roots stay exact sympy numbers.
-    out = end_effector_ratings(EQ16, right_angle_terms, 2, 1)
+    out = end_effector_ratings(EQ16, effector_terms(eom, [0, "pi/2"]), 2, 1)
     assert out.structure_matrix == EQ17 and out.flipped_drives == (2,)
     drive1 = out.drives[0]
     assert [f.other for f in drive1.facets] == [2, 3]
@@ -237,8 +233,8 @@ def test_eq_44_exact_at_half_a_radian_by_hand():
             assert value.imag == 0 and value.real == pytest.approx(lam, rel=1e-12, abs=1e-15)
 
 
-def test_weights_and_magnitudes_are_checked(right_angle_terms):
-    terms = right_angle_terms
+def test_weights_and_magnitudes_are_checked(eom):
+    terms = effector_terms(eom, [0, "pi/2"])
     with pytest.raises(InputError, match="W_a must be symmetric"):
         end_effector_ratings(EQ16, terms, 1, 1, W_a=[[1, 2], [0, 1]])
     with pytest.raises(InputError, match="W_v must be 2 × 2"):
