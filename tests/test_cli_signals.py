@@ -111,7 +111,8 @@ def signalled_run(argv: list[str], stage: str, sig: int, cwd: Path, warm: WarmCL
     env = dict(os.environ, SYNTHESIS_PAUSE_AT=stage, COLUMNS="200")
     # faulthandler: a run still alive 120 s after the signal is aborted, and its threads' stacks
     # are the failure's message
-    streams = {"cwd": cwd, "env": env, "stdin": subprocess.PIPE, "stdout": subprocess.DEVNULL, "stderr": subprocess.PIPE}
+    streams = {"cwd": cwd, "env": env, "stdin": subprocess.PIPE, "stdout": subprocess.DEVNULL,
+               "stderr": subprocess.PIPE}
     if warm is None:
         proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "synthesis", *argv], text=True, **streams)
     else:
@@ -187,7 +188,8 @@ def file_run(home: Path, command: str, sig: int, warm: WarmCLI | None) -> tuple[
 
 @pytest.mark.parametrize("command, stage, sig, users", FOLDER_CASES)
 @pytest.mark.slow
-def test_a_signalled_folder_build_leaves_the_earlier_folder(tmp_path_factory, tmp_path, warm, command, stage, sig, users):
+def test_a_signalled_folder_build_leaves_the_earlier_folder(tmp_path_factory, tmp_path, warm, command, stage, sig,
+                                                            users):
     target, before, status, said = folder_run(tmp_path_factory, tmp_path, command, stage, sig, users, warm)
     check_untouched(tmp_path, target, before, status, said, sig, resumable=command == "catalog")
 
@@ -287,7 +289,7 @@ def test_the_next_run_cleans_what_a_killed_run_left(tmp_path, warm, stage):
 
 
 def finalised_signal() -> tuple[int, list[str]]:
-    """SIGINT sent and handled inside a finaliser (``__del__``), in a handling_signals block: its signum, how far it got."""
+    """SIGINT sent and handled inside a finaliser (``__del__``) in a handling_signals block: signum, how far it got."""
     from synthesis.files import Terminated, handling_signals
 
     class Finalised:
