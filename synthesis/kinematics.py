@@ -86,20 +86,16 @@ def _circuit_forms(mechanism: Mechanism) -> list[dict]:
     thetas = joint_angles(mechanism.dof)
     parent = {d["child"]: d for d in mechanism.turning_pairs()}
 
-    rotations: dict[str, dict] = {}
-
     def rotation(body: str) -> dict:
-        if body not in rotations:
-            form, b = {}, body
-            while b in parent:
-                v = _pair_variable(parent[b], thetas)
-                form[v] = form.get(v, 0) + 1
-                b = parent[b]["parent"]
-            rotations[body] = form
-        return rotations[body]
+        form = {}
+        while body in parent:
+            v = _pair_variable(parent[body], thetas)
+            form[v] = form.get(v, 0) + 1
+            body = parent[body]["parent"]
+        return form
 
     def relative(x: str, c: str) -> dict:
-        out = dict(rotation(x))
+        out = rotation(x)
         for v, n in rotation(c).items():
             out[v] = out.get(v, 0) - n
         return out
@@ -108,20 +104,9 @@ def _circuit_forms(mechanism: Mechanism) -> list[dict]:
     for d in mechanism.meshes():
         q, p = relative(d["q"], d["carrier"]), relative(d["p"], d["carrier"])
         n_q, n_p = tooth_symbol(d["wheel_q"]), -d["sign"] * tooth_symbol(d["wheel_p"])
-        form = {v: _combine(n_q, q.get(v, 0), n_p, p.get(v, 0)) for v in sorted(q.keys() | p.keys(), key=_name)}
+        form = {v: n_q * q.get(v, 0) + n_p * p.get(v, 0) for v in sorted(q.keys() | p.keys(), key=str)}
         forms.append({v: x for v, x in form.items() if x != 0})
     return forms
-
-
-def _name(symbol: sympy.Symbol) -> str:
-    return symbol.name  # str(symbol) of a plain symbol, without the printer
-
-
-def _combine(n_q: sympy.Expr, a: int, n_p: sympy.Expr, b: int) -> sympy.Expr:
-    """n_q·a + n_p·b for integers a, b: the same expression, without sympy arithmetic on the zero terms."""
-    if not b:
-        return n_q if a == 1 else n_q * a if a else sympy.Integer(0)
-    return n_q * a + n_p * b if a else n_p if b == 1 else n_p * b
 
 
 def circuit_equations(mechanism: Mechanism) -> list[sympy.Expr]:
@@ -321,14 +306,11 @@ def structure_matrix_ratios(mechanism: Mechanism, A: sympy.Matrix | None = None)
     [      1, 1, 0],
     [-rho1_1, 0, 1]])
     """
+    A = structure_matrix(mechanism) if A is None else A
     put = {}
     for r in stage_ratios(mechanism):
         put.update({tooth_symbol(w): sympy.Integer(1) for w in (r.driving, *r.idlers)})
         put[tooth_symbol(r.driven)] = r.symbol
-    if A is None:  # entry by entry, as structure_matrix(mechanism).xreplace(put).applyfunc(_entry), one matrix built
-        forms = _input_forms(mechanism)
-        return sympy.ImmutableMatrix([[_entry(_entry(f.get(t, 0)).xreplace(put)) for f in forms]
-                                      for t in joint_angles(mechanism.dof)])
     return sympy.ImmutableMatrix(A.xreplace(put).applyfunc(_entry))
 
 
