@@ -109,6 +109,7 @@ def _local(fn: Callable[..., bytes], tasks: dict, jobs: int):
         for file, task in tasks.items():
             yield file, fn(*task)
         return
+    others = set(multiprocessing.active_children())  # a caller's own processes, not the pool's
     pool = concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork"),
                                                   initializer=_die_with_parent)
     futures: dict = {}
@@ -119,8 +120,23 @@ def _local(fn: Callable[..., bytes], tasks: dict, jobs: int):
     except BrokenProcessPool:
         raise InputError("a worker process died; the finished shards are kept: run the same command "
                          "again with --resume") from None
-    finally:  # interrupted: do not wait for the running tasks (the workers end with this process)
-        pool.shutdown(wait=len(futures) == sum(f.done() for f in futures), cancel_futures=True)
+    finally:
+        if len(futures) == sum(f.done() for f in futures):
+            pool.shutdown()
+        else:  # interrupted: do not wait for the running tasks
+            _stop(pool, set(multiprocessing.active_children()) - others)
+
+
+def _stop(pool: concurrent.futures.ProcessPoolExecutor, workers: set) -> None:
+    """Shut ``pool`` down without waiting for its running tasks: end its ``workers``, join its manager thread.
+
+    Left running, the manager thread may close its wake-up pipe while the interpreter's exit
+    writes to it (concurrent.futures' ``_python_exit`` does not take the pool's lock), and a
+    traceback (OSError: Bad file descriptor) then follows the run's one-line message.
+    """
+    for worker in workers:
+        worker.terminate()
+    pool.shutdown(cancel_futures=True)  # the pool is broken now: the thread ends, nothing is left to wait for
 
 
 def _die_with_parent() -> None:

@@ -2,11 +2,13 @@
 
 import hashlib
 import json
+import multiprocessing
 import os
 import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -14,7 +16,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from synthesis.catalog import build_catalog
-from synthesis.shards import shard_folder
+from synthesis.shards import run_tasks, shard_folder
 from synthesis.cli import main
 from synthesis.store import DATABASE, STORE, parse_where, query, read_entries
 
@@ -203,6 +205,29 @@ def _alive(pid: int) -> bool:
         return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
     except FileNotFoundError:
         return False
+
+
+def _sleep(seconds: float) -> bytes:
+    time.sleep(seconds)
+    return b"slept"
+
+
+def test_an_abandoned_pool_leaves_no_worker_or_thread_behind():
+    """A pool of run_tasks abandoned midway (as a signal's Terminated in the consumer does) ends at once.
+
+    Its workers are ended and its manager thread joined without waiting for the running task.
+    Would catch: the manager thread left running until the interpreter's exit, where it can close
+    its wake-up pipe while concurrent.futures' _python_exit writes to it, so that a traceback
+    (OSError: Bad file descriptor) follows a signalled catalog build's one line, as it did once
+    in a CI run of tests/test_cli_signals.py.
+    """
+    start = time.monotonic()
+    results = run_tasks(_sleep, {"quick": (0.0,), "slow": (60.0,), "queued": (60.0,)}, jobs=2)
+    assert next(results) == ("quick", b"slept")
+    results.close()
+    assert time.monotonic() - start < 30  # the running 60-s task was not waited for
+    assert multiprocessing.active_children() == []
+    assert not [t for t in threading.enumerate() if type(t).__name__ == "_ExecutorManagerThread"]
 
 
 @pytest.mark.parametrize("stop, jobs", [(signal.SIGKILL, 1), (signal.SIGINT, 1), (signal.SIGTERM, 1), (signal.SIGKILL, 2)],
