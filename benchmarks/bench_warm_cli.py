@@ -22,22 +22,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
+from test_cli_signals import REQUIREMENT_1DOF  # noqa: E402  (the signal tests' 1-DOF requirement)
 from warm_cli import WarmCLI  # noqa: E402
 
-REQUIREMENT_1DOF = """dof = 1
-drives = 2
-
-[requirements]
-box = [10]
-joint_speed = [1]
-
-[motor]
-max_speed = 50
-
-[gears]
-teeth = "10..40"
-max_stages = 2
-"""
 
 COMMANDS = [
     ["statics", "--matrix", "[[1,-1,0],[1,0,-1]]", "--torque", "[1,1]", "--format", "json"],
