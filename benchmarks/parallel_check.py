@@ -1,4 +1,4 @@
-"""synthesis.exact's parallel and known_sign against their former cancel-first forms.
+"""synthesis.exact's parallel and known_sign against their former cancel-first forms (852ad10's, from git).
 
 Replays the calls that synthesis.domain.hyperplanes and synthesis.boundary.closed_form make
 for a few symbolic structure matrices, checks the old and new forms give the same answer on
@@ -7,35 +7,29 @@ every call, and prints the time of each and their ratio, measured in one run.
     .venv/bin/python benchmarks/parallel_check.py
 """
 
+import subprocess
 import time
+import types
+from pathlib import Path
 
 import sympy
 
 from synthesis import boundary, domain, exact
 
-
-def cancel_every_minor(a, b) -> bool:
-    """The former parallel: every 2 × 2 minor cancelled, then expanded."""
-    return all(sympy.expand(sympy.cancel(a[r] * b[s] - a[s] * b[r])) == 0
-               for r in range(len(a)) for s in range(r + 1, len(a)))
+ROOT = Path(__file__).resolve().parents[1]
 
 
-def cancel_first_sign(x) -> int | None:
-    """The former known_sign: every x brought to one cancelled fraction first."""
-    x = sympy.sympify(x)
-    if x.is_zero:
-        return 0
-    if x.is_positive or x.is_negative:
-        return 1 if x.is_positive else -1
-    signs = []
-    for part in sympy.fraction(sympy.cancel(x)):
-        if not all(s.is_positive for s in part.free_symbols):
-            return None
-        terms = {sympy.sign(t.as_coeff_Mul()[0]) for t in sympy.Add.make_args(sympy.expand(part))}
-        if len(terms) != 1:
-            return None
-        signs.append(int(terms.pop()))
-    return signs[0] * signs[1]
+FORMER = "852ad10"  # the last commit with the cancel-first forms
+
+
+def former_exact(revision: str = FORMER):
+    """synthesis/exact.py as it was at ``revision`` (git show), loaded as a module of the package."""
+    source = subprocess.run(["git", "show", f"{revision}:synthesis/exact.py"], cwd=ROOT, capture_output=True,
+                            text=True, check=True).stdout
+    module = types.ModuleType("synthesis._former_exact")
+    module.__package__ = "synthesis"  # its relative imports resolve in this tree's package
+    exec(compile(source, f"{revision}:synthesis/exact.py", "exec"), module.__dict__)
+    return module
 
 
 def recorded_calls() -> tuple[list, list]:
@@ -80,9 +74,10 @@ def timed(check, calls) -> tuple[list, float]:
 
 def main() -> None:
     pairs, values = recorded_calls()
+    former = former_exact()
     for name, old_form, new_form, calls in [
-        ("parallel", cancel_every_minor, exact.parallel, pairs),
-        ("known_sign", cancel_first_sign, exact.known_sign, [(x,) for x in values]),
+        ("parallel", former.parallel, exact.parallel, pairs),
+        ("known_sign", former.known_sign, exact.known_sign, [(x,) for x in values]),
     ]:
         old, t_old = timed(old_form, calls)
         new, t_new = timed(new_form, calls)
