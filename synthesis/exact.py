@@ -377,9 +377,8 @@ def known_sign(x: sympy.Expr) -> int | None:
     if x.is_positive or x.is_negative:
         return 1 if x.is_positive else -1
     full = sympy.expand(x)
-    exact_polynomial = full.is_polynomial() and not full.has(sympy.Float)
     signs = []
-    for part in (full, sympy.Integer(1)) if exact_polynomial else sympy.fraction(sympy.cancel(x)):
+    for part in (full, sympy.Integer(1)) if _exact_polynomial(full) else sympy.fraction(sympy.cancel(x)):
         if not all(s.is_positive for s in part.free_symbols):
             return None
         terms = {sympy.sign(t.as_coeff_Mul()[0]) for t in sympy.Add.make_args(sympy.expand(part))}
@@ -428,6 +427,11 @@ def _vanishes(x) -> bool:
     x = sympy.expand(x)
     if x == 0:
         return True
-    if x.is_polynomial() and not x.has(sympy.Float):
+    if _exact_polynomial(x):
         return False
     return sympy.expand(sympy.cancel(x)) == 0
+
+
+def _exact_polynomial(x: sympy.Expr) -> bool:
+    """Whether the expanded x is a polynomial in its symbols with exact (not Float) coefficients."""
+    return x.is_polynomial() and not x.has(sympy.Float)
