@@ -245,10 +245,14 @@ def _size_step(spec, members, speeds, module, mats, pressure_angle, min_safety, 
     teeth = [(q, p_) if k == "internal" and p_ > q else (p_, q) for k, (p_, q) in zip(kinds, teeth)]
     polygon = offset is not None and not any(k.startswith("bevel") for k in kinds)
     candidates = MODULES if module == "auto" else (module,)
+
+    def meshes_of(m):
+        return [cached_mesh_geometry(z1, z2, m, kind=k, pressure_angle=pressure_angle, min_contact=min_contact)
+                for (z1, z2), k in zip(teeth, kinds)]
+
     widest = None
     for m in candidates:
-        geometries = [cached_mesh_geometry(z1, z2, m, kind=k, pressure_angle=pressure_angle, min_contact=min_contact)
-                      for (z1, z2), k in zip(teeth, kinds)]
+        geometries = meshes_of(m)
         if polygon and not _fits_polygon(geometries, offset):
             if module == "auto":
                 continue
@@ -262,8 +266,7 @@ def _size_step(spec, members, speeds, module, mats, pressure_angle, min_safety, 
         widest = (m, geometries, found)
     if widest is None:
         m = candidates[0]
-        geometries = [cached_mesh_geometry(z1, z2, m, kind=k, pressure_angle=pressure_angle, min_contact=min_contact)
-                      for (z1, z2), k in zip(teeth, kinds)]
+        geometries = meshes_of(m)
         widest = (m, geometries, ["no module of the series closes the centre-distance polygon"] * len(teeth))
     m, geometries, found = widest
     rated = [f if not isinstance(f, str) else mesh_rating(g, float(t), m * width[1], materials=mats, motor_speed=v)
